@@ -1,0 +1,265 @@
+//! OACA, the Overshoot Avoiding Control Algorithm, for one axis in error space.
+//!
+//! The law follows NOTES §4, with the decisions the paper leaves open made here:
+//!
+//! * **Safety of a candidate `ë`.** The acceleration is held for one period `h`, so over
+//!   the period the error is the parabola `e(t) = e + ė t + ½ ë t²`. A candidate is *safe*
+//!   when (a) that parabola keeps the sign of `e` on all of `[0, h]` (touching zero is
+//!   allowed), (b) the predicted state is outside the PD overshoot region, and (c) the
+//!   predicted state can still be stopped within the acceleration bound, with a reserve,
+//!   `ė⁺² ≤ 2 (1 - STOP_RESERVE) a_max |e⁺|` when it moves towards zero. Each condition only gets easier as
+//!   the candidate brakes harder, so the safe set is a half-line of accelerations and the
+//!   halving/averaging below is a bisection towards its end.
+//! * **Halving.** An unsafe PD acceleration `ë_in` is halved up to [`MAX_HALVINGS`] times.
+//!   If no halving is safe, coasting itself is unsafe (the axis is heading into the region)
+//!   and the axis brakes with CEA instead.
+//! * **Averaging.** Between the last unsafe `ë_in` and the first safe `ë_out` the average is
+//!   re-checked [`BISECTIONS`] times, keeping the safe end, so the applied value is always
+//!   one that passed the check, within `2^-BISECTIONS` of the boundary. The cost per
+//!   update is bounded and fixed.
+//! * **`e → 0`.** Within `position_tolerance` of zero the axis has arrived and PD is applied:
+//!   CEA's `ė² / 2e` is never evaluated with a vanishing denominator.
+//! * **Bound.** `accel_bound` limits `|ë|`, the feedback acceleration. PD is clipped to it.
+//!   When the stop needs more than the bound (CEA beyond it), no law can avoid the
+//!   crossing: the axis brakes at the bound and reports [`Law::Saturated`].
+
+use crate::pd::pd_error_acceleration;
+
+/// The law applied on one axis during one period.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum Law {
+    /// The PD acceleration (clipped to the bound), applied as is.
+    Pd = 0,
+    /// The PD acceleration reduced by halving and averaging (the paper's `ë_in`/`ë_out`).
+    Bisected = 1,
+    /// Constant Error Acceleration, `ë = ė² / 2e`: brings `e` and `ė` to zero together.
+    Cea = 2,
+    /// The stop needs more than the bound: braking at the bound, a crossing will follow.
+    Saturated = 3,
+}
+
+impl Law {
+    pub const ALL: [Law; 4] = [Law::Pd, Law::Bisected, Law::Cea, Law::Saturated];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Law::Pd => "pd",
+            Law::Bisected => "bisected",
+            Law::Cea => "cea",
+            Law::Saturated => "saturated",
+        }
+    }
+}
+
+/// One period's command for one axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OacaCommand {
+    /// The error acceleration `ë*` to hold over the period.
+    pub error_acceleration: f64,
+    pub law: Law,
+}
+
+/// An invalid OACA parameter, by name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    pub name: &'static str,
+    pub reason: &'static str,
+}
+
+impl std::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} {}", self.name, self.reason)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// How many times an unsafe PD acceleration is halved before the axis brakes with CEA.
+pub const MAX_HALVINGS: u32 = 64;
+/// How many averaging steps refine the reduced acceleration.
+pub const BISECTIONS: u32 = 32;
+
+/// Share of the bound that condition (c) keeps in reserve: the halving steers only into
+/// states that stop with 99% of the bound, so rounding and small disturbances along the
+/// stopping parabola never push a planned stop past the bound.
+pub const STOP_RESERVE: f64 = 0.01;
+
+/// OACA for one axis: immutable parameters, no state between periods.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Oaca {
+    alpha: f64,
+    period: f64,
+    accel_bound: f64,
+    position_tolerance: f64,
+}
+
+impl Oaca {
+    /// Critically damped gain `alpha` (1/s) and control period `period` (s), with no
+    /// acceleration bound and a position tolerance of 1e-12.
+    pub fn new(alpha: f64, period: f64) -> Result<Self, ParamError> {
+        if !(alpha.is_finite() && alpha > 0.0) {
+            return Err(ParamError {
+                name: "alpha",
+                reason: "must be finite and positive",
+            });
+        }
+        if !(period.is_finite() && period > 0.0) {
+            return Err(ParamError {
+                name: "period",
+                reason: "must be finite and positive",
+            });
+        }
+        Ok(Self {
+            alpha,
+            period,
+            accel_bound: f64::INFINITY,
+            position_tolerance: 1e-12,
+        })
+    }
+
+    /// Bound on `|ë|` (axis units/s²); `f64::INFINITY` for none.
+    pub fn with_accel_bound(mut self, bound: f64) -> Result<Self, ParamError> {
+        if bound.is_nan() || bound <= 0.0 {
+            return Err(ParamError {
+                name: "accel_bound",
+                reason: "must be positive (or infinite)",
+            });
+        }
+        self.accel_bound = bound;
+        Ok(self)
+    }
+
+    /// Below this `|e|` the axis counts as arrived and PD is applied.
+    pub fn with_position_tolerance(mut self, tol: f64) -> Result<Self, ParamError> {
+        if !(tol.is_finite() && tol >= 0.0) {
+            return Err(ParamError {
+                name: "position_tolerance",
+                reason: "must be finite and non-negative",
+            });
+        }
+        self.position_tolerance = tol;
+        Ok(self)
+    }
+
+    pub fn alpha(&self) -> f64 {
+        self.alpha
+    }
+
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    pub fn accel_bound(&self) -> f64 {
+        self.accel_bound
+    }
+
+    /// Whether a state can be brought to rest at zero error without crossing, within the
+    /// bound: `ė² ≤ 2 a_max |e|` when it moves towards zero.
+    pub fn can_stop(&self, e: f64, de: f64) -> bool {
+        e * de >= 0.0 || de * de <= 2.0 * self.accel_bound * e.abs()
+    }
+
+    /// The error acceleration for the coming period, from the error `e` and its rate `de`.
+    pub fn update(&self, e: f64, de: f64) -> OacaCommand {
+        let bound = self.accel_bound;
+        let pd = pd_error_acceleration(self.alpha, e, de).clamp(-bound, bound);
+        if e.abs() <= self.position_tolerance {
+            return OacaCommand {
+                error_acceleration: pd,
+                law: Law::Pd,
+            };
+        }
+        // Work with a positive error: the law is odd in (e, ė, ë).
+        let s = e.signum();
+        let axis = Normalised {
+            e: s * e,
+            de: s * de,
+            alpha: self.alpha,
+            h: self.period,
+            bound,
+        };
+        let (a, law) = axis.decide(s * pd);
+        OacaCommand {
+            error_acceleration: s * a,
+            law,
+        }
+    }
+}
+
+/// One axis with its error made positive (`e > 0`), so that braking means `ë > 0`.
+struct Normalised {
+    e: f64,
+    de: f64,
+    alpha: f64,
+    h: f64,
+    bound: f64,
+}
+
+impl Normalised {
+    fn decide(&self, pd: f64) -> (f64, Law) {
+        if self.de + 0.5 * self.alpha * self.e < 0.0 {
+            return self.cea();
+        }
+        if self.is_safe(pd) {
+            return (pd, Law::Pd);
+        }
+        // Halve ë_in towards zero until it is safe: that is ë_out.
+        let mut unsafe_a = pd;
+        let mut safe_a = None;
+        let mut candidate = pd;
+        for _ in 0..MAX_HALVINGS {
+            candidate *= 0.5;
+            if self.is_safe(candidate) {
+                safe_a = Some(candidate);
+                break;
+            }
+            unsafe_a = candidate;
+        }
+        let mut safe_a = match safe_a {
+            Some(a) => a,
+            // 64 halvings leave |ë| below 1e-19 of the start: coasting decides.
+            None if self.is_safe(0.0) => 0.0,
+            None => return self.cea(),
+        };
+        for _ in 0..BISECTIONS {
+            let mid = 0.5 * (unsafe_a + safe_a);
+            if self.is_safe(mid) {
+                safe_a = mid;
+            } else {
+                unsafe_a = mid;
+            }
+        }
+        (safe_a, Law::Bisected)
+    }
+
+    /// Constant Error Acceleration `ė² / 2e`, or the bound when that is not enough.
+    fn cea(&self) -> (f64, Law) {
+        if self.de * self.de <= 2.0 * self.bound * self.e {
+            let a = self.de * self.de / (2.0 * self.e);
+            (a.min(self.bound), Law::Cea)
+        } else {
+            (self.bound, Law::Saturated)
+        }
+    }
+
+    /// The three conditions of the module doc, for `ë = a` held over one period.
+    fn is_safe(&self, a: f64) -> bool {
+        let (e, de, h) = (self.e, self.de, self.h);
+        let e_next = e + de * h + 0.5 * a * h * h;
+        let de_next = de + a * h;
+        // (a) no crossing inside the period: the parabola's vertex, if inside, stays ≥ 0.
+        if e_next < 0.0 {
+            return false;
+        }
+        if de < 0.0 && a > 0.0 && -de < a * h && e - de * de / (2.0 * a) < 0.0 {
+            return false;
+        }
+        // (b) not in the overshoot region afterwards.
+        if de_next + 0.5 * self.alpha * e_next < 0.0 {
+            return false;
+        }
+        // (c) still stoppable within the bound.
+        de_next >= 0.0 || de_next * de_next <= 2.0 * (1.0 - STOP_RESERVE) * self.bound * e_next
+    }
+}
