@@ -11,6 +11,8 @@ mod oaca;
 mod pd;
 mod pid;
 
-pub use oaca::{Law, Oaca, OacaCommand, ParamError, BISECTIONS, MAX_HALVINGS, STOP_RESERVE};
+pub use oaca::{
+    Law, Oaca, OacaAxis, OacaCommand, ParamError, BISECTIONS, MAX_HALVINGS, STOP_RESERVE,
+};
 pub use pd::{critically_damped_error, in_overshoot_region, pd_error_acceleration};
 pub use pid::Pid;

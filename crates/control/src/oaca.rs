@@ -17,8 +17,14 @@
 //!   re-checked [`BISECTIONS`] times, keeping the safe end, so the applied value is always
 //!   one that passed the check, within `2^-BISECTIONS` of the boundary. The cost per
 //!   update is bounded and fixed.
-//! * **`e → 0`.** Within `position_tolerance` of zero the axis has arrived and PD is applied:
-//!   CEA's `ė² / 2e` is never evaluated with a vanishing denominator.
+//! * **`e → 0`.** At `e = 0` (or within an optional `position_tolerance`, a sensor's noise
+//!   floor) the axis has arrived and PD is applied. Elsewhere CEA's `ė² / 2e` is used
+//!   however small `e` is: along a stop it is constant, so it stays finite as `e → 0`.
+//!   A tiny error with a large rate needs a large acceleration; the bound caps it
+//!   ([`Law::Saturated`]), and without a bound the result is capped at `f64::MAX` so the
+//!   law never returns a non-finite value for finite input. On a real plant, the
+//!   stateful [`OacaAxis`] also stops a hair-thin graze past zero from being braked as a
+//!   new approach.
 //! * **Bound.** `accel_bound` limits `|ë|`, the feedback acceleration. PD is clipped to it.
 //!   When the stop needs more than the bound (CEA beyond it), no law can avoid the
 //!   crossing: the axis brakes at the bound and reports [`Law::Saturated`].
@@ -96,7 +102,7 @@ pub struct Oaca {
 
 impl Oaca {
     /// Critically damped gain `alpha` (1/s) and control period `period` (s), with no
-    /// acceleration bound and a position tolerance of 1e-12.
+    /// acceleration bound and no position tolerance.
     pub fn new(alpha: f64, period: f64) -> Result<Self, ParamError> {
         if !(alpha.is_finite() && alpha > 0.0) {
             return Err(ParamError {
@@ -114,7 +120,7 @@ impl Oaca {
             alpha,
             period,
             accel_bound: f64::INFINITY,
-            position_tolerance: 1e-12,
+            position_tolerance: 0.0,
         })
     }
 
@@ -187,6 +193,46 @@ impl Oaca {
     }
 }
 
+/// OACA with one sample of memory, for a plant that only approximately follows the
+/// commanded error acceleration (a real arm under a held torque).
+///
+/// A model mismatch can let the error graze past zero by a hair at the end of a stop.
+/// Seen afresh, that state is in the overshoot region on the *other* side, and CEA would
+/// brake hard against the return to the side the axis came from, leaving it with a large
+/// rebound velocity. So when the error has changed sign since the last update and sits
+/// within one period's travel of zero (`|e| < |ė| h`), the axis counts as arrived and PD
+/// applies. A reference jump that flips the sign moves the error far from zero and is
+/// treated as a new approach.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OacaAxis {
+    law: Oaca,
+    last_e: f64,
+}
+
+impl OacaAxis {
+    pub fn new(law: Oaca) -> Self {
+        Self { law, last_e: 0.0 }
+    }
+
+    pub fn law(&self) -> &Oaca {
+        &self.law
+    }
+
+    pub fn update(&mut self, e: f64, de: f64) -> OacaCommand {
+        let grazed = self.last_e * e < 0.0 && e.abs() < de.abs() * self.law.period;
+        self.last_e = e;
+        if grazed {
+            let bound = self.law.accel_bound;
+            let pd = pd_error_acceleration(self.law.alpha, e, de).clamp(-bound, bound);
+            return OacaCommand {
+                error_acceleration: pd,
+                law: Law::Pd,
+            };
+        }
+        self.law.update(e, de)
+    }
+}
+
 /// One axis with its error made positive (`e > 0`), so that braking means `ë > 0`.
 struct Normalised {
     e: f64,
@@ -237,7 +283,7 @@ impl Normalised {
     fn cea(&self) -> (f64, Law) {
         if self.de * self.de <= 2.0 * self.bound * self.e {
             let a = self.de * self.de / (2.0 * self.e);
-            (a.min(self.bound), Law::Cea)
+            (a.min(self.bound).min(f64::MAX), Law::Cea)
         } else {
             (self.bound, Law::Saturated)
         }
@@ -261,5 +307,33 @@ impl Normalised {
         }
         // (c) still stoppable within the bound.
         de_next >= 0.0 || de_next * de_next <= 2.0 * (1.0 - STOP_RESERVE) * self.bound * e_next
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_graze_past_zero_counts_as_arrival() {
+        let law = Oaca::new(20.0, 1e-3).unwrap();
+        let mut axis = OacaAxis::new(law);
+        // Approaching from above, then a hair below zero moving back up.
+        assert_eq!(axis.update(0.05, -2.0).law, Law::Cea);
+        let c = axis.update(-5e-9, 4e-4);
+        assert_eq!(c.law, Law::Pd);
+        assert_eq!(
+            c.error_acceleration,
+            pd_error_acceleration(20.0, -5e-9, 4e-4)
+        );
+        // Seen without memory the same state calls for a hard CEA brake.
+        assert_eq!(law.update(-5e-9, 4e-4).law, Law::Cea);
+    }
+
+    #[test]
+    fn a_jump_across_zero_is_a_new_approach() {
+        let mut axis = OacaAxis::new(Oaca::new(20.0, 1e-3).unwrap());
+        axis.update(0.05, -2.0);
+        assert_eq!(axis.update(-0.3, 40.0).law, Law::Cea);
     }
 }

@@ -1,0 +1,98 @@
+//! Every sample of a run, stored flat (row-major) for cache-friendly metrics and CSV.
+
+use crate::controller::Space;
+use oaca_control::Law;
+
+/// The samples of one run. Row `k` is the state at `t[k]`, the reference there, and the
+/// torque held over the period that starts at `t[k]` (with the law chosen per axis).
+#[derive(Clone, Debug)]
+pub struct Record {
+    pub joint_names: Vec<String>,
+    pub dof: usize,
+    pub task_dim: usize,
+    pub space: Space,
+    pub period: f64,
+    pub t: Vec<f64>,
+    pub q: Vec<f64>,
+    pub dq: Vec<f64>,
+    /// Joint reference; NaN where the run's reference is in task space and no inverse
+    /// kinematics was given.
+    pub q_ref: Vec<f64>,
+    pub x: Vec<f64>,
+    pub x_ref: Vec<f64>,
+    pub tau: Vec<f64>,
+    /// One law per axis of the controller's space.
+    pub laws: Vec<Law>,
+    /// Times at which the reference jumps.
+    pub discontinuities: Vec<f64>,
+}
+
+impl Record {
+    pub(crate) fn with_capacity(
+        joint_names: Vec<String>,
+        task_dim: usize,
+        space: Space,
+        period: f64,
+        samples: usize,
+    ) -> Self {
+        let dof = joint_names.len();
+        let axes = match space {
+            Space::Joint => dof,
+            Space::Task => task_dim,
+        };
+        Self {
+            joint_names,
+            dof,
+            task_dim,
+            space,
+            period,
+            t: Vec::with_capacity(samples),
+            q: Vec::with_capacity(samples * dof),
+            dq: Vec::with_capacity(samples * dof),
+            q_ref: Vec::with_capacity(samples * dof),
+            x: Vec::with_capacity(samples * task_dim),
+            x_ref: Vec::with_capacity(samples * task_dim),
+            tau: Vec::with_capacity(samples * dof),
+            laws: Vec::with_capacity(samples * axes),
+            discontinuities: Vec::new(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Number of controller axes (the width of `laws`).
+    pub fn axes(&self) -> usize {
+        match self.space {
+            Space::Joint => self.dof,
+            Space::Task => self.task_dim,
+        }
+    }
+
+    /// Column `i` of a flat per-sample array of width `width`.
+    pub fn column(values: &[f64], width: usize, i: usize) -> impl Iterator<Item = f64> + '_ {
+        values.iter().skip(i).step_by(width).copied()
+    }
+
+    /// Drops the last sample (a row whose torque could not be computed).
+    pub(crate) fn truncate_to(&mut self, samples: usize) {
+        let axes = self.axes();
+        self.t.truncate(samples);
+        for (v, w) in [
+            (&mut self.q, self.dof),
+            (&mut self.dq, self.dof),
+            (&mut self.q_ref, self.dof),
+            (&mut self.x, self.task_dim),
+            (&mut self.x_ref, self.task_dim),
+            (&mut self.tau, self.dof),
+        ] {
+            v.truncate(samples * w);
+        }
+        self.laws.truncate(samples * axes);
+    }
+}

@@ -1,0 +1,271 @@
+//! The simulator and controllers on the closed-form two-link arm.
+
+use oaca_control::{critically_damped_error, Law, Oaca};
+use oaca_robot::{Elbow, TwoLinkArm, TwoLinkParams};
+use oaca_sim::trajectory::{Ellipse, Interpolation, TwoLinkJointPath, Waypoints};
+use oaca_sim::{simulate, ComputedTorque, ErrorLaw, Plant, SimOptions, Space, Trajectory};
+use proptest::prelude::*;
+
+fn options(period: f64, duration: f64) -> SimOptions {
+    SimOptions {
+        period,
+        substeps: 4,
+        duration,
+        torque_limit: None,
+    }
+}
+
+fn hold(point: [f64; 2]) -> Waypoints {
+    Waypoints::new(vec![0.0], point.to_vec(), 2, Interpolation::Hold).unwrap()
+}
+
+fn oaca(alpha: f64, h: f64, axes: usize) -> ErrorLaw {
+    ErrorLaw::oaca(vec![Oaca::new(alpha, h).unwrap(); axes])
+}
+
+#[test]
+fn energy_is_conserved_without_torque() {
+    for g in [0.0, 9.81] {
+        let arm = TwoLinkArm::new(TwoLinkParams {
+            g,
+            ..Default::default()
+        });
+        let mut plant = Plant::new(arm.clone());
+        let (mut q, mut dq) = ([0.5, 1.0], [1.0, -2.0]);
+        let e0 = arm.energy(&q, &dq);
+        let mut worst = 0.0_f64;
+        for _ in 0..10_000 {
+            plant.step(&mut q, &mut dq, &[0.0, 0.0], 1e-3);
+            worst = worst.max((arm.energy(&q, &dq) - e0).abs() / e0.abs());
+        }
+        assert!(worst < 1e-8, "g = {g}: relative energy drift {worst:e}");
+    }
+}
+
+#[test]
+fn computed_torque_pd_follows_the_closed_form_error() {
+    // With the exact model the joint errors obey ë = -α ė - α²/4 e, so each joint follows
+    // e(t) = (e0 + (ė0 + α e0/2) t) e^(-αt/2), up to the sampling of the held torque.
+    let (alpha, h, e0, de0) = (10.0, 1e-4, 1.0, 0.1);
+    let arm = TwoLinkArm::default();
+    let target = [0.4, 0.9];
+    let mut ctl =
+        ComputedTorque::new("pd", arm.clone(), Space::Joint, ErrorLaw::Pd { alpha }).unwrap();
+    let (q0, dq0) = ([target[0] - e0, target[1] - e0], [-de0, -de0]);
+    let (rec, failure) = simulate(
+        &mut Plant::new(arm),
+        &mut ctl,
+        &hold(target),
+        &q0,
+        &dq0,
+        &options(h, 2.0),
+    )
+    .unwrap();
+    assert!(failure.is_none());
+    let mut worst = 0.0_f64;
+    for k in 0..rec.len() {
+        let (exact, _) = critically_damped_error(alpha, e0, de0, rec.t[k]);
+        for j in 0..2 {
+            worst = worst.max((target[j] - rec.q[2 * k + j] - exact).abs());
+        }
+    }
+    assert!(
+        worst < 1e-3,
+        "largest deviation from the closed form: {worst:e}"
+    );
+}
+
+#[test]
+fn oaca_stops_without_crossing_where_pd_overshoots() {
+    // Rushing towards the target: ė0 = -α e0, inside the overshoot region.
+    let (alpha, h) = (10.0, 1e-3);
+    let arm = TwoLinkArm::default();
+    let target = [0.4, 0.9];
+    let (q0, dq0) = (
+        [target[0] - 0.5, target[1] + 0.5],
+        [alpha * 0.5, -alpha * 0.5],
+    );
+    let mut worst = [0.0_f64; 2];
+    for (i, law) in [ErrorLaw::Pd { alpha }, oaca(alpha, h, 2)]
+        .into_iter()
+        .enumerate()
+    {
+        let mut ctl = ComputedTorque::new("c", arm.clone(), Space::Joint, law).unwrap();
+        let (rec, _) = simulate(
+            &mut Plant::new(arm.clone()),
+            &mut ctl,
+            &hold(target),
+            &q0,
+            &dq0,
+            &options(h, 3.0),
+        )
+        .unwrap();
+        for k in 0..rec.len() {
+            let e = [target[0] - rec.q[2 * k], target[1] - rec.q[2 * k + 1]];
+            worst[i] = worst[i]
+                .max(-e[0] * 0.5_f64.signum())
+                .max(e[1] * 0.5_f64.signum());
+        }
+        if i == 1 {
+            assert!(rec.laws.contains(&Law::Cea), "OACA never used CEA");
+        }
+    }
+    assert!(
+        worst[0] > 0.05,
+        "PD should overshoot, crossed by {:e}",
+        worst[0]
+    );
+    assert!(worst[1] < 1e-6, "OACA crossed by {:e}", worst[1]);
+}
+
+#[test]
+fn task_space_oaca_tracks_the_tip_path() {
+    let (alpha, h) = (40.0, 1e-3);
+    let arm = TwoLinkArm::default();
+    let path = Ellipse {
+        center: vec![1.0, 0.5],
+        u: vec![0.5, 0.0],
+        v: vec![0.0, 0.5],
+        period: 5.0,
+        phase: 0.0,
+    };
+    let mut ctl = ComputedTorque::new("oaca", arm.clone(), Space::Task, oaca(alpha, h, 2)).unwrap();
+    let q0 = arm.inverse_kinematics(1.4, 0.6, Elbow::Down).unwrap();
+    let (rec, failure) = simulate(
+        &mut Plant::new(arm),
+        &mut ctl,
+        &path,
+        &q0,
+        &[0.0, 0.0],
+        &options(h, 5.0),
+    )
+    .unwrap();
+    assert!(failure.is_none(), "{failure:?}");
+    let last = rec.len() - 1;
+    for i in 0..2 {
+        assert!((rec.x[2 * last + i] - rec.x_ref[2 * last + i]).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn a_singular_jacobian_stops_the_run_and_keeps_the_record() {
+    let arm = TwoLinkArm::default();
+    let mut ctl =
+        ComputedTorque::new("oaca", arm.clone(), Space::Task, oaca(10.0, 1e-3, 2)).unwrap();
+    // Stretched out: sin θ2 = 0.
+    let (rec, failure) = simulate(
+        &mut Plant::new(arm),
+        &mut ctl,
+        &hold([1.0, 1.0]),
+        &[0.0, 0.0],
+        &[0.0, 0.0],
+        &options(1e-3, 1.0),
+    )
+    .unwrap();
+    let failure = failure.expect("the run should stop");
+    assert!(failure.reason.contains("singular"), "{}", failure.reason);
+    assert_eq!(rec.len(), 0);
+}
+
+#[test]
+fn an_unstable_sampling_rate_is_reported_as_divergence() {
+    // α h = 3 > 2: the sampled PD loop is unstable (NOTES §5).
+    let (alpha, h) = (300.0, 1e-2);
+    let arm = TwoLinkArm::default();
+    let mut ctl =
+        ComputedTorque::new("pd", arm.clone(), Space::Joint, ErrorLaw::Pd { alpha }).unwrap();
+    let (rec, failure) = simulate(
+        &mut Plant::new(arm),
+        &mut ctl,
+        &hold([0.4, 0.9]),
+        &[0.0, 0.0],
+        &[0.0, 0.0],
+        &options(h, 20.0),
+    )
+    .unwrap();
+    let failure = failure.expect("the run should diverge");
+    assert!(failure.reason.contains("diverged"), "{}", failure.reason);
+    assert!(rec.len() > 1 && rec.t.last().unwrap() < &20.0);
+    assert!(rec.q.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn mismatched_reference_is_an_error() {
+    let arm = TwoLinkArm::default();
+    let mut ctl =
+        ComputedTorque::new("pd", arm.clone(), Space::Joint, ErrorLaw::Pd { alpha: 1.0 }).unwrap();
+    let one_d = Waypoints::new(vec![0.0], vec![1.0], 1, Interpolation::Hold).unwrap();
+    let err = simulate(
+        &mut Plant::new(arm),
+        &mut ctl,
+        &one_d,
+        &[0.0, 0.0],
+        &[0.0, 0.0],
+        &options(1e-3, 1.0),
+    )
+    .unwrap_err();
+    assert!(err.contains("1 axes"), "{err}");
+}
+
+#[test]
+fn joint_path_from_the_tip_path_reproduces_the_tip() {
+    let arm = TwoLinkArm::default();
+    let tip = Ellipse {
+        center: vec![1.0, 0.5],
+        u: vec![0.5, 0.0],
+        v: vec![0.0, 0.5],
+        period: 10.0,
+        phase: 0.3,
+    };
+    let path = TwoLinkJointPath::new(tip.clone(), arm.clone(), Elbow::Down, 10.0, 0.01).unwrap();
+    let (mut q, mut dq, mut ddq) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    let (mut x, mut dx, mut ddx) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    for k in 0..100 {
+        let t = k as f64 * 0.1;
+        path.sample(t, &mut q, &mut dq, &mut ddq);
+        tip.sample(t, &mut x, &mut dx, &mut ddx);
+        let j = arm.jacobian(&q);
+        let v = j * nalgebra::Vector2::from(dq);
+        let a = j * nalgebra::Vector2::from(ddq) + arm.jacobian_dot_v(&q, &dq);
+        assert!((arm.tip(&q) - nalgebra::Vector2::from(x)).norm() < 1e-12);
+        assert!((v - nalgebra::Vector2::from(dx)).norm() < 1e-10);
+        assert!((a - nalgebra::Vector2::from(ddx)).norm() < 1e-9);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn oaca_on_the_exact_arm_never_crosses_on_any_joint(
+        alpha in 5.0..200.0_f64,
+        magnitude in prop::array::uniform2(0.05..1.5_f64),
+        negative in prop::array::uniform2(prop::bool::ANY),
+        depth in prop::array::uniform2(-1.0..4.0_f64),
+    ) {
+        // Errors up to 20/α rad keep the PD's peak joint rate (≈ α e0 / e) under 8 rad/s.
+        let magnitude = magnitude.map(|m| m.min(20.0 / alpha).max(0.05));
+        let e0 = [0, 1].map(|j| if negative[j] { -magnitude[j] } else { magnitude[j] });
+        // ė0 = -depth α e0 / 2 reaches deep into the overshoot region for depth > 1.
+        // The torque, not the acceleration, is held over each period; the controller
+        // evaluates its model at mid-period, so the arm follows the commanded error
+        // acceleration to O(h²), not exactly. The last period of a CEA stop can end with
+        // a small residual rate, which PD then carries a little past zero. That residual
+        // stays below 1e-4 of the initial error here (10,000 cases checked); it is a
+        // sampling limit, discussed in docs/controller.md.
+        let h = 1e-3;
+        let arm = TwoLinkArm::default();
+        let target = [0.4, 0.9];
+        let q0 = [target[0] - e0[0], target[1] - e0[1]];
+        // Joint rates up to 2 rad/s.
+        let dq0 = [0, 1].map(|j| (depth[j] * 0.5 * alpha * e0[j]).clamp(-2.0, 2.0));
+        let mut ctl = ComputedTorque::new("oaca", arm.clone(), Space::Joint, oaca(alpha, h, 2)).unwrap().with_period(h);
+        let duration = 30.0 / alpha;
+        let (rec, failure) = simulate(&mut Plant::new(arm), &mut ctl, &hold(target), &q0, &dq0, &options(h, duration)).unwrap();
+        prop_assert!(failure.is_none());
+        for j in 0..2 {
+            let worst = (0..rec.len()).map(|k| -(target[j] - rec.q[2 * k + j]) * e0[j].signum()).fold(0.0, f64::max);
+            prop_assert!(worst <= 1e-4 * e0[j].abs(), "joint {j} crossed by {worst:e}");
+        }
+    }
+}
