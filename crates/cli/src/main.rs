@@ -1,1 +1,227 @@
-fn main() {}
+//! `oaca`: wires the library layers to the command line. All the work is in oaca-lab.
+
+use clap::{Parser, Subcommand};
+use oaca_lab::config::Experiment;
+use oaca_lab::figures::run_figure;
+use oaca_lab::output::{run_csv, write_atomic};
+use oaca_lab::paper::run_paper;
+use oaca_lab::plot::render;
+use oaca_lab::query::{answer, parse_list, Query};
+use oaca_lab::run::run;
+use oaca_robot::{Robot, TwoLinkArm, TwoLinkParams};
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "oaca",
+    version,
+    about = "Overshoot-avoiding control for rigid robots: the paper's experiments, single runs and dynamics queries"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run every experiment of the article: Table III, Figs. 4-11 and a report.
+    Paper {
+        /// Output directory.
+        #[arg(long, default_value = "results/paper")]
+        out: PathBuf,
+    },
+    /// Run one experiment described by a TOML file (see examples/).
+    Run {
+        config: PathBuf,
+        /// Output directory (default: the config's `output`, else results/<name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Print the dynamics of a robot at one state as JSON.
+    Dynamics(DynamicsArgs),
+}
+
+#[derive(clap::Args)]
+struct DynamicsArgs {
+    /// A built-in robot: two-link (the paper's arm).
+    #[arg(long, default_value = "two-link")]
+    robot: String,
+    /// Joint positions, comma-separated.
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "batch")]
+    q: Option<String>,
+    /// Joint velocities.
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "batch")]
+    v: Option<String>,
+    /// Joint accelerations.
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "batch")]
+    a: Option<String>,
+    /// Joint torques: adds forward dynamics (`qdd`).
+    #[arg(long, allow_hyphen_values = true)]
+    tau: Option<String>,
+    /// Gravity vector GX,GY,GZ (m/s²). For the two-link arm only (0, -g, 0) is meaningful.
+    #[arg(long, allow_hyphen_values = true)]
+    gravity: Option<String>,
+    /// One JSON object {"q":[..],"v":[..],"a":[..],"tau":[..]} per line; one answer per line.
+    #[arg(long, conflicts_with_all = ["q", "v", "a", "tau"])]
+    batch: Option<PathBuf>,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Paper { out } => paper(&out),
+        Command::Run { config, out } => run_one(&config, out),
+        Command::Dynamics(args) => dynamics(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn paper(out: &Path) -> Result<(), String> {
+    let start = std::time::Instant::now();
+    let summary = run_paper(out, &mut |line| println!("{line}")).map_err(|e| e.to_string())?;
+    println!("\n{}", summary.table3);
+    println!(
+        "wrote {} (report.html, report.md, table3.csv, runs/, fig04..fig11) in {:.2} s",
+        summary.out.display(),
+        start.elapsed().as_secs_f64()
+    );
+    if summary.failures.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "some runs stopped early:\n  {}",
+            summary.failures.join("\n  ")
+        ))
+    }
+}
+
+fn run_one(config: &Path, out: Option<PathBuf>) -> Result<(), String> {
+    let text = std::fs::read_to_string(config)
+        .map_err(|e| format!("cannot read {}: {e}", config.display()))?;
+    let base = config.parent().unwrap_or(Path::new("."));
+    let exp =
+        Experiment::from_toml(&text, base).map_err(|e| format!("{}: {e}", config.display()))?;
+    let dir = out
+        .or(exp.output.clone())
+        .unwrap_or_else(|| Path::new("results").join(&exp.name));
+    let result = run(&exp).map_err(|e| format!("{}: {e}", config.display()))?;
+    let csv = dir.join("run.csv");
+    write_atomic(&csv, &run_csv(&result.record))
+        .map_err(|e| format!("writing {}: {e}", csv.display()))?;
+    let summary = dir.join("summary.json");
+    let json = serde_json::json!({
+        "name": exp.name,
+        "controller": exp.controller.kind.name(),
+        "space": result.record.space.name(),
+        "alpha": exp.controller.alpha,
+        "samples": result.record.len(),
+        "mae_joint": result.metrics.joint.mae,
+        "mae_task": result.metrics.task.mae,
+        "overshoot_joint": result.metrics.joint.overshoot,
+        "overshoot_task": result.metrics.task.overshoot,
+        "settling_time_joint": result.metrics.joint.settling_time,
+        "peak_torque": result.metrics.peak_torque,
+        "rms_torque": result.metrics.rms_torque,
+        "law_share": {"pd": result.metrics.law_share[0], "bisected": result.metrics.law_share[1], "cea": result.metrics.law_share[2], "saturated": result.metrics.law_share[3]},
+        "stopped": result.failure.as_ref().map(|f| f.to_string()),
+    });
+    let text = serde_json::to_string_pretty(&json).expect("a JSON value serialises");
+    write_atomic(&summary, text.as_bytes())
+        .map_err(|e| format!("writing {}: {e}", summary.display()))?;
+    render(&run_figure(&result), &dir.join("tracking")).map_err(|e| format!("figure: {e}"))?;
+    println!("{}", text);
+    println!(
+        "wrote {} (run.csv, summary.json, tracking.png/svg)",
+        dir.display()
+    );
+    match result.failure {
+        None => Ok(()),
+        Some(f) => Err(format!(
+            "{f} (the samples up to then are in {})",
+            csv.display()
+        )),
+    }
+}
+
+fn dynamics(args: &DynamicsArgs) -> Result<(), String> {
+    let mut robot = robot(args)?;
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let mut emit = |query: &Query, robot: &mut dyn Robot| -> Result<(), String> {
+        let a = answer(robot, query)?;
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string(&a).expect("an answer serialises")
+        )
+        .map_err(|e| e.to_string())
+    };
+    match &args.batch {
+        Some(path) => {
+            let file = std::fs::File::open(path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
+                let line = line.map_err(|e| format!("{} line {}: {e}", path.display(), i + 1))?;
+                if line.trim().is_empty() {
+                    continue;
+                }
+                let query: Query = serde_json::from_str(&line)
+                    .map_err(|e| format!("{} line {}: {e}", path.display(), i + 1))?;
+                emit(&query, robot.as_mut())
+                    .map_err(|e| format!("{} line {}: {e}", path.display(), i + 1))?;
+            }
+            Ok(())
+        }
+        None => {
+            let list =
+                |flag: &str, v: &Option<String>| parse_list(flag, v.as_deref().unwrap_or_default());
+            let query = Query {
+                q: list("--q", &args.q)?,
+                v: list("--v", &args.v)?,
+                a: list("--a", &args.a)?,
+                tau: args
+                    .tau
+                    .as_ref()
+                    .map(|t| parse_list("--tau", t))
+                    .transpose()?,
+            };
+            emit(&query, robot.as_mut())
+        }
+    }
+}
+
+fn robot(args: &DynamicsArgs) -> Result<Box<dyn Robot>, String> {
+    let gravity = args
+        .gravity
+        .as_ref()
+        .map(|g| parse_list("--gravity", g))
+        .transpose()?;
+    if let Some(g) = &gravity {
+        if g.len() != 3 || g.iter().any(|v| !v.is_finite()) {
+            return Err("--gravity needs three finite numbers GX,GY,GZ".into());
+        }
+    }
+    match args.robot.as_str() {
+        "two-link" => {
+            let mut params = TwoLinkParams::default();
+            if let Some(g) = gravity {
+                if g[0] != 0.0 || g[2] != 0.0 || g[1] > 0.0 {
+                    return Err("--gravity: the two-link arm moves in the x-y plane with gravity along -y; give 0,-G,0".into());
+                }
+                params.g = -g[1];
+            }
+            Ok(Box::new(TwoLinkArm::new(params)))
+        }
+        other => Err(format!(
+            "--robot: unknown robot {other:?} (known: two-link)"
+        )),
+    }
+}

@@ -17,8 +17,10 @@
 //!   re-checked [`BISECTIONS`] times, keeping the safe end, so the applied value is always
 //!   one that passed the check, within `2^-BISECTIONS` of the boundary. The cost per
 //!   update is bounded and fixed.
-//! * **`e → 0`.** At `e = 0` (or within an optional `position_tolerance`, a sensor's noise
-//!   floor) the axis has arrived and PD is applied. Elsewhere CEA's `ė² / 2e` is used
+//! * **`e → 0`.** At `e = 0` the axis has arrived and PD is applied. An optional
+//!   `position_tolerance` (a sensor's noise floor) widens that to `|e| ≤ tol` with
+//!   `|ė| ≤ α tol`: from there the PD's own excursion past zero is below about `tol`, so
+//!   noise-level errors do not flip the law while a real approach is still braked. Elsewhere CEA's `ė² / 2e` is used
 //!   however small `e` is: along a stop it is constant, so it stays finite as `e → 0`.
 //!   A tiny error with a large rate needs a large acceleration; the bound caps it
 //!   ([`Law::Saturated`]), and without a bound the result is capped at `f64::MAX` so the
@@ -136,7 +138,7 @@ impl Oaca {
         Ok(self)
     }
 
-    /// Below this `|e|` the axis counts as arrived and PD is applied.
+    /// Within `|e| ≤ tol` and `|ė| ≤ α tol` the axis counts as arrived and PD is applied.
     pub fn with_position_tolerance(mut self, tol: f64) -> Result<Self, ParamError> {
         if !(tol.is_finite() && tol >= 0.0) {
             return Err(ParamError {
@@ -170,7 +172,7 @@ impl Oaca {
     pub fn update(&self, e: f64, de: f64) -> OacaCommand {
         let bound = self.accel_bound;
         let pd = pd_error_acceleration(self.alpha, e, de).clamp(-bound, bound);
-        if e.abs() <= self.position_tolerance {
+        if e.abs() <= self.position_tolerance && de.abs() <= self.alpha * self.position_tolerance {
             return OacaCommand {
                 error_acceleration: pd,
                 law: Law::Pd,
@@ -328,6 +330,18 @@ mod tests {
         );
         // Seen without memory the same state calls for a hard CEA brake.
         assert_eq!(law.update(-5e-9, 4e-4).law, Law::Cea);
+    }
+
+    #[test]
+    fn the_noise_floor_needs_a_small_rate_too() {
+        let law = Oaca::new(40.0, 1e-3)
+            .unwrap()
+            .with_position_tolerance(1e-6)
+            .unwrap();
+        // Noise-level error and rate: arrived, PD.
+        assert_eq!(law.update(5e-7, -1e-5).law, Law::Pd);
+        // A small error still approaching fast is braked.
+        assert_eq!(law.update(5e-7, -1e-3).law, Law::Cea);
     }
 
     #[test]

@@ -16,6 +16,21 @@ pub trait Trajectory: Send + Sync {
     }
 }
 
+/// A boxed trajectory is a trajectory, so experiments can choose one at run time.
+impl<T: Trajectory + ?Sized> Trajectory for Box<T> {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+
+    fn sample(&self, t: f64, pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
+        (**self).sample(t, pos, vel, acc)
+    }
+
+    fn discontinuities(&self) -> &[f64] {
+        (**self).discontinuities()
+    }
+}
+
 /// An ellipse traced at constant angular rate: `c + u cos(ωt + φ) + v sin(ωt + φ)`.
 /// A circle when `u` and `v` are orthogonal and equally long. Smooth (C^∞), with its
 /// exact velocity and acceleration as feedforward.

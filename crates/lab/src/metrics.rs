@@ -1,0 +1,152 @@
+//! Metrics of one run, computed from its record.
+
+use oaca_control::Law;
+use oaca_sim::Record;
+
+/// Errors in one space (joint or task): one value per axis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AxisMetrics {
+    /// Mean absolute error over all samples, the paper's eq. 5.
+    pub mae: Vec<f64>,
+    /// Largest excursion past zero error, opposite to the error each stretch of the
+    /// reference started with (stretches are split at reference jumps).
+    pub overshoot: Vec<f64>,
+    /// Time after which `|e|` stays within 2% of its initial value (None: never).
+    pub settling_time: Vec<Option<f64>>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunMetrics {
+    pub joint: AxisMetrics,
+    pub task: AxisMetrics,
+    pub peak_torque: Vec<f64>,
+    pub rms_torque: Vec<f64>,
+    /// Share of axis-samples under each law, in the order of [`Law::ALL`].
+    pub law_share: [f64; 4],
+}
+
+/// The settling band as a share of the initial error.
+pub const SETTLING_BAND: f64 = 0.02;
+
+impl RunMetrics {
+    pub fn of(record: &Record) -> Self {
+        let joint = axis_metrics(record, &record.q_ref, &record.q, record.dof);
+        let task = axis_metrics(record, &record.x_ref, &record.x, record.task_dim);
+        let n = record.len().max(1) as f64;
+        let mut peak_torque = vec![0.0; record.dof];
+        let mut rms_torque = vec![0.0; record.dof];
+        for j in 0..record.dof {
+            for tau in Record::column(&record.tau, record.dof, j) {
+                peak_torque[j] = f64::max(peak_torque[j], tau.abs());
+                rms_torque[j] += tau * tau;
+            }
+            rms_torque[j] = (rms_torque[j] / n).sqrt();
+        }
+        let mut law_share = [0.0; 4];
+        for law in &record.laws {
+            law_share[*law as usize] += 1.0;
+        }
+        let total = record.laws.len().max(1) as f64;
+        law_share.iter_mut().for_each(|s| *s /= total);
+        Self {
+            joint,
+            task,
+            peak_torque,
+            rms_torque,
+            law_share,
+        }
+    }
+
+    pub fn share(&self, law: Law) -> f64 {
+        self.law_share[law as usize]
+    }
+}
+
+fn axis_metrics(record: &Record, reference: &[f64], actual: &[f64], width: usize) -> AxisMetrics {
+    let mut m = AxisMetrics {
+        mae: Vec::new(),
+        overshoot: Vec::new(),
+        settling_time: Vec::new(),
+    };
+    for i in 0..width {
+        let errors: Vec<f64> = Record::column(reference, width, i)
+            .zip(Record::column(actual, width, i))
+            .map(|(r, a)| r - a)
+            .collect();
+        m.mae.push(mean_absolute(&errors));
+        m.overshoot
+            .push(overshoot(&errors, &record.t, &record.discontinuities));
+        m.settling_time.push(settling_time(&errors, &record.t));
+    }
+    m
+}
+
+/// Eq. 5: `Σ |desired - realised| / N`.
+pub fn mean_absolute(errors: &[f64]) -> f64 {
+    if errors.is_empty() {
+        return f64::NAN;
+    }
+    errors.iter().map(|e| e.abs()).sum::<f64>() / errors.len() as f64
+}
+
+/// Largest excursion past zero against the sign each stretch started with.
+pub fn overshoot(errors: &[f64], t: &[f64], jumps: &[f64]) -> f64 {
+    let mut worst = 0.0_f64;
+    let mut start = 0;
+    while start < errors.len() {
+        // The stretch runs to the first sample at or after the next jump.
+        let end = jumps
+            .iter()
+            .find(|&&j| j > t[start])
+            .map(|&j| t.partition_point(|&ti| ti < j))
+            .unwrap_or(errors.len())
+            .max(start + 1);
+        let sign = errors[start].signum();
+        if errors[start] != 0.0 {
+            for e in &errors[start..end] {
+                worst = worst.max(-sign * e);
+            }
+        }
+        start = end;
+    }
+    worst
+}
+
+/// Time after which `|e|` stays within [`SETTLING_BAND`] of `|e(0)|`; zero if it never
+/// leaves the band, `None` if it is still outside at the end.
+pub fn settling_time(errors: &[f64], t: &[f64]) -> Option<f64> {
+    let first = *errors.first()?;
+    if first.is_nan() {
+        return None;
+    }
+    let band = (SETTLING_BAND * first.abs()).max(1e-12);
+    match errors.iter().rposition(|e| e.is_nan() || e.abs() > band) {
+        None => Some(0.0),
+        Some(k) if k + 1 < errors.len() => Some(t[k + 1]),
+        Some(_) => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn overshoot_is_measured_per_stretch() {
+        let t: Vec<f64> = (0..6).map(|k| k as f64).collect();
+        // Starts positive, crosses to -0.2; after the jump at t=3 starts negative, crosses to 0.5.
+        let e = [1.0, -0.2, 0.0, -1.0, 0.5, 0.1];
+        assert_eq!(overshoot(&e, &t, &[]), 1.0);
+        assert!((overshoot(&e, &t, &[3.0]) - 0.5).abs() < 1e-15);
+        assert_eq!(overshoot(&[1.0, 0.5, 0.0], &t[..3], &[]), 0.0);
+    }
+
+    #[test]
+    fn settling_and_mae() {
+        let t = [0.0, 1.0, 2.0, 3.0];
+        assert_eq!(settling_time(&[1.0, 0.5, 0.01, 0.0], &t), Some(2.0));
+        assert_eq!(settling_time(&[1.0, 0.5, 0.01, 0.5], &t), None);
+        assert_eq!(settling_time(&[1.0, 0.01, 0.01, 0.0], &t), Some(1.0));
+        assert!((mean_absolute(&[1.0, -3.0]) - 2.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,1623 @@
+//! Static figures (PNG + SVG) for experiment reports.
+//!
+//! A [`Figure`] is a grid of [`Panel`]s, each with its own axes, title, axis
+//! labels and legend, holding any number of [`Series`]. [`render`] writes
+//! `<stem>.png` and `<stem>.svg` atomically; [`render_svg_string`] returns the
+//! SVG text for inlining into HTML.
+//!
+//! Text is rendered with the embedded DejaVu Sans font (no system fonts are
+//! needed). Rendering never panics: invalid figures and drawing failures are
+//! reported as [`PlotError`]. Output is deterministic: the same figure always
+//! produces the same SVG bytes.
+//!
+//! Data handling:
+//! - non-finite points (NaN, ±inf) are skipped;
+//! - on a logarithmic axis, points with a non-positive coordinate on that
+//!   axis are skipped; if no point is left the axis falls back to linear;
+//! - axis ranges come from the data with a small margin; degenerate ranges
+//!   (constant values, a single point, no data) are widened;
+//! - series longer than [`DOWNSAMPLE_THRESHOLD`] points are reduced to at most
+//!   [`DOWNSAMPLE_TARGET`] points by min/max decimation (see [`downsample`]),
+//!   so peaks survive and SVGs stay small.
+
+use std::io::Write as _;
+use std::ops::Range;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::OnceLock;
+
+use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::element::{Drawable, PointCollection};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters_backend::{BackendCoord, DrawingErrorKind};
+
+/// Series longer than this are downsampled before drawing.
+pub const DOWNSAMPLE_THRESHOLD: usize = 4000;
+/// Maximum number of points drawn for a downsampled series.
+pub const DOWNSAMPLE_TARGET: usize = 2000;
+
+/// Smallest accepted panel size in pixels (width, height).
+pub const MIN_PANEL_SIZE: (u32, u32) = (120, 90);
+/// Largest accepted figure side in pixels.
+pub const MAX_FIGURE_SIDE: u64 = 16_384;
+/// Largest accepted figure area in pixels.
+pub const MAX_FIGURE_PIXELS: u64 = 40_000_000;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Style {
+    /// Solid line.
+    #[default]
+    Line,
+    /// Dashed line. A first series named "reference"/"desired" is drawn black.
+    Dashed,
+    /// Markers only.
+    Markers,
+    /// Solid line with sparse markers.
+    LineMarkers,
+}
+
+/// One data series of a panel.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Series {
+    /// Legend entry (may be empty).
+    pub name: String,
+    /// `(x, y)` points, drawn in order.
+    pub points: Vec<(f64, f64)>,
+    /// How the series is drawn.
+    pub style: Style,
+}
+
+impl Series {
+    /// A series with an explicit style.
+    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            style,
+        }
+    }
+
+    /// A solid line.
+    pub fn line(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self::new(name, points, Style::Line)
+    }
+
+    /// A dashed line.
+    pub fn dashed(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self::new(name, points, Style::Dashed)
+    }
+
+    /// Markers only.
+    pub fn markers(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self::new(name, points, Style::Markers)
+    }
+
+    /// A line with markers.
+    pub fn line_markers(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self::new(name, points, Style::LineMarkers)
+    }
+
+    /// A black dashed series named "reference" (put it first in the panel).
+    pub fn reference(points: Vec<(f64, f64)>) -> Self {
+        Self::new("reference", points, Style::Dashed)
+    }
+
+    /// Builds the points from a sample slice `ys` at times `t0 + i * dt`.
+    pub fn from_samples(
+        name: impl Into<String>,
+        t0: f64,
+        dt: f64,
+        ys: &[f64],
+        style: Style,
+    ) -> Self {
+        let points = ys
+            .iter()
+            .enumerate()
+            .map(|(i, &y)| (t0 + i as f64 * dt, y))
+            .collect();
+        Self::new(name, points, style)
+    }
+
+    /// Builds the points by zipping `xs` and `ys` (truncated to the shorter).
+    pub fn from_xy(name: impl Into<String>, xs: &[f64], ys: &[f64], style: Style) -> Self {
+        let points = xs.iter().copied().zip(ys.iter().copied()).collect();
+        Self::new(name, points, style)
+    }
+
+    fn is_reference(&self) -> bool {
+        if self.style != Style::Dashed {
+            return false;
+        }
+        let name = self.name.trim().to_lowercase();
+        name.starts_with("reference") || name.starts_with("desired")
+    }
+}
+
+/// One set of axes in a figure.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Panel {
+    /// Panel caption (may be empty).
+    pub title: String,
+    /// X axis description (may be empty).
+    pub x_label: String,
+    /// Y axis description (may be empty).
+    pub y_label: String,
+    /// Logarithmic x axis.
+    pub log_x: bool,
+    /// Logarithmic y axis.
+    pub log_y: bool,
+    /// The series, drawn in order (later on top).
+    pub series: Vec<Series>,
+}
+
+impl Panel {
+    /// A linear panel without series.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Self::default()
+        }
+    }
+
+    /// Adds a series (builder style).
+    pub fn with_series(mut self, series: Series) -> Self {
+        self.series.push(series);
+        self
+    }
+
+    /// Sets the axis scales (builder style).
+    pub fn with_log(mut self, log_x: bool, log_y: bool) -> Self {
+        self.log_x = log_x;
+        self.log_y = log_y;
+        self
+    }
+
+    /// Adds a series.
+    pub fn push(&mut self, series: Series) {
+        self.series.push(series);
+    }
+}
+
+/// A grid of panels with an overall title.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// Figure title (may be empty: no title band).
+    pub title: String,
+    /// Panels in row-major order.
+    pub panels: Vec<Panel>,
+    /// Panels per row; 0 picks `ceil(sqrt(panels))`.
+    pub columns: usize,
+    /// Size of one panel in pixels (width, height).
+    pub panel_size: (u32, u32),
+}
+
+impl Default for Figure {
+    fn default() -> Self {
+        Self {
+            title: String::new(),
+            panels: Vec::new(),
+            columns: 2,
+            panel_size: (560, 360),
+        }
+    }
+}
+
+impl Figure {
+    /// An empty figure with 2 columns of 560x360 px panels.
+    pub fn new(title: impl Into<String>) -> Self {
+        Self {
+            title: title.into(),
+            ..Self::default()
+        }
+    }
+
+    /// Adds a panel (builder style).
+    pub fn with_panel(mut self, panel: Panel) -> Self {
+        self.panels.push(panel);
+        self
+    }
+
+    /// Sets the number of columns (builder style).
+    pub fn with_columns(mut self, columns: usize) -> Self {
+        self.columns = columns;
+        self
+    }
+
+    /// Sets the panel size in pixels (builder style).
+    pub fn with_panel_size(mut self, width: u32, height: u32) -> Self {
+        self.panel_size = (width, height);
+        self
+    }
+
+    /// Adds a panel.
+    pub fn push(&mut self, panel: Panel) {
+        self.panels.push(panel);
+    }
+
+    /// Number of (columns, rows) of the grid; there is always at least one row.
+    pub fn grid(&self) -> (usize, usize) {
+        let n = self.panels.len();
+        let columns = if self.columns == 0 {
+            let mut c = 1;
+            while c * c < n {
+                c += 1;
+            }
+            c
+        } else {
+            self.columns.min(n.max(1))
+        };
+        let rows = n.div_ceil(columns).max(1);
+        (columns, rows)
+    }
+
+    /// Size of the whole figure in pixels, after validation.
+    pub fn size(&self) -> Result<(u32, u32), PlotError> {
+        let (pw, ph) = self.panel_size;
+        if pw < MIN_PANEL_SIZE.0 || ph < MIN_PANEL_SIZE.1 {
+            return Err(PlotError::InvalidFigure(format!(
+                "panel size {pw}x{ph} is smaller than the minimum {}x{}",
+                MIN_PANEL_SIZE.0, MIN_PANEL_SIZE.1
+            )));
+        }
+        let (columns, rows) = self.grid();
+        let w = columns as u64 * u64::from(pw);
+        let h = title_height(&self.title) as u64 + rows as u64 * u64::from(ph);
+        if w > MAX_FIGURE_SIDE || h > MAX_FIGURE_SIDE || w * h > MAX_FIGURE_PIXELS {
+            return Err(PlotError::InvalidFigure(format!(
+                "figure size {w}x{h} exceeds the limits ({MAX_FIGURE_SIDE} px per side, \
+                 {MAX_FIGURE_PIXELS} px in total)"
+            )));
+        }
+        // Both fit in u32: bounded by MAX_FIGURE_SIDE.
+        Ok((w as u32, h as u32))
+    }
+}
+
+/// Errors from rendering a figure.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The figure cannot be drawn (bad size, ...).
+    #[error("invalid figure: {0}")]
+    InvalidFigure(String),
+    /// The embedded font could not be registered with plotters.
+    #[error("failed to register the embedded DejaVu font")]
+    Font,
+    /// The drawing backend failed.
+    #[error("drawing failed: {0}")]
+    Draw(String),
+    /// Reading or writing a file failed.
+    #[error("I/O error on {}: {source}", path.display())]
+    Io {
+        /// The file or directory concerned.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// Writes `<stem>.png` and `<stem>.svg`, each atomically (write to a
+/// temporary file in the same directory, then rename), returns the two paths.
+///
+/// The extensions are appended to `stem` (`out/fig.v2` gives `out/fig.v2.png`).
+/// Missing parent directories are created.
+pub fn render(fig: &Figure, stem: &Path) -> Result<[PathBuf; 2], PlotError> {
+    let prepared = prepare(fig)?;
+    let file_name = stem.file_name().filter(|n| !n.is_empty()).ok_or_else(|| {
+        PlotError::InvalidFigure(format!("output stem {} has no file name", stem.display()))
+    })?;
+    let dir = match stem.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&dir).map_err(|source| PlotError::Io {
+        path: dir.clone(),
+        source,
+    })?;
+    let with_ext = |ext: &str| {
+        let mut name = file_name.to_os_string();
+        name.push(ext);
+        dir.join(name)
+    };
+    let png_path = with_ext(".png");
+    let svg_path = with_ext(".svg");
+
+    // SVG first: it is cheap and validates the drawing.
+    let svg = draw_svg(&prepared)?;
+    let svg_tmp = temp_path(&dir, file_name, "svg");
+    let written = write_file_synced(&svg_tmp, svg.as_bytes());
+    commit(&svg_tmp, &svg_path, written)?;
+
+    // plotters' bitmap encoder picks the format from the extension: keep `.png`.
+    let png_tmp = temp_path(&dir, file_name, "png");
+    let written = draw_png(&prepared, &png_tmp).and_then(|()| sync_file(&png_tmp));
+    commit(&png_tmp, &png_path, written)?;
+
+    Ok([png_path, svg_path])
+}
+
+/// The SVG text only (for inlining in HTML), same drawing as [`render`].
+pub fn render_svg_string(fig: &Figure) -> Result<String, PlotError> {
+    draw_svg(&prepare(fig)?)
+}
+
+/// Min/max decimation: returns at most `max(max_points, 4)` points: the first
+/// and the last ones and, for each of `(max_points - 2) / 2` buckets of
+/// consecutive points, the points with the smallest and largest `y`, in their
+/// original order (so peaks survive). Shorter series are returned unchanged.
+pub fn downsample(points: &[(f64, f64)], max_points: usize) -> Vec<(f64, f64)> {
+    let n = points.len();
+    if n <= max_points.max(4) {
+        return points.to_vec();
+    }
+    let buckets = ((max_points.max(4) - 2) / 2).max(1);
+    let mut out = Vec::with_capacity(2 * buckets + 2);
+    out.push(points[0]);
+    let inner = &points[1..n - 1];
+    let m = inner.len();
+    for b in 0..buckets {
+        let start = b * m / buckets;
+        let end = ((b + 1) * m / buckets).min(m);
+        if start >= end {
+            continue;
+        }
+        let chunk = &inner[start..end];
+        let (mut imin, mut imax) = (0, 0);
+        for (i, p) in chunk.iter().enumerate() {
+            if p.1 < chunk[imin].1 {
+                imin = i;
+            }
+            if p.1 > chunk[imax].1 {
+                imax = i;
+            }
+        }
+        let (a, b) = (imin.min(imax), imin.max(imax));
+        out.push(chunk[a]);
+        if b != a {
+            out.push(chunk[b]);
+        }
+    }
+    out.push(points[n - 1]);
+    out
+}
+
+// ---------------------------------------------------------------------------
+// Fonts, files.
+
+const FONT_FAMILY: &str = "sans-serif";
+
+fn ensure_fonts() -> Result<(), PlotError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        let regular =
+            plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, dejavu::sans::regular());
+        let bold =
+            plotters::style::register_font(FONT_FAMILY, FontStyle::Bold, dejavu::sans::bold());
+        regular.is_ok() && bold.is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err(PlotError::Font)
+    }
+}
+
+fn temp_path(dir: &Path, file_name: &std::ffi::OsStr, ext: &str) -> PathBuf {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    dir.join(format!(
+        ".{}.{}-{}.tmp.{ext}",
+        file_name.to_string_lossy(),
+        std::process::id(),
+        n
+    ))
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PlotError + '_ {
+    move |source| PlotError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn write_file_synced(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
+    let mut f = std::fs::File::create(path).map_err(io_err(path))?;
+    f.write_all(bytes).map_err(io_err(path))?;
+    f.sync_all().map_err(io_err(path))
+}
+
+fn sync_file(path: &Path) -> Result<(), PlotError> {
+    std::fs::File::open(path)
+        .and_then(|f| f.sync_all())
+        .map_err(io_err(path))
+}
+
+/// Renames `tmp` to `dest` if `written` succeeded; removes `tmp` otherwise.
+fn commit(tmp: &Path, dest: &Path, written: Result<(), PlotError>) -> Result<(), PlotError> {
+    let result = written.and_then(|()| std::fs::rename(tmp, dest).map_err(io_err(dest)));
+    if result.is_err() {
+        let _ = std::fs::remove_file(tmp);
+    }
+    result
+}
+
+// ---------------------------------------------------------------------------
+// Data preparation (shared by both backends).
+
+/// Okabe-Ito palette (colour-blind friendly), black excluded: it is reserved
+/// for the reference series. Yellow is darkened for contrast on white.
+const PALETTE: [RGBColor; 7] = [
+    RGBColor(0, 114, 178),   // blue
+    RGBColor(213, 94, 0),    // vermillion
+    RGBColor(0, 158, 115),   // bluish green
+    RGBColor(204, 121, 167), // reddish purple
+    RGBColor(86, 180, 233),  // sky blue
+    RGBColor(230, 159, 0),   // orange
+    RGBColor(181, 165, 0),   // dark yellow
+];
+
+const TITLE_FONT_SIZE: f64 = 22.0;
+const CAPTION_FONT_SIZE: f64 = 17.0;
+const TICK_FONT_SIZE: f64 = 14.0;
+const DESC_FONT_SIZE: f64 = 15.0;
+const LEGEND_FONT_SIZE: f64 = 14.0;
+const LINE_WIDTH: u32 = 2;
+const MARKER_RADIUS: i32 = 3;
+/// Target number of markers drawn on a `LineMarkers` series.
+const LINE_MARKERS: usize = 40;
+
+fn title_height(title: &str) -> u32 {
+    if title.trim().is_empty() {
+        0
+    } else {
+        40
+    }
+}
+
+struct PreparedFigure<'a> {
+    fig: &'a Figure,
+    size: (u32, u32),
+    grid: (usize, usize),
+    panels: Vec<PreparedPanel<'a>>,
+}
+
+struct PreparedPanel<'a> {
+    panel: &'a Panel,
+    x: Axis,
+    y: Axis,
+    series: Vec<PreparedSeries<'a>>,
+    has_data: bool,
+    legend: Option<SeriesLabelPosition>,
+}
+
+struct PreparedSeries<'a> {
+    series: &'a Series,
+    label: Option<String>,
+    color: RGBColor,
+    points: Vec<(f64, f64)>,
+}
+
+fn prepare(fig: &Figure) -> Result<PreparedFigure<'_>, PlotError> {
+    ensure_fonts()?;
+    let size = fig.size()?;
+    let grid = fig.grid();
+    let (pw, ph) = fig.panel_size;
+    let n_x = (pw as usize / 90).clamp(2, 8);
+    let n_y = (ph as usize / 55).clamp(2, 8);
+    let panels = fig
+        .panels
+        .iter()
+        .map(|p| prepare_panel(p, n_x, n_y))
+        .collect();
+    Ok(PreparedFigure {
+        fig,
+        size,
+        grid,
+        panels,
+    })
+}
+
+fn usable(v: f64, log: bool) -> bool {
+    v.is_finite() && (!log || v > 0.0)
+}
+
+fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
+    let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    let any = |pred: &dyn Fn(&(f64, f64)) -> bool| {
+        panel
+            .series
+            .iter()
+            .any(|s| s.points.iter().any(|p| finite(p) && pred(p)))
+    };
+    // Fall back to linear when a log axis has nothing positive to show.
+    let log_x = panel.log_x && any(&|p| p.0 > 0.0);
+    let log_y = panel.log_y && any(&|p| p.1 > 0.0);
+
+    let mut bounds = Bounds::default();
+    let mut series = Vec::with_capacity(panel.series.len());
+    let show_legend = panel.series.len() > 1
+        || panel
+            .series
+            .first()
+            .is_some_and(|s| !s.name.trim().is_empty());
+    let mut colour_index = 0;
+    for (i, s) in panel.series.iter().enumerate() {
+        let kept: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|&(x, y)| usable(x, log_x) && usable(y, log_y))
+            .collect();
+        for &(x, y) in &kept {
+            bounds.add(x, y);
+        }
+        let points = if kept.len() > DOWNSAMPLE_THRESHOLD {
+            downsample(&kept, DOWNSAMPLE_TARGET)
+        } else {
+            kept
+        };
+        let color = if i == 0 && s.is_reference() {
+            BLACK
+        } else {
+            let c = PALETTE[colour_index % PALETTE.len()];
+            colour_index += 1;
+            c
+        };
+        let label = show_legend.then(|| {
+            let name = s.name.trim();
+            if name.is_empty() {
+                format!("series {}", i + 1)
+            } else {
+                name.to_string()
+            }
+        });
+        series.push(PreparedSeries {
+            series: s,
+            label,
+            color,
+            points,
+        });
+    }
+
+    let has_data = bounds.count > 0;
+    let x = Axis::from_data(bounds.x(), log_x, 0.02, n_x);
+    let y = Axis::from_data(bounds.y(), log_y, 0.05, n_y);
+    let legend = show_legend.then(|| legend_position(&series, &x, &y));
+    PreparedPanel {
+        panel,
+        x,
+        y,
+        series,
+        has_data,
+        legend,
+    }
+}
+
+#[derive(Default)]
+struct Bounds {
+    count: usize,
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+impl Bounds {
+    fn add(&mut self, x: f64, y: f64) {
+        if self.count == 0 {
+            self.x = (x, x);
+            self.y = (y, y);
+        } else {
+            self.x = (self.x.0.min(x), self.x.1.max(x));
+            self.y = (self.y.0.min(y), self.y.1.max(y));
+        }
+        self.count += 1;
+    }
+
+    fn x(&self) -> Option<(f64, f64)> {
+        (self.count > 0).then_some(self.x)
+    }
+
+    fn y(&self) -> Option<(f64, f64)> {
+        (self.count > 0).then_some(self.y)
+    }
+}
+
+/// Picks the corner whose neighbourhood holds the fewest drawn points.
+fn legend_position(series: &[PreparedSeries<'_>], x: &Axis, y: &Axis) -> SeriesLabelPosition {
+    // Order = preference on ties.
+    let mut counts = [
+        (SeriesLabelPosition::UpperRight, 0usize),
+        (SeriesLabelPosition::UpperLeft, 0),
+        (SeriesLabelPosition::LowerRight, 0),
+        (SeriesLabelPosition::LowerLeft, 0),
+    ];
+    let mut count = |u: f64, v: f64| {
+        let right = u > 0.55;
+        let left = u < 0.45;
+        let top = v > 0.6;
+        let bottom = v < 0.4;
+        for (pos, count) in counts.iter_mut() {
+            let hit = match pos {
+                SeriesLabelPosition::UpperRight => right && top,
+                SeriesLabelPosition::UpperLeft => left && top,
+                SeriesLabelPosition::LowerRight => right && bottom,
+                _ => left && bottom,
+            };
+            if hit {
+                *count += 1;
+            }
+        }
+    };
+    for s in series {
+        let units: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .map(|p| (x.unit(p.0), y.unit(p.1)))
+            .collect();
+        for &(u, v) in &units {
+            count(u, v);
+        }
+        // Sparse lines: also count points along the segments.
+        if s.series.style != Style::Markers && units.len() < 500 {
+            for w in units.windows(2) {
+                let (du, dv) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
+                let steps = (du.hypot(dv) * 20.0).clamp(0.0, 20.0) as usize;
+                for k in 1..steps {
+                    let t = k as f64 / steps as f64;
+                    count(w[0].0 + du * t, w[0].1 + dv * t);
+                }
+            }
+        }
+    }
+    let mut best = 0;
+    for i in 1..counts.len() {
+        if counts[i].1 < counts[best].1 {
+            best = i;
+        }
+    }
+    counts[best].0.clone()
+}
+
+// ---------------------------------------------------------------------------
+// Axis: a linear or log10 coordinate with our own ticks and labels.
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Axis {
+    /// Range ends in the transformed space (log10 of the values for log axes).
+    lo: f64,
+    hi: f64,
+    log: bool,
+    /// Number of labelled ticks requested from the mesh.
+    n: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum TickFormat {
+    /// Fixed-point with the given decimals.
+    Fixed(usize),
+    /// Scientific with the given mantissa decimals.
+    Sci(usize),
+    /// Powers of ten (log axes): plain decimals when all are in 1e-3..=1e4,
+    /// otherwise all as `1eK`.
+    Decade { plain: bool },
+    /// Up to 3 significant digits (1-2-5 ticks on log axes).
+    Significant,
+}
+
+impl Axis {
+    fn from_data(data: Option<(f64, f64)>, log: bool, margin: f64, n: usize) -> Self {
+        let (lo, hi) = match (data, log) {
+            (None, false) => (0.0, 1.0),
+            (None, true) => (0.0, 1.0), // 1..10
+            (Some((a, b)), false) => padded(a, b, margin, false),
+            (Some((a, b)), true) => padded(a.log10(), b.log10(), margin, true),
+        };
+        Self { lo, hi, log, n }
+    }
+
+    fn forward(&self, v: f64) -> f64 {
+        if self.log {
+            v.log10()
+        } else {
+            v
+        }
+    }
+
+    fn inverse(&self, t: f64) -> f64 {
+        if self.log {
+            10f64.powf(t)
+        } else {
+            t
+        }
+    }
+
+    /// Position of `v` in `[0, 1]` over the axis range (halved to avoid overflow).
+    fn unit(&self, v: f64) -> f64 {
+        let t = self.forward(v);
+        (t / 2.0 - self.lo / 2.0) / (self.hi / 2.0 - self.lo / 2.0)
+    }
+
+    /// Labelled ticks for at most `n` labels, and how to format them.
+    fn ticks(&self, n: usize) -> (Vec<f64>, TickFormat) {
+        if !self.log {
+            return linear_ticks(self.lo, self.hi, n);
+        }
+        let (a, b) = (self.lo, self.hi);
+        if b - a < 1.0 {
+            // Less than a decade: nice linear ticks on the values.
+            let (lo, hi) = (self.inverse(a), self.inverse(b));
+            let (t, _) = linear_ticks(lo, hi, n);
+            let t = t.into_iter().filter(|v| *v > 0.0).collect();
+            return (t, TickFormat::Significant);
+        }
+        let (k0, k1) = (a.ceil(), b.floor());
+        let decades = (k1 - k0 + 1.0).max(0.0) as usize;
+        if decades <= 2 {
+            // 1-2-5 ticks.
+            let mut t = Vec::new();
+            let mut k = k0 - 1.0;
+            while k <= k1 {
+                for m in [1.0, 2.0, 5.0] {
+                    let v = m * 10f64.powf(k);
+                    let e = v.log10();
+                    if e >= a && e <= b {
+                        t.push(v);
+                    }
+                }
+                k += 1.0;
+            }
+            if t.len() <= n.max(2) {
+                return (t, TickFormat::Significant);
+            }
+        }
+        // Every `stride`-th decade, aligned on multiples of the stride.
+        let n = n.max(1) as f64;
+        let mut stride = 1.0;
+        for s in [1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 25.0, 50.0, 100.0, 200.0] {
+            stride = s;
+            if (k1 / s).floor() - (k0 / s).ceil() + 1.0 <= n {
+                break;
+            }
+        }
+        let (j0, j1) = ((k0 / stride).ceil(), (k1 / stride).floor());
+        let exps: Vec<f64> = (0..(j1 - j0 + 1.0).max(0.0) as usize)
+            .map(|i| (j0 + i as f64) * stride)
+            .collect();
+        let plain = exps.iter().all(|k| (-3.0..=4.0).contains(k));
+        let t = exps
+            .into_iter()
+            .map(|k| 10f64.powf(k))
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .collect();
+        (t, TickFormat::Decade { plain })
+    }
+
+    /// Unlabelled minor grid lines (log axes only).
+    fn minor_ticks(&self, n: usize) -> Vec<f64> {
+        if !self.log || self.hi - self.lo < 1.0 {
+            return Vec::new();
+        }
+        let (major, _) = self.ticks(n);
+        let (k0, k1) = ((self.lo.floor()), (self.hi.ceil()));
+        let decades = (k1 - k0) as usize;
+        let mut out = Vec::new();
+        let mut push = |v: f64| {
+            let e = v.log10();
+            if v > 0.0 && e >= self.lo && e <= self.hi && !major.iter().any(|t| close(*t, v)) {
+                out.push(v);
+            }
+        };
+        if decades > 100 {
+            // Too many to draw.
+        } else if decades > 12 {
+            // Unlabelled decades only.
+            for i in 0..=decades {
+                push(10f64.powf(k0 + i as f64));
+            }
+        } else {
+            for i in 0..decades {
+                let base = 10f64.powf(k0 + i as f64);
+                for m in 1..10 {
+                    push(f64::from(m) * base);
+                }
+            }
+        }
+        out
+    }
+
+    fn format_tick(&self, v: f64) -> String {
+        let (_, format) = self.ticks(self.n);
+        format_value(v, format)
+    }
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+}
+
+/// Widens `[a, b]` by `margin` of its span. A degenerate range is widened
+/// around its centre: by half a decade on log axes (`a`, `b` are log10
+/// values), by 10 % of the value (or ±1 around zero) on linear axes.
+/// Linear ranges are clamped to finite values.
+fn padded(a: f64, b: f64, margin: f64, log: bool) -> (f64, f64) {
+    let (a, b) = (a.min(b), a.max(b));
+    let scale = a.abs().max(b.abs());
+    let half_span = b / 2.0 - a / 2.0; // no overflow
+    let (lo, hi) = if half_span > 1e-12 * scale && half_span > 0.0 {
+        let m = half_span * (2.0 * margin);
+        (a - m, b + m)
+    } else {
+        let c = a / 2.0 + b / 2.0;
+        let d = match (log, c == 0.0) {
+            (true, _) => 0.5,
+            (false, true) => 1.0,
+            (false, false) => c.abs() * 0.1,
+        };
+        (c - d, c + d)
+    };
+    (lo.max(-f64::MAX), hi.min(f64::MAX))
+}
+
+/// Nice 1-2-5 ticks: at most `n` (when possible) inside `[lo, hi]`.
+fn linear_ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, TickFormat) {
+    let scale = lo.abs().max(hi.abs());
+    if n == 0 || hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) || !scale.is_finite() {
+        return (Vec::new(), TickFormat::Fixed(0));
+    }
+    let span = hi / 2.0 - lo / 2.0; // half span
+    let raw = span * 2.0 / n as f64;
+    let e0 = raw.log10().floor();
+    for e in [e0 - 1.0, e0, e0 + 1.0, e0 + 2.0] {
+        for m in [1.0, 2.0, 5.0] {
+            let step = m * 10f64.powf(e);
+            if !step.is_finite() || step <= 0.0 {
+                continue;
+            }
+            let k0 = (lo / step).ceil();
+            let k1 = (hi / step).floor();
+            let count = k1 - k0 + 1.0;
+            if count >= 1.0 && count <= n as f64 {
+                let ticks = (0..count as usize)
+                    .map(|i| {
+                        // k * m / 10^-e is exact-rounded for short decimals.
+                        let km = (k0 + i as f64) * m;
+                        let v = if e < 0.0 {
+                            km / 10f64.powf(-e)
+                        } else {
+                            km * 10f64.powf(e)
+                        };
+                        if v.abs() < step * 1e-9 {
+                            0.0
+                        } else {
+                            v
+                        }
+                    })
+                    .filter(|v| v.is_finite())
+                    .collect();
+                return (ticks, tick_format(scale, step));
+            }
+        }
+    }
+    (vec![lo, hi], TickFormat::Sci(3))
+}
+
+fn tick_format(scale: f64, step: f64) -> TickFormat {
+    let step_exp = step.log10().floor();
+    if !(1e-4..1e6).contains(&scale) && scale != 0.0 {
+        let scale_exp = scale.log10().floor();
+        let d = (scale_exp - step_exp).clamp(0.0, 6.0) as usize;
+        TickFormat::Sci(d)
+    } else {
+        TickFormat::Fixed((-step_exp).clamp(0.0, 10.0) as usize)
+    }
+}
+
+fn format_value(v: f64, format: TickFormat) -> String {
+    if !v.is_finite() {
+        return String::new();
+    }
+    match format {
+        TickFormat::Fixed(d) => {
+            let s = format!("{v:.d$}");
+            // Avoid "-0.0".
+            if s.trim_start_matches('-')
+                .chars()
+                .all(|c| c == '0' || c == '.')
+            {
+                s.trim_start_matches('-').to_string()
+            } else {
+                s
+            }
+        }
+        TickFormat::Sci(d) => {
+            if v == 0.0 {
+                "0".to_string()
+            } else {
+                format!("{v:.d$e}")
+            }
+        }
+        TickFormat::Decade { plain } => {
+            let k = v.log10().round();
+            if plain {
+                format_value(v, TickFormat::Fixed((-k).max(0.0) as usize))
+            } else {
+                format!("1e{}", k as i32)
+            }
+        }
+        TickFormat::Significant => {
+            if v == 0.0 {
+                return "0".to_string();
+            }
+            let e = v.abs().log10().floor();
+            if (-4.0..6.0).contains(&e) {
+                let d = (2.0 - e).clamp(0.0, 10.0) as usize;
+                let s = format!("{v:.d$}");
+                if s.contains('.') {
+                    s.trim_end_matches('0').trim_end_matches('.').to_string()
+                } else {
+                    s
+                }
+            } else {
+                let s = format!("{v:.2e}");
+                // Trim the mantissa's trailing zeros: "2.00e-7" -> "2e-7".
+                match s.split_once('e') {
+                    Some((m, x)) if m.contains('.') => {
+                        format!("{}e{x}", m.trim_end_matches('0').trim_end_matches('.'))
+                    }
+                    _ => s,
+                }
+            }
+        }
+    }
+}
+
+impl Ranged for Axis {
+    type FormatOption = NoDefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        let u = self.unit(*value);
+        let px = f64::from(limit.0) + u * (f64::from(limit.1) - f64::from(limit.0));
+        if px.is_finite() {
+            // Keep far-away points representable without overflow downstream.
+            px.round().clamp(-100_000.0, 100_000.0) as i32
+        } else {
+            limit.0
+        }
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        let bold = hint.bold_points();
+        if hint.weight().allow_light_points() && hint.max_num_points() > bold {
+            self.minor_ticks(bold)
+        } else {
+            self.ticks(hint.max_num_points()).0
+        }
+    }
+
+    fn range(&self) -> Range<f64> {
+        let finite = |v: f64| {
+            if self.log {
+                v.clamp(f64::from_bits(1), f64::MAX)
+            } else {
+                v.clamp(-f64::MAX, f64::MAX)
+            }
+        };
+        finite(self.inverse(self.lo))..finite(self.inverse(self.hi))
+    }
+}
+
+impl ValueFormatter<f64> for Axis {
+    fn format(value: &f64) -> String {
+        format_value(*value, TickFormat::Significant)
+    }
+
+    fn format_ext(&self, value: &f64) -> String {
+        self.format_tick(*value)
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Drawing.
+
+fn draw_err(e: impl std::fmt::Display) -> PlotError {
+    PlotError::Draw(e.to_string())
+}
+
+/// Runs `f`, turning a panic inside the drawing library into an error.
+fn guarded<T>(f: impl FnOnce() -> Result<T, PlotError>) -> Result<T, PlotError> {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| {
+        let msg = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".to_string());
+        Err(PlotError::Draw(format!("plotting library panicked: {msg}")))
+    })
+}
+
+fn draw_svg(prepared: &PreparedFigure<'_>) -> Result<String, PlotError> {
+    guarded(|| {
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, prepared.size).into_drawing_area();
+            draw_figure(&root, prepared)?;
+            root.present().map_err(draw_err)?;
+        }
+        Ok(svg)
+    })
+}
+
+fn draw_png(prepared: &PreparedFigure<'_>, path: &Path) -> Result<(), PlotError> {
+    guarded(|| {
+        let root = BitMapBackend::new(path, prepared.size).into_drawing_area();
+        draw_figure(&root, prepared)?;
+        root.present().map_err(draw_err)
+    })
+}
+
+fn font(size: f64) -> FontDesc<'static> {
+    FontDesc::new(FontFamily::SansSerif, size, FontStyle::Normal)
+}
+
+fn draw_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    prepared: &PreparedFigure<'_>,
+) -> Result<(), PlotError> {
+    root.fill(&WHITE).map_err(draw_err)?;
+    let title_h = title_height(&prepared.fig.title);
+    let body = if title_h > 0 {
+        let (top, body) = root.split_vertically(title_h);
+        let style = FontDesc::new(FontFamily::SansSerif, TITLE_FONT_SIZE, FontStyle::Bold)
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        let (w, _) = top.dim_in_pixel();
+        top.draw_text(
+            prepared.fig.title.trim(),
+            &style,
+            (w as i32 / 2, title_h as i32 / 2),
+        )
+        .map_err(draw_err)?;
+        body
+    } else {
+        root.clone()
+    };
+    let (columns, rows) = prepared.grid;
+    let areas = body.split_evenly((rows, columns));
+    for (panel, area) in prepared.panels.iter().zip(areas.iter()) {
+        draw_panel(area, panel)?;
+    }
+    Ok(())
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &PreparedPanel<'_>,
+) -> Result<(), PlotError> {
+    let panel = p.panel;
+    let tick_font = font(TICK_FONT_SIZE);
+    let desc_font = font(DESC_FONT_SIZE);
+
+    // Size the label areas from the actual tick labels.
+    let (y_ticks, y_fmt) = p.y.ticks(p.y.n);
+    let mut y_label_w = 0;
+    for t in &y_ticks {
+        let (w, _) = tick_font
+            .box_size(&format_value(*t, y_fmt))
+            .map_err(draw_err)?;
+        y_label_w = y_label_w.max(w);
+    }
+    let has_x_desc = !panel.x_label.trim().is_empty();
+    let has_y_desc = !panel.y_label.trim().is_empty();
+    let x_area = 24 + if has_x_desc { 22 } else { 0 };
+    let y_area = y_label_w.max(10) + 14 + if has_y_desc { 24 } else { 0 };
+
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .margin(10)
+        .margin_right(18)
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area);
+    if !panel.title.trim().is_empty() {
+        builder.caption(panel.title.trim(), font(CAPTION_FONT_SIZE));
+    }
+    let mut chart = builder.build_cartesian_2d(p.x, p.y).map_err(draw_err)?;
+
+    {
+        let mut mesh = chart.configure_mesh();
+        mesh.x_labels(p.x.n)
+            .y_labels(p.y.n)
+            .x_max_light_lines(if p.x.log { 10 } else { 0 })
+            .y_max_light_lines(if p.y.log { 10 } else { 0 })
+            .bold_line_style(BLACK.mix(0.12))
+            .light_line_style(BLACK.mix(0.05))
+            .axis_style(BLACK.mix(0.8))
+            .label_style(tick_font.clone())
+            .axis_desc_style(desc_font);
+        if has_x_desc {
+            mesh.x_desc(panel.x_label.trim());
+        }
+        if has_y_desc {
+            mesh.y_desc(panel.y_label.trim());
+        }
+        mesh.draw().map_err(draw_err)?;
+    }
+
+    if !p.has_data {
+        let (w, h) = chart.plotting_area().dim_in_pixel();
+        let style = tick_font
+            .color(&BLACK.mix(0.5))
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        chart
+            .plotting_area()
+            .strip_coord_spec()
+            .draw_text("no data", &style, (w as i32 / 2, h as i32 / 2))
+            .map_err(draw_err)?;
+    }
+
+    for s in &p.series {
+        draw_series(&mut chart, s)?;
+    }
+
+    if let Some(position) = &p.legend {
+        chart
+            .configure_series_labels()
+            .position(position.clone())
+            .margin(8)
+            .legend_area_size(28)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .label_font(font(LEGEND_FONT_SIZE))
+            .draw()
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
+
+fn draw_series<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    s: &PreparedSeries<'_>,
+) -> Result<(), PlotError> {
+    let line = s.color.stroke_width(LINE_WIDTH);
+    let fill = s.color.filled();
+    let pts = &s.points;
+    let (dash, gap) = (8, 5);
+    let anno = match s.series.style {
+        Style::Line => chart
+            .draw_series(LineSeries::new(pts.iter().copied(), line))
+            .map_err(draw_err)?,
+        Style::Dashed => chart
+            .draw_series(DashedLineSeries::new(pts.iter().copied(), dash, gap, line))
+            .map_err(draw_err)?,
+        Style::Markers => chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, MARKER_RADIUS, fill)))
+            .map_err(draw_err)?,
+        Style::LineMarkers => {
+            chart
+                .draw_series(LineSeries::new(pts.iter().copied(), line))
+                .map_err(draw_err)?;
+            let every = pts.len().div_ceil(LINE_MARKERS).max(1);
+            chart
+                .draw_series(
+                    pts.iter()
+                        .step_by(every)
+                        .map(|&p| Circle::new(p, MARKER_RADIUS, fill)),
+                )
+                .map_err(draw_err)?
+        }
+    };
+    if let Some(label) = &s.label {
+        let glyph = LegendGlyph {
+            at: (0, 0),
+            style: s.series.style,
+            line,
+            fill,
+        };
+        anno.label(label.as_str())
+            .legend(move |at| LegendGlyph { at, ..glyph });
+    }
+    Ok(())
+}
+
+/// The legend sample of a series. Not generic over the backend, unlike
+/// plotters' composed elements, so it works with non-`'static` backends.
+#[derive(Debug, Clone, Copy)]
+struct LegendGlyph {
+    at: BackendCoord,
+    style: Style,
+    line: ShapeStyle,
+    fill: ShapeStyle,
+}
+
+impl<'a> PointCollection<'a, BackendCoord> for &'a LegendGlyph {
+    type Point = &'a BackendCoord;
+    type IntoIter = std::iter::Once<&'a BackendCoord>;
+
+    fn point_iter(self) -> Self::IntoIter {
+        std::iter::once(&self.at)
+    }
+}
+
+impl<DB: DrawingBackend> Drawable<DB> for LegendGlyph {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        mut pos: I,
+        backend: &mut DB,
+        _parent_dim: (u32, u32),
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        let Some((x, y)) = pos.next() else {
+            return Ok(());
+        };
+        let segment = |backend: &mut DB, a: i32, b: i32| {
+            backend.draw_path([(x + a, y), (x + b, y)], &self.line)
+        };
+        match self.style {
+            Style::Line => segment(backend, 0, 22),
+            Style::Dashed => {
+                segment(backend, 0, 8)?;
+                segment(backend, 14, 22)
+            }
+            Style::Markers => {
+                backend.draw_circle((x + 11, y), MARKER_RADIUS as u32, &self.fill, true)
+            }
+            Style::LineMarkers => {
+                segment(backend, 0, 22)?;
+                backend.draw_circle((x + 11, y), MARKER_RADIUS as u32, &self.fill, true)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sine(n: usize, amp: f64, phase: f64) -> Vec<(f64, f64)> {
+        (0..n)
+            .map(|i| {
+                let t = i as f64 / n as f64 * 10.0;
+                (t, amp * (t + phase).sin())
+            })
+            .collect()
+    }
+
+    fn sample_figure() -> Figure {
+        let step: Vec<(f64, f64)> = (0..500)
+            .map(|i| {
+                let t = i as f64 * 0.01;
+                (t, if t < 0.5 { 0.0 } else { 1.0 })
+            })
+            .collect();
+        let resp: Vec<(f64, f64)> = step
+            .iter()
+            .map(|&(t, _)| {
+                let tt = (t - 0.5).max(0.0);
+                (t, 1.0 - (-4.0 * tt).exp() * (8.0 * tt).cos())
+            })
+            .collect();
+        let err: Vec<(f64, f64)> = (1..200)
+            .map(|i| (i as f64, 10f64.powf(-(i as f64) / 40.0) + 1e-6))
+            .collect();
+        Figure::new("Joint tracking: step response")
+            .with_columns(2)
+            .with_panel(
+                Panel::new("Joint 1 position", "time [s]", "q1 [rad]")
+                    .with_series(Series::reference(step.clone()))
+                    .with_series(Series::line("PD", resp.clone()))
+                    .with_series(Series::line_markers(
+                        "OACA",
+                        resp.iter().map(|&(t, q)| (t, q.min(1.0))).collect(),
+                    )),
+            )
+            .with_panel(
+                Panel::new("Tracking error", "iteration", "|e|")
+                    .with_log(false, true)
+                    .with_series(Series::markers("error norm", err)),
+            )
+            .with_panel(
+                Panel::new("Torques", "time [s]", "tau [N m]")
+                    .with_series(Series::line("tau1", sine(300, 3.0, 0.0)))
+                    .with_series(Series::dashed("tau2", sine(300, 2.0, 1.0)))
+                    .with_series(Series::line("", sine(300, 1.0, 2.0))),
+            )
+            .with_panel(Panel::new("Empty", "x", "y"))
+    }
+
+    #[test]
+    fn render_writes_png_and_svg() {
+        let dir = tempfile::tempdir().unwrap();
+        let fig = sample_figure();
+        let [png, svg] = render(&fig, &dir.path().join("fig")).unwrap();
+        assert_eq!(png, dir.path().join("fig.png"));
+        assert_eq!(svg, dir.path().join("fig.svg"));
+        let bytes = std::fs::read(&png).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"));
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(text.starts_with("<svg"));
+        for needle in [
+            "Joint tracking: step response",
+            "Joint 1 position",
+            "Tracking error",
+            "reference",
+            "PD",
+            "OACA",
+            "error norm",
+            "tau2",
+            "series 3",
+            "time [s]",
+            "no data",
+        ] {
+            assert!(text.contains(needle), "missing {needle:?} in SVG");
+        }
+        // No leftover temporary files.
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        assert_eq!(names.len(), 2, "{names:?}");
+        // Re-rendering over existing files works.
+        render(&fig, &dir.path().join("fig")).unwrap();
+    }
+
+    #[test]
+    fn render_creates_parent_and_keeps_dots_in_stem() {
+        let dir = tempfile::tempdir().unwrap();
+        let stem = dir.path().join("sub/dir/fig.v2");
+        let [png, svg] = render(&sample_figure(), &stem).unwrap();
+        assert!(png.ends_with("sub/dir/fig.v2.png") && png.is_file());
+        assert!(svg.ends_with("sub/dir/fig.v2.svg") && svg.is_file());
+    }
+
+    #[test]
+    fn svg_string_matches_file_and_is_deterministic() {
+        let fig = sample_figure();
+        let a = render_svg_string(&fig).unwrap();
+        let b = render_svg_string(&fig.clone()).unwrap();
+        assert_eq!(a, b);
+        let dir = tempfile::tempdir().unwrap();
+        let [_, svg] = render(&fig, &dir.path().join("f")).unwrap();
+        assert_eq!(std::fs::read_to_string(svg).unwrap(), a);
+    }
+
+    fn degenerate_panels() -> Vec<Panel> {
+        let nan_pts = vec![
+            (f64::NAN, 1.0),
+            (0.0, f64::INFINITY),
+            (1.0, 2.0),
+            (f64::NEG_INFINITY, 0.0),
+            (2.0, f64::NAN),
+            (3.0, 1.0),
+        ];
+        vec![
+            Panel::new("", "", ""),
+            Panel::new("empty series", "x", "y").with_series(Series::line("a", vec![])),
+            Panel::new("nan", "x", "y").with_series(Series::line("nan", nan_pts)),
+            Panel::new("all nan", "x", "y")
+                .with_series(Series::line("n", vec![(f64::NAN, f64::NAN); 5])),
+            Panel::new("constant", "x", "y").with_series(Series::line(
+                "c",
+                (0..50).map(|i| (i as f64, 3.5)).collect(),
+            )),
+            Panel::new("zero constant", "x", "y")
+                .with_series(Series::markers("z", (0..50).map(|_| (0.0, 0.0)).collect())),
+            Panel::new("single", "x", "y").with_series(Series::markers("p", vec![(2.0, -7.0)])),
+            Panel::new("log zeros", "x", "y")
+                .with_log(true, true)
+                .with_series(Series::line(
+                    "z",
+                    (0..50).map(|i| (i as f64, (i % 3) as f64)).collect(),
+                )),
+            Panel::new("log nothing positive", "x", "y")
+                .with_log(true, true)
+                .with_series(Series::line("neg", vec![(-1.0, 0.0), (0.0, -2.0)])),
+            Panel::new("log constant", "x", "y")
+                .with_log(false, true)
+                .with_series(Series::line("c", vec![(0.0, 5.0), (1.0, 5.0)])),
+            Panel::new("log narrow", "x", "y")
+                .with_log(true, true)
+                .with_series(Series::line("n", vec![(2.0, 3.0), (3.0, 4.5)])),
+            Panel::new("log wide", "x", "y")
+                .with_log(true, true)
+                .with_series(Series::line("w", vec![(1e-300, 1e-200), (1e300, 1e250)])),
+            Panel::new("huge", "x", "y").with_series(Series::line(
+                "h",
+                vec![(-f64::MAX, f64::MAX), (f64::MAX, -f64::MAX), (0.0, 0.0)],
+            )),
+            Panel::new("tiny span", "x", "y").with_series(Series::line(
+                "t",
+                vec![(1.0, 1e9), (1.0 + 1e-14, 1e9 + 1e-6)],
+            )),
+            Panel::new("subnormal", "x", "y")
+                .with_log(false, true)
+                .with_series(Series::line("s", vec![(0.0, 5e-324), (1.0, 1e-310)])),
+            Panel::new("many unnamed", "x", "y")
+                .with_series(Series::new("", vec![(0.0, 1.0), (1.0, 0.0)], Style::Dashed))
+                .with_series(Series::new(
+                    "",
+                    vec![(0.0, 0.0), (1.0, 1.0)],
+                    Style::Markers,
+                )),
+        ]
+    }
+
+    #[test]
+    fn degenerate_inputs_render() {
+        let cases = degenerate_panels();
+        for panel in cases {
+            let title = panel.title.clone();
+            let fig = Figure::new("degenerate").with_columns(1).with_panel(panel);
+            let svg = render_svg_string(&fig).unwrap_or_else(|e| panic!("{title}: {e}"));
+            assert!(svg.contains("degenerate"));
+        }
+        // Whole-figure edge cases.
+        let empty = Figure::default();
+        render_svg_string(&empty).unwrap();
+        let auto = Figure {
+            columns: 0,
+            panels: vec![Panel::default(); 5],
+            ..Figure::default()
+        };
+        assert_eq!(auto.grid(), (3, 2));
+        render_svg_string(&auto).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        render(&auto, &dir.path().join("auto")).unwrap();
+    }
+
+    #[test]
+    fn invalid_figures_are_errors() {
+        let tiny = Figure::new("t").with_panel_size(10, 10);
+        assert!(matches!(
+            render_svg_string(&tiny),
+            Err(PlotError::InvalidFigure(_))
+        ));
+        let huge = Figure {
+            panels: vec![Panel::default(); 100],
+            columns: 100,
+            panel_size: (u32::MAX, u32::MAX),
+            ..Figure::default()
+        };
+        assert!(matches!(
+            render_svg_string(&huge),
+            Err(PlotError::InvalidFigure(_))
+        ));
+        let dir = tempfile::tempdir().unwrap();
+        assert!(render(&Figure::default(), &dir.path().join("..")).is_err());
+        let blocker = dir.path().join("file");
+        std::fs::write(&blocker, b"x").unwrap();
+        assert!(matches!(
+            render(&Figure::default(), &blocker.join("fig")),
+            Err(PlotError::Io { .. })
+        ));
+    }
+
+    #[test]
+    fn downsampling_keeps_extremes() {
+        let mut pts: Vec<(f64, f64)> = (0..10_000)
+            .map(|i| (i as f64, (i as f64 * 0.01).sin()))
+            .collect();
+        pts[1234].1 = 50.0;
+        pts[7777].1 = -40.0;
+        pts[5000].1 = 0.999_999;
+        let d = downsample(&pts, 2000);
+        assert!(d.len() <= 2000, "{}", d.len());
+        assert!(d.len() > 1000);
+        assert_eq!(d.first(), pts.first());
+        assert_eq!(d.last(), pts.last());
+        assert!(d.contains(&(1234.0, 50.0)));
+        assert!(d.contains(&(7777.0, -40.0)));
+        // Order preserved.
+        assert!(d.windows(2).all(|w| w[0].0 < w[1].0));
+        // Short series untouched.
+        assert_eq!(downsample(&pts[..100], 2000), pts[..100].to_vec());
+        assert_eq!(downsample(&[], 10), vec![]);
+        // Tiny targets still behave.
+        assert!(downsample(&pts, 0).len() <= 4);
+
+        // Through the renderer: the spike survives in the drawn SVG, which stays small.
+        let fig = Figure::new("long").with_panel(
+            Panel::new("p", "x", "y")
+                .with_series(Series::line("a", pts.clone()))
+                .with_series(Series::markers("b", pts.clone())),
+        );
+        let prepared = prepare(&fig).unwrap();
+        let drawn = &prepared.panels[0].series[0].points;
+        assert!(drawn.len() <= DOWNSAMPLE_TARGET);
+        assert!(drawn.contains(&(1234.0, 50.0)));
+        assert!(prepared.panels[0].y.hi > 50.0 && prepared.panels[0].y.lo < -40.0);
+        let svg = render_svg_string(&fig).unwrap();
+        assert!(svg.len() < 400_000, "{}", svg.len());
+    }
+
+    #[test]
+    fn ticks_and_labels() {
+        let a = Axis::from_data(Some((0.0, 1.0)), false, 0.0, 6);
+        let (t, f) = a.ticks(6);
+        assert_eq!(t, vec![0.0, 0.2, 0.4, 0.6, 0.8, 1.0]);
+        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
+        assert_eq!(labels, ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
+        let a = Axis::from_data(Some((-2e7, 3e7)), false, 0.0, 6);
+        let (t, f) = a.ticks(6);
+        assert_eq!(format_value(t[0], f), "-2e7");
+        let l = Axis::from_data(Some((1e-6, 1.0)), true, 0.0, 6);
+        let (t, f) = l.ticks(6);
+        assert_eq!(f, TickFormat::Decade { plain: false });
+        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
+        assert_eq!(labels, ["1e-6", "1e-4", "1e-2", "1e0"]);
+        let l = Axis::from_data(Some((1e-3, 1e2)), true, 0.0, 6);
+        let (t, f) = l.ticks(6);
+        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
+        assert_eq!(labels, ["0.001", "0.01", "0.1", "1", "10", "100"]);
+        assert!(!l.minor_ticks(6).is_empty());
+        let l = Axis::from_data(Some((1.0, 30.0)), true, 0.0, 6);
+        let (t, f) = l.ticks(6);
+        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
+        assert_eq!(labels, ["1", "2", "5", "10", "20"]);
+        // Mapping is clamped and NaN-safe.
+        assert_eq!(a.map(&f64::NAN, (0, 100)), 0);
+        assert_eq!(a.map(&1e300, (0, 100)), 100_000);
+    }
+
+    /// Writes sample figures to the temp dir and times a large render:
+    /// `cargo test -p oaca-lab --release --lib plot -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "writes sample figures to the temp dir and prints timings"]
+    fn render_samples_and_time() {
+        let out = std::env::temp_dir();
+        render(&sample_figure(), &out.join("oaca_plot_sample")).unwrap();
+        let fig = Figure {
+            title: "degenerate".into(),
+            panels: degenerate_panels(),
+            columns: 4,
+            panel_size: (420, 300),
+        };
+        render(&fig, &out.join("oaca_plot_degenerate")).unwrap();
+
+        let mut big = Figure::new("4 panels x 6 series x 10k points");
+        for p in 0..4 {
+            let mut panel = Panel::new(format!("panel {p}"), "t [s]", "value");
+            panel.log_y = p == 3;
+            for k in 0..6 {
+                let pts = (0..10_000)
+                    .map(|i| {
+                        let t = i as f64 * 1e-3;
+                        let noise = ((i * 7919 + k * 104_729) % 1000) as f64 / 1000.0 - 0.5;
+                        (t, 2.0 + (t * (k + 1) as f64).sin() + 0.1 * noise)
+                    })
+                    .collect();
+                let style = [Style::Dashed, Style::Line, Style::LineMarkers][k % 3];
+                let name = if k == 0 {
+                    "reference".to_string()
+                } else {
+                    format!("s{k}")
+                };
+                panel.push(Series::new(name, pts, style));
+            }
+            big.push(panel);
+        }
+        let stem = out.join("oaca_plot_large");
+        let t0 = std::time::Instant::now();
+        let [png, svg] = render(&big, &stem).unwrap();
+        let both = t0.elapsed();
+        let t1 = std::time::Instant::now();
+        let svg_text = render_svg_string(&big).unwrap();
+        let svg_only = t1.elapsed();
+        println!(
+            "large figure: render() {both:?} (png {} B, svg {} B), render_svg_string() {svg_only:?} ({} B)",
+            std::fs::metadata(png).unwrap().len(),
+            std::fs::metadata(svg).unwrap().len(),
+            svg_text.len()
+        );
+        println!("samples in {}", out.display());
+    }
+}

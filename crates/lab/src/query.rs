@@ -1,0 +1,131 @@
+//! One dynamics query (`oaca dynamics`): every quantity of the robot at one state, as
+//! the JSON object other tools read.
+
+use nalgebra::DMatrix;
+use oaca_robot::Robot;
+use serde::{Deserialize, Serialize};
+
+/// A state to evaluate; `tau` is optional and adds forward dynamics.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Query {
+    pub q: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+    #[serde(default)]
+    pub tau: Option<Vec<f64>>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Answer {
+    pub joints: Vec<String>,
+    /// Inverse dynamics at (q, v, a).
+    pub tau: Vec<f64>,
+    pub mass_matrix: Vec<Vec<f64>>,
+    pub gravity_torque: Vec<f64>,
+    /// Coriolis/centrifugal plus gravity torque.
+    pub bias: Vec<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub qdd: Option<Vec<f64>>,
+}
+
+/// Evaluates `query` on `robot`, after checking lengths and finiteness by name.
+pub fn answer(robot: &mut dyn Robot, query: &Query) -> Result<Answer, String> {
+    let n = robot.dof();
+    let mut vectors = vec![("q", &query.q), ("v", &query.v), ("a", &query.a)];
+    if let Some(tau) = &query.tau {
+        vectors.push(("tau", tau));
+    }
+    for (name, v) in vectors {
+        if v.len() != n {
+            return Err(format!(
+                "{name} needs {n} values (joints {}), got {}",
+                robot.joint_names().join(", "),
+                v.len()
+            ));
+        }
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(format!("{name}[{i}] is not finite"));
+        }
+    }
+    let mut tau = vec![0.0; n];
+    robot.inverse_dynamics(&query.q, &query.v, &query.a, &mut tau);
+    let mut b = DMatrix::zeros(n, n);
+    robot.mass_matrix(&query.q, &mut b);
+    let mut gravity_torque = vec![0.0; n];
+    robot.gravity(&query.q, &mut gravity_torque);
+    let mut bias = vec![0.0; n];
+    robot.bias(&query.q, &query.v, &mut bias);
+    let qdd = query.tau.as_ref().map(|t| {
+        let mut qdd = vec![0.0; n];
+        robot.forward_dynamics(&query.q, &query.v, t, &mut qdd);
+        qdd
+    });
+    Ok(Answer {
+        joints: robot.joint_names().to_vec(),
+        tau,
+        mass_matrix: (0..n)
+            .map(|i| (0..n).map(|j| b[(i, j)]).collect())
+            .collect(),
+        gravity_torque,
+        bias,
+        qdd,
+    })
+}
+
+/// Parses a comma-separated list of numbers, naming the flag in errors.
+pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>, String> {
+    text.split(',')
+        .map(|s| {
+            s.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("{flag}: {:?} is not a number", s.trim()))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use oaca_robot::TwoLinkArm;
+
+    #[test]
+    fn answers_are_consistent() {
+        let mut arm = TwoLinkArm::default();
+        let q = Query {
+            q: vec![0.3, 0.5],
+            v: vec![1.0, -1.0],
+            a: vec![0.5, 2.0],
+            tau: None,
+        };
+        let first = answer(&mut arm, &q).unwrap();
+        let q2 = Query {
+            tau: Some(first.tau.clone()),
+            ..q
+        };
+        let second = answer(&mut arm, &q2).unwrap();
+        let qdd = second.qdd.unwrap();
+        assert!((qdd[0] - 0.5).abs() < 1e-10 && (qdd[1] - 2.0).abs() < 1e-10);
+        assert_eq!(first.mass_matrix[0][1], first.mass_matrix[1][0]);
+    }
+
+    #[test]
+    fn bad_queries_are_named() {
+        let mut arm = TwoLinkArm::default();
+        let q = Query {
+            q: vec![0.3],
+            v: vec![1.0, -1.0],
+            a: vec![0.5, 2.0],
+            tau: None,
+        };
+        assert!(answer(&mut arm, &q).unwrap_err().starts_with("q needs 2"));
+        let q = Query {
+            q: vec![0.3, f64::NAN],
+            v: vec![1.0, -1.0],
+            a: vec![0.5, 2.0],
+            tau: None,
+        };
+        assert!(answer(&mut arm, &q).unwrap_err().starts_with("q[1]"));
+        assert!(parse_list("--q", "1,x").unwrap_err().contains("--q"));
+    }
+}
