@@ -1,0 +1,330 @@
+//! The `oaca` binary from the outside: bad input gives a named error and a non-zero
+//! exit, never a panic; good input gives the documented files and JSON.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn oaca(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_oaca"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Not a panic: Rust's panic message and exit code 101 never appear.
+fn assert_clean_failure(o: &Output, needle: &str) {
+    let err = stderr(o);
+    assert!(!o.status.success(), "expected failure, got success: {err}");
+    assert_ne!(o.status.code(), Some(101), "panicked: {err}");
+    assert!(!err.contains("panicked"), "panicked: {err}");
+    assert!(err.contains(needle), "expected {needle:?} in: {err}");
+}
+
+const GOOD: &str = r#"
+name = "small"
+duration = 0.5
+[controller]
+kind = "oaca"
+alpha = 20.0
+[trajectory]
+kind = "circle"
+center = [1.0, 0.5]
+radius = 0.5
+period = 10.0
+[initial]
+error = [0.2]
+error_rate = [-8.0]
+"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    std::fs::write(dir.join(name), text).unwrap();
+    name.to_string()
+}
+
+#[test]
+fn every_broken_config_value_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("alpha = 20.0", "alpha = 0.0", "controller.alpha"),
+        ("alpha = 20.0", "alpha = -3.0", "controller.alpha"),
+        ("alpha = 20.0", "alpha = 5000.0", "controller.alpha"),
+        ("duration = 0.5", "duration = -1.0", "duration"),
+        ("duration = 0.5", "duration = 0.5\nperiod = 0.0", "period"),
+        ("duration = 0.5", "duration = 0.5\nsubsteps = 0", "substeps"),
+        ("radius = 0.5", "radius = 0.0", "trajectory.radius"),
+        ("radius = 0.5", "radius = 5.0", "trajectory"),
+        ("period = 10.0", "period = inf", "trajectory.period"),
+        (
+            "center = [1.0, 0.5]",
+            "center = [1.0, 0.5, 2.0]",
+            "trajectory.center",
+        ),
+        ("kind = \"circle\"", "kind = \"spiral\"", "trajectory"),
+        ("kind = \"oaca\"", "kind = \"lqr\"", "controller.kind"),
+        (
+            "kind = \"oaca\"",
+            "kind = \"ij-pid\"\nspace = \"task\"",
+            "controller.space",
+        ),
+        (
+            "alpha = 20.0",
+            "alpha = 20.0\naccel_bound = [0.0]",
+            "controller.accel_bound",
+        ),
+        (
+            "alpha = 20.0",
+            "alpha = 20.0\naccel_bound = [1.0, 2.0, 3.0]",
+            "controller.accel_bound",
+        ),
+        (
+            "alpha = 20.0",
+            "alpha = 20.0\nposition_tolerance = -1.0",
+            "controller.position_tolerance",
+        ),
+        ("error = [0.2]", "error = [0.2, 0.1, 0.0]", "initial.error"),
+        (
+            "error_rate = [-8.0]",
+            "error_rate = [nan]",
+            "initial.error_rate",
+        ),
+        ("name = \"small\"", "name = \"\"", "name"),
+        ("name = \"small\"", "name = \"small\"\ncolour = 3", "colour"),
+        (
+            "[initial]",
+            "[plant]\ntorque_limit = [1.0]\n[initial]",
+            "plant.torque_limit",
+        ),
+        (
+            "[initial]",
+            "[plant]\npayload = -2.0\n[initial]",
+            "plant.payload",
+        ),
+        (
+            "[initial]",
+            "[plant]\nmass_scale = 0.0\n[initial]",
+            "plant.mass_scale",
+        ),
+    ];
+    for (from, to, field) in cases {
+        let name = write(dir.path(), "bad.toml", &GOOD.replace(from, to));
+        let o = oaca(&["run", &name, "--out", "out"], dir.path());
+        assert_clean_failure(&o, field);
+    }
+}
+
+#[test]
+fn missing_file_and_broken_toml_fail_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    assert_clean_failure(
+        &oaca(&["run", "nope.toml"], dir.path()),
+        "cannot read nope.toml",
+    );
+    let name = write(
+        dir.path(),
+        "broken.toml",
+        "name = \"x\"\n[controller\nkind = ",
+    );
+    assert_clean_failure(&oaca(&["run", &name], dir.path()), "broken.toml");
+    let name = write(dir.path(), "missing.toml", "name = \"x\"\nduration = 1.0\n");
+    assert_clean_failure(&oaca(&["run", &name], dir.path()), "controller");
+    let name = write(
+        dir.path(),
+        "waypoints.toml",
+        &GOOD
+            .replace(
+                "kind = \"circle\"",
+                "kind = \"waypoints\"\nfile = \"none.csv\"",
+            )
+            .replace("center = [1.0, 0.5]\nradius = 0.5\nperiod = 10.0\n", ""),
+    );
+    assert_clean_failure(&oaca(&["run", &name], dir.path()), "trajectory.file");
+}
+
+#[test]
+fn a_good_run_writes_its_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let name = write(dir.path(), "good.toml", GOOD);
+    let o = oaca(&["run", &name, "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("out/run.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert_eq!(
+        header,
+        "t,q1,q2,dq1,dq2,q1_ref,q2_ref,x,y,x_ref,y_ref,tau1,tau2,mode1,mode2"
+    );
+    assert_eq!(csv.lines().count(), 1 + 501);
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    // Started inside the overshoot region: OACA used CEA and did not overshoot.
+    assert!(summary["law_share"]["cea"].as_f64().unwrap() > 0.0);
+    assert!(summary["overshoot_joint"][0].as_f64().unwrap() < 1e-4);
+    assert!(
+        dir.path().join("out/tracking.png").exists()
+            && dir.path().join("out/tracking.svg").exists()
+    );
+}
+
+#[test]
+fn waypoints_from_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "path.csv",
+        "t,theta1,theta2\n0,0.3,1.2\n0.2,0.5,1.0\n",
+    );
+    let text = GOOD
+        .replace("kind = \"circle\"", "kind = \"waypoints\"\nspace = \"joint\"\ninterpolation = \"smooth\"\nfile = \"path.csv\"")
+        .replace("center = [1.0, 0.5]\nradius = 0.5\nperiod = 10.0\n", "");
+    let name = write(dir.path(), "wp.toml", &text);
+    let o = oaca(&["run", &name, "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    write(dir.path(), "path.csv", "t,theta1,theta2\n0,0.3,x\n");
+    assert_clean_failure(&oaca(&["run", &name, "--out", "out"], dir.path()), "line 2");
+}
+
+#[test]
+fn every_example_config_is_valid() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&root).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            oaca_lab::config::Experiment::from_toml(&text, &root)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            n += 1;
+        }
+    }
+    assert!(n >= 8, "found {n} examples");
+}
+
+#[test]
+fn dynamics_answers_json_and_checks_its_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = oaca(
+        &[
+            "dynamics", "--robot", "two-link", "--q", "0.3,1.1", "--v", "-0.7,0.4", "--a",
+            "2,-1.5", "--tau", "100,-20",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "joints",
+        "tau",
+        "mass_matrix",
+        "gravity_torque",
+        "bias",
+        "qdd",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    // NOTES §7: b22 = 122.5 and g2 = 245.25 cos(θ1 + θ2).
+    assert!((v["mass_matrix"][1][1].as_f64().unwrap() - 122.5).abs() < 1e-12);
+    assert!((v["gravity_torque"][1].as_f64().unwrap() - 245.25 * (1.4f64).cos()).abs() < 1e-9);
+
+    assert_clean_failure(
+        &oaca(
+            &["dynamics", "--q", "0.3", "--v", "0,0", "--a", "0,0"],
+            dir.path(),
+        ),
+        "q needs 2",
+    );
+    assert_clean_failure(
+        &oaca(
+            &["dynamics", "--q", "a,b", "--v", "0,0", "--a", "0,0"],
+            dir.path(),
+        ),
+        "--q",
+    );
+    assert_clean_failure(
+        &oaca(
+            &[
+                "dynamics", "--robot", "scara", "--q", "0,0", "--v", "0,0", "--a", "0,0",
+            ],
+            dir.path(),
+        ),
+        "--robot",
+    );
+    assert_clean_failure(
+        &oaca(
+            &[
+                "dynamics",
+                "--q",
+                "0,0",
+                "--v",
+                "0,0",
+                "--a",
+                "0,0",
+                "--gravity",
+                "1,0,0",
+            ],
+            dir.path(),
+        ),
+        "--gravity",
+    );
+
+    write(dir.path(), "batch.jsonl", "{\"q\":[0,0],\"v\":[0,0],\"a\":[0,0]}\n{\"q\":[0.1,0.2],\"v\":[1,2],\"a\":[3,4],\"tau\":[0,0]}\n");
+    let o = oaca(&["dynamics", "--batch", "batch.jsonl"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2);
+    assert!(lines[0].get("qdd").is_none() && lines[1].get("qdd").is_some());
+    write(
+        dir.path(),
+        "bad.jsonl",
+        "{\"q\":[0,0],\"v\":[0,0],\"a\":[0,0]}\nnot json\n",
+    );
+    let o = oaca(&["dynamics", "--batch", "bad.jsonl"], dir.path());
+    assert_clean_failure(&o, "line 2");
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).lines().count(),
+        1,
+        "the answers before the bad line are kept"
+    );
+}
+
+#[test]
+fn paper_writes_every_artefact() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = oaca(&["paper", "--out", "p"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let p = dir.path().join("p");
+    let table = std::fs::read_to_string(p.join("table3.csv")).unwrap();
+    let mut lines = table.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "experiment,alpha,controller,mae_x,mae_y,run"
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 6 * 4);
+    for row in rows {
+        let run = row.rsplit(',').next().unwrap();
+        assert!(p.join("runs").join(run).exists(), "missing {run}");
+    }
+    for n in 4..=11 {
+        let found = std::fs::read_dir(&p)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .any(|e| {
+                e.file_name()
+                    .to_string_lossy()
+                    .starts_with(&format!("fig{n:02}_"))
+            });
+        assert!(found, "no fig{n:02}");
+    }
+    let html = std::fs::read_to_string(p.join("report.html")).unwrap();
+    assert!(html.contains("data:image/png;base64,") && !html.contains("src=\"fig"));
+    assert!(p.join("report.md").exists());
+}
