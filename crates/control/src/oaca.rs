@@ -172,7 +172,8 @@ impl Oaca {
     pub fn update(&self, e: f64, de: f64) -> OacaCommand {
         let bound = self.accel_bound;
         let pd = pd_error_acceleration(self.alpha, e, de).clamp(-bound, bound);
-        if e.abs() <= self.position_tolerance && de.abs() <= self.alpha * self.position_tolerance {
+        let tol = self.position_tolerance;
+        if e == 0.0 || (e.abs() <= tol && de.abs() <= self.alpha * tol) {
             return OacaCommand {
                 error_acceleration: pd,
                 law: Law::Pd,

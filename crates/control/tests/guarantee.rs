@@ -111,6 +111,18 @@ proptest! {
     }
 
     #[test]
+    fn the_law_is_finite_and_within_the_bound_for_any_finite_state(
+        (alpha, h) in gains(),
+        e in prop_oneof![Just(0.0), -1e3..1e3_f64, -1e-200..1e-200_f64],
+        de in prop_oneof![Just(0.0), -1e3..1e3_f64, -1e-200..1e-200_f64],
+        bound in prop_oneof![Just(f64::INFINITY), 1e-3..1e6_f64],
+    ) {
+        let c = Oaca::new(alpha, h).unwrap().with_accel_bound(bound).unwrap().update(e, de);
+        prop_assert!(c.error_acceleration.is_finite(), "{c:?}");
+        prop_assert!(c.error_acceleration.abs() <= bound);
+    }
+
+    #[test]
     fn oaca_is_pd_where_pd_is_safe(((alpha, h), (mag, ratio)) in (gains(), (1e-3..10.0_f64, -0.4..5.0_f64))) {
         // States well outside the region, near rest: PD is applied unchanged.
         let (e0, de0) = (mag, ratio * alpha * mag * 0.1);
@@ -175,9 +187,24 @@ fn arrived_axis_uses_pd_and_never_divides_by_zero() {
         .unwrap()
         .with_position_tolerance(1e-9)
         .unwrap();
-    for &(e, de) in &[(0.0, -3.0), (1e-10, -3.0), (-1e-10, 3.0), (0.0, 0.0)] {
+    // Within the noise floor in both error and rate: arrived.
+    for &(e, de) in &[(0.0, 0.0), (1e-10, -1e-9), (-1e-10, 5e-9)] {
+        assert_eq!(oaca.update(e, de).law, Law::Pd);
+    }
+    // Exactly zero error is arrived even without a tolerance.
+    assert_eq!(
+        Oaca::new(10.0, 1e-3).unwrap().update(0.0, -3.0).law,
+        Law::Pd
+    );
+    // A tiny error still rushing at zero is braked, with a finite acceleration.
+    for &(e, de) in &[
+        (1e-10, -3.0),
+        (-1e-10, 3.0),
+        (f64::MIN_POSITIVE, -1.0),
+        (1e-300, -1e300),
+    ] {
         let c = oaca.update(e, de);
-        assert_eq!(c.law, Law::Pd);
+        assert_eq!(c.law, Law::Cea, "e={e} de={de}");
         assert!(c.error_acceleration.is_finite());
     }
 }
