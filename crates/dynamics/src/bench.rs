@@ -1,0 +1,158 @@
+//! A timing harness for `oaca bench dynamics`: RNEA, CRBA and ABA on pre-drawn random
+//! states, median over rounds.
+
+use crate::{aba, crba, rnea, Data, Model};
+use std::hint::black_box;
+use std::time::Instant;
+
+/// Calls per round, rounds and random states used by `oaca bench dynamics`.
+pub const DEFAULT_CALLS_PER_ROUND: usize = 100_000;
+pub const DEFAULT_ROUNDS: usize = 5;
+pub const DEFAULT_STATES: usize = 256;
+
+/// Median time per call, in microseconds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BenchReport {
+    pub rnea_us: f64,
+    pub crba_us: f64,
+    pub aba_us: f64,
+}
+
+impl std::fmt::Display for BenchReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "rnea {:.3} µs, crba {:.3} µs, aba {:.3} µs per call",
+            self.rnea_us, self.crba_us, self.aba_us
+        )
+    }
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a small, fixed-seed generator.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next_f64()
+    }
+}
+
+/// Random joint positions within the limits (`[-π, π]` where a joint has none), velocities
+/// within the velocity limits (±1 where none), accelerations in ±1 and torques within the
+/// effort limits (±1 where none), flattened: state `s` is `[s * nv .. (s + 1) * nv]`.
+pub fn random_states(model: &Model, states: usize, seed: u64) -> [Vec<f64>; 4] {
+    let mut rng = SplitMix64::new(seed);
+    let nv = model.nv();
+    let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(states * nv));
+    let bound = |b: f64| if b.is_finite() && b > 0.0 { b } else { 1.0 };
+    for _ in 0..states {
+        for j in model.joints() {
+            let l = &j.limits;
+            let (lo, hi) = if l.lower.is_finite() && l.upper.is_finite() && l.upper > l.lower {
+                (l.lower, l.upper)
+            } else {
+                (-std::f64::consts::PI, std::f64::consts::PI)
+            };
+            out[0].push(rng.uniform(lo, hi));
+            let v = bound(l.velocity);
+            out[1].push(rng.uniform(-v, v));
+            out[2].push(rng.uniform(-1.0, 1.0));
+            let e = bound(l.effort);
+            out[3].push(rng.uniform(-e, e));
+        }
+    }
+    out
+}
+
+fn median(mut x: Vec<f64>) -> f64 {
+    x.sort_by(|a, b| a.total_cmp(b));
+    let n = x.len();
+    if n % 2 == 1 {
+        x[n / 2]
+    } else {
+        0.5 * (x[n / 2 - 1] + x[n / 2])
+    }
+}
+
+fn state(x: &[f64], s: usize, nv: usize) -> &[f64] {
+    &x[s * nv..(s + 1) * nv]
+}
+
+/// Runs `op(s)` for `calls` calls, cycling `s` over `0..states`; microseconds per call.
+fn time_calls(calls: usize, states: usize, mut op: impl FnMut(usize)) -> f64 {
+    let start = Instant::now();
+    let mut s = 0;
+    for _ in 0..calls {
+        op(s);
+        s += 1;
+        if s == states {
+            s = 0;
+        }
+    }
+    start.elapsed().as_secs_f64() * 1e6 / calls as f64
+}
+
+/// Times `rnea`, `crba` and `aba`: `calls_per_round` calls per round, cycling over
+/// `states` random states, `rounds` rounds (interleaved), median per call.
+pub fn bench(model: &Model, calls_per_round: usize, rounds: usize, states: usize) -> BenchReport {
+    let (calls, rounds, states) = (calls_per_round.max(1), rounds.max(1), states.max(1));
+    let nv = model.nv();
+    let [qs, vs, acc, taus] = random_states(model, states, 0x0ACA_D1A5);
+    let mut data = Data::new(model);
+    let round = |data: &mut Data, calls: usize| -> [f64; 3] {
+        let r = time_calls(calls, states, |s| {
+            black_box(rnea(
+                model,
+                data,
+                black_box(state(&qs, s, nv)),
+                black_box(state(&vs, s, nv)),
+                black_box(state(&acc, s, nv)),
+            ));
+        });
+        let c = time_calls(calls, states, |s| {
+            black_box(crba(model, data, black_box(state(&qs, s, nv))));
+        });
+        let a = time_calls(calls, states, |s| {
+            black_box(aba(
+                model,
+                data,
+                black_box(state(&qs, s, nv)),
+                black_box(state(&vs, s, nv)),
+                black_box(state(&taus, s, nv)),
+            ));
+        });
+        [r, c, a]
+    };
+    round(&mut data, (calls / 10).max(1)); // warm-up
+    let mut samples: [Vec<f64>; 3] = Default::default();
+    for _ in 0..rounds {
+        for (s, t) in samples.iter_mut().zip(round(&mut data, calls)) {
+            s.push(t);
+        }
+    }
+    let [r, c, a] = samples;
+    BenchReport {
+        rnea_us: median(r),
+        crba_us: median(c),
+        aba_us: median(a),
+    }
+}
