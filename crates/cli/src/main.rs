@@ -1,6 +1,8 @@
 //! `oaca`: wires the library layers to the command line. All the work is in oaca-lab.
 
 use clap::{Parser, Subcommand};
+use nalgebra::Vector3;
+use oaca_dynamics::{Model, UrdfRobot};
 use oaca_lab::config::Experiment;
 use oaca_lab::figures::run_figure;
 use oaca_lab::output::{run_csv, write_atomic};
@@ -41,13 +43,34 @@ enum Command {
     },
     /// Print the dynamics of a robot at one state as JSON.
     Dynamics(DynamicsArgs),
+    /// Time the dynamics algorithms.
+    #[command(subcommand)]
+    Bench(BenchCommand),
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// RNEA, CRBA (full symmetric matrix) and ABA of a URDF robot: ~100k calls over 256
+    /// random states within the joint limits, median of 5 rounds. The last line is JSON.
+    Dynamics {
+        #[arg(long)]
+        urdf: PathBuf,
+        /// Calls per round.
+        #[arg(long, default_value_t = 100_000)]
+        calls: usize,
+        #[arg(long, default_value_t = 5)]
+        rounds: usize,
+    },
 }
 
 #[derive(clap::Args)]
 struct DynamicsArgs {
     /// A built-in robot: two-link (the paper's arm).
-    #[arg(long, default_value = "two-link")]
+    #[arg(long, default_value = "two-link", conflicts_with = "urdf")]
     robot: String,
+    /// A URDF robot instead: joints in depth-first order, gravity (0, 0, -9.81) by default.
+    #[arg(long)]
+    urdf: Option<PathBuf>,
     /// Joint positions, comma-separated.
     #[arg(long, allow_hyphen_values = true, required_unless_present = "batch")]
     q: Option<String>,
@@ -60,7 +83,7 @@ struct DynamicsArgs {
     /// Joint torques: adds forward dynamics (`qdd`).
     #[arg(long, allow_hyphen_values = true)]
     tau: Option<String>,
-    /// Gravity vector GX,GY,GZ (m/s²). For the two-link arm only (0, -g, 0) is meaningful.
+    /// Gravity vector GX,GY,GZ (m/s²). The two-link arm takes only (0, -g, 0).
     #[arg(long, allow_hyphen_values = true)]
     gravity: Option<String>,
     /// One JSON object {"q":[..],"v":[..],"a":[..],"tau":[..]} per line; one answer per line.
@@ -74,6 +97,11 @@ fn main() -> ExitCode {
         Command::Paper { out } => paper(&out),
         Command::Run { config, out } => run_one(&config, out),
         Command::Dynamics(args) => dynamics(&args),
+        Command::Bench(BenchCommand::Dynamics {
+            urdf,
+            calls,
+            rounds,
+        }) => bench_dynamics(&urdf, calls, rounds),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -209,6 +237,16 @@ fn robot(args: &DynamicsArgs) -> Result<Box<dyn Robot>, String> {
             return Err("--gravity needs three finite numbers GX,GY,GZ".into());
         }
     }
+    if let Some(path) = &args.urdf {
+        let bad = |e: oaca_dynamics::ModelError| format!("--urdf {}: {e}", path.display());
+        let mut model = Model::from_urdf_file(path).map_err(bad)?;
+        if let Some(g) = gravity {
+            model
+                .set_gravity(Vector3::new(g[0], g[1], g[2]))
+                .map_err(bad)?;
+        }
+        return Ok(Box::new(UrdfRobot::new(model)));
+    }
     match args.robot.as_str() {
         "two-link" => {
             let mut params = TwoLinkParams::default();
@@ -224,4 +262,26 @@ fn robot(args: &DynamicsArgs) -> Result<Box<dyn Robot>, String> {
             "--robot: unknown robot {other:?} (known: two-link)"
         )),
     }
+}
+
+fn bench_dynamics(urdf: &Path, calls: usize, rounds: usize) -> Result<(), String> {
+    if calls == 0 || rounds == 0 {
+        return Err("--calls and --rounds must be positive".into());
+    }
+    let model =
+        Model::from_urdf_file(urdf).map_err(|e| format!("--urdf {}: {e}", urdf.display()))?;
+    println!(
+        "{}: nv = {}, {calls} calls per round over 256 random states, median of {rounds} rounds",
+        urdf.display(),
+        model.nv()
+    );
+    let r = oaca_dynamics::bench(&model, calls, rounds, 256);
+    println!("rnea {:>8.3} us/call", r.rnea_us);
+    println!("crba {:>8.3} us/call (full symmetric matrix)", r.crba_us);
+    println!("aba  {:>8.3} us/call", r.aba_us);
+    println!(
+        "{}",
+        serde_json::json!({"rnea_us": r.rnea_us, "crba_us": r.crba_us, "aba_us": r.aba_us})
+    );
+    Ok(())
 }

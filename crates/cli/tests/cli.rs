@@ -328,3 +328,246 @@ fn paper_writes_every_artefact() {
     assert!(html.contains("data:image/png;base64,") && !html.contains("src=\"fig"));
     assert!(p.join("report.md").exists());
 }
+
+fn urdf(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../dynamics/tests/urdf")
+        .join(name)
+        .to_string_lossy()
+        .into_owned()
+}
+
+#[test]
+fn dynamics_of_a_urdf_robot() {
+    let dir = tempfile::tempdir().unwrap();
+    let ur5 = urdf("ur5_robot.urdf");
+    let zeros = "0,0,0,0,0,0";
+    let o = oaca(
+        &[
+            "dynamics",
+            "--urdf",
+            &ur5,
+            "--q",
+            "0,-1.2,1.6,-1.9,-1.5,0",
+            "--v",
+            zeros,
+            "--a",
+            zeros,
+            "--tau",
+            zeros,
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["joints"].as_array().unwrap().len(), 6);
+    // At rest with zero acceleration, inverse dynamics is the gravity torque.
+    for j in 0..6 {
+        let (tau, g) = (
+            v["tau"][j].as_f64().unwrap(),
+            v["gravity_torque"][j].as_f64().unwrap(),
+        );
+        assert!((tau - g).abs() < 1e-12, "joint {j}: {tau} vs {g}");
+    }
+    // No gravity, no torque, at rest: nothing moves.
+    let o = oaca(
+        &[
+            "dynamics",
+            "--urdf",
+            &ur5,
+            "--q",
+            zeros,
+            "--v",
+            zeros,
+            "--a",
+            zeros,
+            "--tau",
+            zeros,
+            "--gravity",
+            "0,0,0",
+        ],
+        dir.path(),
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["qdd"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|x| x.as_f64().unwrap().abs() < 1e-12));
+
+    write(dir.path(), "bad.urdf", "<robot name=\"r\"><link name=\"a\"/><joint name=\"j\" type=\"revolute\"><parent link=\"nope\"/><child link=\"a\"/><axis xyz=\"0 0 1\"/></joint></robot>");
+    assert_clean_failure(
+        &oaca(
+            &[
+                "dynamics", "--urdf", "bad.urdf", "--q", "0", "--v", "0", "--a", "0",
+            ],
+            dir.path(),
+        ),
+        "nope",
+    );
+    write(dir.path(), "junk.urdf", "this is not xml");
+    assert_clean_failure(
+        &oaca(
+            &[
+                "dynamics",
+                "--urdf",
+                "junk.urdf",
+                "--q",
+                "0",
+                "--v",
+                "0",
+                "--a",
+                "0",
+            ],
+            dir.path(),
+        ),
+        "junk.urdf",
+    );
+    assert_clean_failure(
+        &oaca(
+            &[
+                "dynamics",
+                "--urdf",
+                "missing.urdf",
+                "--q",
+                "0",
+                "--v",
+                "0",
+                "--a",
+                "0",
+            ],
+            dir.path(),
+        ),
+        "missing.urdf",
+    );
+}
+
+#[test]
+fn the_two_link_urdf_differs_from_the_closed_form_by_the_rotor_terms_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = ["--q", "0.3,1.1", "--v", "-0.7,0.4", "--a", "2,-1.5"];
+    let closed = oaca(
+        &[&["dynamics", "--robot", "two-link"][..], &args].concat(),
+        dir.path(),
+    );
+    let general = oaca(
+        &[
+            &[
+                "dynamics",
+                "--urdf",
+                &urdf("two_link.urdf"),
+                "--gravity",
+                "0,-9.81,0",
+            ][..],
+            &args,
+        ]
+        .concat(),
+        dir.path(),
+    );
+    assert!(
+        closed.status.success() && general.status.success(),
+        "{}",
+        stderr(&general)
+    );
+    let (c, g): (serde_json::Value, serde_json::Value) = (
+        serde_json::from_slice(&closed.stdout).unwrap(),
+        serde_json::from_slice(&general.stdout).unwrap(),
+    );
+    // Gravity does not involve the rotors at all.
+    for j in 0..2 {
+        let (a, b) = (
+            c["gravity_torque"][j].as_f64().unwrap(),
+            g["gravity_torque"][j].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() < 1e-9, "g{j}: {a} vs {b}");
+    }
+    // A URDF has no rotors (Pinocchio's armature is zero too): the mass matrices differ by
+    // exactly the rotor terms of NOTES §7, k_r² I_m on the diagonal and k_r2 I_m2 in b12.
+    let b = |v: &serde_json::Value, i: usize, j: usize| v["mass_matrix"][i][j].as_f64().unwrap();
+    for (i, j, rotor) in [(0, 0, 100.0), (0, 1, 1.0), (1, 0, 1.0), (1, 1, 100.0)] {
+        let d = b(&c, i, j) - b(&g, i, j);
+        assert!(
+            (d - rotor).abs() < 1e-9,
+            "b{}{}: closed form - URDF = {d}, expected {rotor}",
+            i + 1,
+            j + 1
+        );
+    }
+}
+
+#[test]
+fn bench_dynamics_ends_with_one_json_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = oaca(
+        &[
+            "bench",
+            "dynamics",
+            "--urdf",
+            &urdf("ur5_robot.urdf"),
+            "--calls",
+            "200",
+            "--rounds",
+            "2",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let last: serde_json::Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
+    for key in ["rnea_us", "crba_us", "aba_us"] {
+        assert!(last[key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    assert_clean_failure(
+        &oaca(&["bench", "dynamics", "--urdf", "none.urdf"], dir.path()),
+        "none.urdf",
+    );
+}
+
+#[test]
+fn urdf_examples_run_and_oaca_stops_where_pd_overshoots() {
+    let dir = tempfile::tempdir().unwrap();
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let text = std::fs::read_to_string(examples.join("ur5_joint_steps.toml")).unwrap();
+    let mut overshoot = Vec::new();
+    for kind in ["oaca", "pd"] {
+        let config = examples.join(format!(".test-{kind}.toml"));
+        std::fs::write(
+            &config,
+            text.replace("kind = \"oaca\"", &format!("kind = \"{kind}\"")),
+        )
+        .unwrap();
+        let o = oaca(
+            &["run", &config.to_string_lossy(), "--out", kind],
+            dir.path(),
+        );
+        std::fs::remove_file(&config).unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        let csv = std::fs::read_to_string(dir.path().join(kind).join("run.csv")).unwrap();
+        assert!(
+            csv.starts_with("t,q1,q2,q3,q4,q5,q6,dq1,"),
+            "{}",
+            csv.lines().next().unwrap()
+        );
+        let s: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join(kind).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        overshoot.push(
+            s["overshoot_joint"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .fold(0.0, f64::max),
+        );
+    }
+    assert!(overshoot[0] < 1e-4, "OACA overshoot {}", overshoot[0]);
+    assert!(overshoot[1] > 1e-3, "PD overshoot {}", overshoot[1]);
+    for name in ["ur5_task_circle.toml", "panda_task_circle.toml"] {
+        let o = oaca(
+            &["run", &examples.join(name).to_string_lossy(), "--out", name],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+    }
+}

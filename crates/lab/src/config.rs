@@ -60,11 +60,17 @@ fn default_substeps() -> usize {
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RobotConfig {
-    /// `two-link` (the paper's arm, the default).
-    #[serde(default)]
-    pub model: RobotModel,
-    /// Gravity along -y (m/s²) for the two-link arm.
-    pub gravity: Option<f64>,
+    /// A built-in model: `two-link` (the paper's arm, the default without `urdf`).
+    pub model: Option<RobotModel>,
+    /// A URDF file (relative to the config file).
+    pub urdf: Option<PathBuf>,
+    /// URDF only: the link that carries the tool point (default: the last link).
+    pub tool: Option<String>,
+    /// URDF only: the tool point in that link's frame (m).
+    pub tool_offset: Option<Vec<f64>>,
+    /// Gravity vector (m/s²). Default (0, -9.81, 0) for the planar arm, (0, 0, -9.81)
+    /// for URDF robots.
+    pub gravity: Option<Vec<f64>>,
 }
 
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
@@ -78,7 +84,7 @@ pub enum RobotModel {
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct PlantConfig {
-    /// A point mass at the tip (kg) that the controller does not know about.
+    /// A point mass at the tool point (kg) that the controller does not know about.
     #[serde(default)]
     pub payload: f64,
     /// Factor on every link and rotor mass and inertia of the plant.
@@ -152,6 +158,9 @@ pub struct ControllerConfig {
     /// axis counts as arrived and PD applies.
     #[serde(default = "default_tolerance")]
     pub position_tolerance: f64,
+    /// Task space: damping λ of the pseudo-inverse `Jᵀ(J Jᵀ + λ² I)⁻¹` (default 0 for a
+    /// square Jacobian, 1e-3 for a redundant arm).
+    pub damping: Option<f64>,
 }
 
 fn default_tolerance() -> f64 {
@@ -214,6 +223,11 @@ pub struct InitialConfig {
     /// `ė0`, likewise.
     #[serde(default = "zero")]
     pub error_rate: Vec<f64>,
+    /// Instead of an error: the joint posture at t = 0 (needed for task-space control of
+    /// a URDF robot, which has no analytic inverse kinematics).
+    pub q: Option<Vec<f64>>,
+    /// With `q`: the joint rates at t = 0 (default zero).
+    pub dq: Option<Vec<f64>>,
 }
 
 fn zero() -> Vec<f64> {
@@ -225,12 +239,14 @@ impl Default for InitialConfig {
         Self {
             error: zero(),
             error_rate: zero(),
+            q: None,
+            dq: None,
         }
     }
 }
 
 /// Most samples a run may have, to refuse a typo like `period = 1e-9` up front.
-pub const MAX_SAMPLES: f64 = 2e7;
+pub const MAX_SAMPLES: f64 = 5e6;
 
 impl Experiment {
     /// Parses TOML; relative trajectory files are resolved against `base`.
@@ -254,6 +270,11 @@ impl Experiment {
                 *f = base.join(&*f);
             }
         }
+        if let Some(f) = &mut exp.robot.urdf {
+            if f.is_relative() {
+                *f = base.join(&*f);
+            }
+        }
         if let Some(dir) = &exp.output {
             if dir.as_os_str().is_empty() {
                 return Err(ConfigError::new("output", "must be a directory path"));
@@ -263,7 +284,8 @@ impl Experiment {
         Ok(exp)
     }
 
-    /// Checks every value; the first problem found is returned with its field.
+    /// Checks every value that does not depend on the robot; the first problem found is
+    /// returned with its field. [`Experiment::check_sizes`] does the rest.
     pub fn validate(&self) -> Result<(), ConfigError> {
         if self.name.trim().is_empty() || self.name.contains(['/', '\\']) {
             return Err(ConfigError::new(
@@ -289,26 +311,67 @@ impl Experiment {
                 format!("must be between 1 and 1000, got {}", self.substeps),
             ));
         }
-        if let Some(g) = self.robot.gravity {
-            non_negative("robot.gravity", g)?;
-        }
-        let dof = 2;
+        self.validate_robot()?;
         non_negative("plant.payload", self.plant.payload)?;
         if let Some(s) = self.plant.mass_scale {
             positive("plant.mass_scale", s)?;
         }
-        if let Some(limit) = &self.plant.torque_limit {
-            per_axis("plant.torque_limit", limit, dof, false)?;
-            for (i, &v) in limit.iter().enumerate() {
-                positive(&format!("plant.torque_limit[{i}]"), v)?;
+        for (i, &v) in self.plant.torque_limit.iter().flatten().enumerate() {
+            positive(&format!("plant.torque_limit[{i}]"), v)?;
+        }
+        for (i, &v) in self.plant.damping.iter().flatten().enumerate() {
+            non_negative(&format!("plant.damping[{i}]"), v)?;
+        }
+        self.validate_controller()?;
+        self.validate_trajectory()?;
+        let i = &self.initial;
+        if i.dq.is_some() && i.q.is_none() {
+            return Err(ConfigError::new("initial.dq", "needs initial.q"));
+        }
+        let lists = [
+            ("initial.error", Some(&i.error)),
+            ("initial.error_rate", Some(&i.error_rate)),
+            ("initial.q", i.q.as_ref()),
+            ("initial.dq", i.dq.as_ref()),
+        ];
+        for (name, v) in lists {
+            if let Some(k) = v.and_then(|v| v.iter().position(|x| !x.is_finite())) {
+                return Err(ConfigError::new(format!("{name}[{k}]"), "must be finite"));
             }
         }
-        if let Some(d) = &self.plant.damping {
-            per_axis("plant.damping", d, dof, false)?;
-            for (i, &v) in d.iter().enumerate() {
-                non_negative(&format!("plant.damping[{i}]"), v)?;
+        Ok(())
+    }
+
+    fn validate_robot(&self) -> Result<(), ConfigError> {
+        let r = &self.robot;
+        if r.model.is_some() && r.urdf.is_some() {
+            return Err(ConfigError::new(
+                "robot",
+                "give either model or urdf, not both",
+            ));
+        }
+        if r.urdf.is_none() && (r.tool.is_some() || r.tool_offset.is_some()) {
+            return Err(ConfigError::new(
+                "robot.tool",
+                "applies to URDF robots only",
+            ));
+        }
+        if let Some(o) = &r.tool_offset {
+            fixed_length("robot.tool_offset", o, 3)?;
+        }
+        if let Some(g) = &r.gravity {
+            fixed_length("robot.gravity", g, 3)?;
+            if r.urdf.is_none() && (g[0] != 0.0 || g[2] != 0.0 || g[1] > 0.0) {
+                return Err(ConfigError::new(
+                    "robot.gravity",
+                    "the two-link arm moves in the x-y plane with gravity along -y: give [0, -g, 0]",
+                ));
             }
         }
+        Ok(())
+    }
+
+    fn validate_controller(&self) -> Result<(), ConfigError> {
         let c = &self.controller;
         positive("controller.alpha", c.alpha)?;
         if c.alpha * self.period >= 2.0 {
@@ -320,7 +383,6 @@ impl Experiment {
                 ),
             ));
         }
-        let axes = 2;
         if let Some(bound) = &c.accel_bound {
             if c.kind != ControllerKind::Oaca {
                 return Err(ConfigError::new(
@@ -328,7 +390,6 @@ impl Experiment {
                     "applies to OACA only",
                 ));
             }
-            per_axis("controller.accel_bound", bound, axes, true)?;
             for (i, &v) in bound.iter().enumerate() {
                 if v.is_nan() || v <= 0.0 {
                     return Err(ConfigError::new(
@@ -339,6 +400,15 @@ impl Experiment {
             }
         }
         non_negative("controller.position_tolerance", c.position_tolerance)?;
+        if let Some(d) = c.damping {
+            non_negative("controller.damping", d)?;
+            if c.space != SpaceConfig::Task {
+                return Err(ConfigError::new(
+                    "controller.damping",
+                    "applies to task space only",
+                ));
+            }
+        }
         if !c.kind.is_model_based() && c.space == SpaceConfig::Task {
             return Err(ConfigError::new(
                 "controller.space",
@@ -354,17 +424,6 @@ impl Experiment {
                 "a task-space controller needs a task-space trajectory",
             ));
         }
-        self.validate_trajectory()?;
-        per_axis("initial.error", &self.initial.error, axes, true)?;
-        per_axis("initial.error_rate", &self.initial.error_rate, axes, true)?;
-        for (name, v) in [
-            ("initial.error", &self.initial.error),
-            ("initial.error_rate", &self.initial.error_rate),
-        ] {
-            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                return Err(ConfigError::new(format!("{name}[{i}]"), "must be finite"));
-            }
-        }
         Ok(())
     }
 
@@ -376,10 +435,10 @@ impl Experiment {
                 period,
                 phase,
             } => {
-                if center.len() != 2 {
+                if !(2..=3).contains(&center.len()) {
                     return Err(ConfigError::new(
                         "trajectory.center",
-                        format!("needs 2 values (x, y), got {}", center.len()),
+                        format!("needs 2 values (x, y) or 3 (x, y, z), got {}", center.len()),
                     ));
                 }
                 for (i, &v) in center.iter().enumerate() {
@@ -398,25 +457,66 @@ impl Experiment {
                     "trajectory",
                     "waypoints need points or a file",
                 )),
-                (Some(p), None) => {
-                    if p.is_empty() {
+                (Some(p), None) if p.is_empty() => Err(ConfigError::new(
+                    "trajectory.points",
+                    "needs at least one point",
+                )),
+                _ => Ok(()),
+            },
+        }
+    }
+
+    /// The checks that need the robot: the length of every per-joint and per-axis list.
+    pub fn check_sizes(&self, dof: usize, task_dim: usize) -> Result<(), ConfigError> {
+        let dim = |space: SpaceConfig| match space {
+            SpaceConfig::Joint => dof,
+            SpaceConfig::Task => task_dim,
+        };
+        let axes = dim(self.controller.space);
+        for (name, v) in [
+            ("plant.torque_limit", &self.plant.torque_limit),
+            ("plant.damping", &self.plant.damping),
+        ] {
+            if let Some(v) = v {
+                per_axis(name, v, dof, false)?;
+            }
+        }
+        if let Some(b) = &self.controller.accel_bound {
+            per_axis("controller.accel_bound", b, axes, true)?;
+        }
+        per_axis("initial.error", &self.initial.error, axes, true)?;
+        per_axis("initial.error_rate", &self.initial.error_rate, axes, true)?;
+        if let Some(q) = &self.initial.q {
+            per_axis("initial.q", q, dof, false)?;
+        }
+        if let Some(dq) = &self.initial.dq {
+            per_axis("initial.dq", dq, dof, false)?;
+        }
+        let traj_dim = dim(self.trajectory.space());
+        match &self.trajectory {
+            TrajectoryConfig::Circle { center, .. } if center.len() != task_dim => {
+                Err(ConfigError::new(
+                    "trajectory.center",
+                    format!(
+                        "needs {task_dim} values for this robot's tool, got {}",
+                        center.len()
+                    ),
+                ))
+            }
+            TrajectoryConfig::Waypoints {
+                points: Some(p), ..
+            } => {
+                for (i, row) in p.iter().enumerate() {
+                    if row.len() != traj_dim + 1 {
                         return Err(ConfigError::new(
-                            "trajectory.points",
-                            "needs at least one point",
+                            format!("trajectory.points[{i}]"),
+                            format!("needs [t, {traj_dim} values], got {} values", row.len()),
                         ));
                     }
-                    for (i, row) in p.iter().enumerate() {
-                        if row.len() != 3 {
-                            return Err(ConfigError::new(
-                                format!("trajectory.points[{i}]"),
-                                format!("needs [t, v1, v2], got {} values", row.len()),
-                            ));
-                        }
-                    }
-                    Ok(())
                 }
-                (None, Some(_)) => Ok(()),
-            },
+                Ok(())
+            }
+            _ => Ok(()),
         }
     }
 
@@ -457,6 +557,19 @@ fn non_negative(field: &str, v: f64) -> Result<(), ConfigError> {
             field,
             format!("must be finite and non-negative, got {v}"),
         ))
+    }
+}
+
+fn fixed_length(field: &str, values: &[f64], n: usize) -> Result<(), ConfigError> {
+    if values.len() != n {
+        return Err(ConfigError::new(
+            field,
+            format!("needs {n} values, got {}", values.len()),
+        ));
+    }
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(ConfigError::new(format!("{field}[{i}]"), "must be finite")),
+        None => Ok(()),
     }
 }
 

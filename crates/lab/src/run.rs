@@ -4,13 +4,14 @@ use crate::config::{
     ConfigError, ControllerKind, Experiment, InterpolationConfig, SpaceConfig, TrajectoryConfig,
 };
 use crate::metrics::RunMetrics;
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::Vector3;
 use oaca_control::Oaca;
-use oaca_robot::{Elbow, TwoLinkArm, TwoLinkParams};
+use oaca_dynamics::{Inertia, Model, UrdfRobot};
+use oaca_robot::{Elbow, Robot, TwoLinkArm, TwoLinkParams};
 use oaca_sim::trajectory::{Ellipse, Interpolation, TwoLinkJointPath, Waypoints};
 use oaca_sim::{
-    simulate, ComputedTorque, Controller, ErrorLaw, IndependentJoint, Plant, Record, SimError,
-    SimOptions, Space, Trajectory,
+    simulate, ComputedTorque, Controller, ErrorLaw, IndependentJoint, Plant, Posture, Record,
+    SimError, SimOptions, Space, Trajectory,
 };
 use std::path::Path;
 use std::time::Instant;
@@ -29,22 +30,131 @@ pub struct RunOutput {
 /// The elbow branch used for every inverse-kinematics call of the two-link arm.
 pub const ELBOW: Elbow = Elbow::Down;
 
+/// Damping of the task-space pseudo-inverse for a redundant arm, unless configured.
+pub const REDUNDANT_DAMPING: f64 = 1e-3;
+
+/// The robot an experiment names, before its copies for controller and plant are made.
+enum Arm {
+    TwoLink(TwoLinkParams),
+    Urdf(Box<UrdfRobot>),
+}
+
+impl Arm {
+    fn load(exp: &Experiment) -> Result<Self, ConfigError> {
+        let r = &exp.robot;
+        match &r.urdf {
+            None => {
+                let mut p = TwoLinkParams::default();
+                if let Some(g) = &r.gravity {
+                    p.g = -g[1];
+                }
+                Ok(Arm::TwoLink(p))
+            }
+            Some(path) => {
+                let bad = |e: oaca_dynamics::ModelError| {
+                    ConfigError::new("robot.urdf", format!("{}: {e}", path.display()))
+                };
+                let mut model = Model::from_urdf_file(path).map_err(bad)?;
+                model
+                    .set_gravity(
+                        r.gravity
+                            .as_ref()
+                            .map_or(Vector3::new(0.0, 0.0, -9.81), |g| {
+                                Vector3::new(g[0], g[1], g[2])
+                            }),
+                    )
+                    .map_err(bad)?;
+                let mut robot = UrdfRobot::new(model);
+                if r.tool.is_some() || r.tool_offset.is_some() {
+                    let link = r
+                        .tool
+                        .clone()
+                        .unwrap_or_else(|| robot.tool_link().to_string());
+                    let o = r.tool_offset.as_deref().unwrap_or(&[0.0; 3]);
+                    robot
+                        .set_tool(&link, Vector3::new(o[0], o[1], o[2]))
+                        .map_err(|e| ConfigError::new("robot.tool", e.to_string()))?;
+                }
+                Ok(Arm::Urdf(Box::new(robot)))
+            }
+        }
+    }
+
+    fn model(&self) -> Box<dyn Robot> {
+        match self {
+            Arm::TwoLink(p) => Box::new(TwoLinkArm::new(*p)),
+            Arm::Urdf(r) => r.clone(),
+        }
+    }
+
+    fn two_link(&self) -> Option<TwoLinkArm> {
+        match self {
+            Arm::TwoLink(p) => Some(TwoLinkArm::new(*p)),
+            Arm::Urdf(_) => None,
+        }
+    }
+
+    /// The simulated plant: the model with the mismatch the controller does not know.
+    fn plant(&self, exp: &Experiment) -> Result<Box<dyn Robot>, ConfigError> {
+        let pc = &exp.plant;
+        match self {
+            Arm::TwoLink(p) => {
+                let mut p = *p;
+                if let Some(s) = pc.mass_scale {
+                    for v in [
+                        &mut p.m_l1,
+                        &mut p.m_l2,
+                        &mut p.i_l1,
+                        &mut p.i_l2,
+                        &mut p.m_m1,
+                        &mut p.m_m2,
+                        &mut p.i_m1,
+                        &mut p.i_m2,
+                    ] {
+                        *v *= s;
+                    }
+                }
+                Ok(Box::new(TwoLinkArm::new(p.with_tip_payload(pc.payload))))
+            }
+            Arm::Urdf(r) => {
+                let mut r = r.clone();
+                let bad = |field: &'static str| {
+                    move |e: oaca_dynamics::ModelError| ConfigError::new(field, e.to_string())
+                };
+                if let Some(s) = pc.mass_scale {
+                    let links: Vec<String> =
+                        r.model().links().iter().map(|l| l.name.clone()).collect();
+                    for link in links {
+                        r.model_mut()
+                            .scale_link_mass(&link, s)
+                            .map_err(bad("plant.mass_scale"))?;
+                    }
+                }
+                if pc.payload > 0.0 {
+                    let (link, offset) = (r.tool_link().to_string(), r.tool_offset());
+                    r.model_mut()
+                        .add_payload(&link, Inertia::point_mass(pc.payload, offset))
+                        .map_err(bad("plant.payload"))?;
+                }
+                Ok(r)
+            }
+        }
+    }
+}
+
 pub fn run(exp: &Experiment) -> Result<RunOutput, ConfigError> {
     exp.validate()?;
-    let mut params = TwoLinkParams::default();
-    if let Some(g) = exp.robot.gravity {
-        params.g = g;
-    }
-    let model = TwoLinkArm::new(params);
-    let plant_arm = TwoLinkArm::new(plant_params(params, exp));
+    let arm = Arm::load(exp)?;
+    let model = arm.model();
+    exp.check_sizes(model.dof(), model.task_dim())?;
     let space = match exp.controller.space {
         SpaceConfig::Joint => Space::Joint,
         SpaceConfig::Task => Space::Task,
     };
-    let reference = reference(exp, &model, space)?;
-    let (q0, dq0) = initial_state(exp, &model, space, reference.as_ref())?;
-    let mut controller = controller(exp, model.clone(), space, reference.as_ref())?;
-    let mut plant = Plant::new(plant_arm);
+    let reference = reference(exp, &arm, model.as_ref(), space)?;
+    let (q0, dq0) = initial_state(exp, &arm, space, reference.as_ref())?;
+    let mut controller = controller(exp, arm.model(), space, reference.as_ref(), &q0)?;
+    let mut plant = Plant::new(arm.plant(exp)?);
     if let Some(d) = &exp.plant.damping {
         plant.damping.copy_from_slice(d);
     }
@@ -65,8 +175,8 @@ pub fn run(exp: &Experiment) -> Result<RunOutput, ConfigError> {
     )
     .map_err(|m| ConfigError::new("experiment", m))?;
     let seconds = start.elapsed().as_secs_f64();
-    if space == Space::Task {
-        fill_joint_reference(&mut record, &model);
+    if let (Space::Task, Some(two_link)) = (space, arm.two_link()) {
+        fill_joint_reference(&mut record, &two_link);
     }
     let metrics = RunMetrics::of(&record);
     Ok(RunOutput {
@@ -78,28 +188,11 @@ pub fn run(exp: &Experiment) -> Result<RunOutput, ConfigError> {
     })
 }
 
-fn plant_params(mut p: TwoLinkParams, exp: &Experiment) -> TwoLinkParams {
-    if let Some(s) = exp.plant.mass_scale {
-        for v in [
-            &mut p.m_l1,
-            &mut p.m_l2,
-            &mut p.i_l1,
-            &mut p.i_l2,
-            &mut p.m_m1,
-            &mut p.m_m2,
-            &mut p.i_m1,
-            &mut p.i_m2,
-        ] {
-            *v *= s;
-        }
-    }
-    p.with_tip_payload(exp.plant.payload)
-}
-
 /// The reference in the controller's space.
 fn reference(
     exp: &Experiment,
-    arm: &TwoLinkArm,
+    arm: &Arm,
+    model: &dyn Robot,
     space: Space,
 ) -> Result<Box<dyn Trajectory>, ConfigError> {
     let (traj, traj_space): (Box<dyn Trajectory>, SpaceConfig) = match &exp.trajectory {
@@ -109,14 +202,20 @@ fn reference(
             period,
             phase,
         } => {
-            let ellipse = Ellipse {
-                center: center.clone(),
-                u: vec![*radius, 0.0],
-                v: vec![0.0, *radius],
-                period: *period,
-                phase: *phase,
-            };
-            (Box::new(ellipse), SpaceConfig::Task)
+            let mut u = vec![0.0; center.len()];
+            let mut v = vec![0.0; center.len()];
+            u[0] = *radius;
+            v[1] = *radius;
+            (
+                Box::new(Ellipse {
+                    center: center.clone(),
+                    u,
+                    v,
+                    period: *period,
+                    phase: *phase,
+                }),
+                SpaceConfig::Task,
+            )
         }
         TrajectoryConfig::Waypoints {
             space,
@@ -124,10 +223,19 @@ fn reference(
             points,
             file,
         } => {
+            let dim = match space {
+                SpaceConfig::Joint => model.dof(),
+                SpaceConfig::Task => model.task_dim(),
+            };
             let rows = match (points, file) {
                 (Some(p), _) => p.clone(),
-                (None, Some(f)) => read_waypoints(f)?,
-                (None, None) => unreachable!("validated"),
+                (None, Some(f)) => read_waypoints(f, dim)?,
+                (None, None) => {
+                    return Err(ConfigError::new(
+                        "trajectory",
+                        "waypoints need points or a file",
+                    ))
+                }
             };
             let interpolation = match interpolation {
                 InterpolationConfig::Hold => Interpolation::Hold,
@@ -136,24 +244,27 @@ fn reference(
             };
             let times = rows.iter().map(|r| r[0]).collect();
             let values = rows.iter().flat_map(|r| r[1..].iter().copied()).collect();
-            let w = Waypoints::new(times, values, 2, interpolation)
+            let w = Waypoints::new(times, values, dim, interpolation)
                 .map_err(|m| ConfigError::new("trajectory.points", m))?;
             (Box::new(w), *space)
         }
     };
-    match (space, traj_space) {
-        (Space::Joint, SpaceConfig::Task) => {
-            let path =
-                TwoLinkJointPath::new(traj, arm.clone(), ELBOW, exp.duration, exp.period.max(1e-3))
-                    .map_err(|m| ConfigError::new("trajectory", m))?;
+    match (space, traj_space, arm.two_link()) {
+        (Space::Joint, SpaceConfig::Task, Some(two_link)) => {
+            let path = TwoLinkJointPath::new(traj, two_link, ELBOW, exp.duration, exp.period.max(1e-3))
+                .map_err(|m| ConfigError::new("trajectory", m))?;
             Ok(Box::new(path))
         }
+        (Space::Joint, SpaceConfig::Task, None) => Err(ConfigError::new(
+            "controller.space",
+            "joint-space control of a tool path needs inverse kinematics, which only the two-link arm has: use space = \"task\" or a joint-space trajectory",
+        )),
         _ => Ok(traj),
     }
 }
 
-/// Reads `t, v1, v2` rows after a header line.
-fn read_waypoints(path: &Path) -> Result<Vec<Vec<f64>>, ConfigError> {
+/// Reads `t, v1, v2, ...` rows after a header line.
+fn read_waypoints(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>, ConfigError> {
     let field = "trajectory.file";
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -161,19 +272,18 @@ fn read_waypoints(path: &Path) -> Result<Vec<Vec<f64>>, ConfigError> {
         .map_err(|e| ConfigError::new(field, format!("cannot read {}: {e}", path.display())))?;
     let mut rows = Vec::new();
     for (i, record) in reader.records().enumerate() {
+        let line = i + 2;
         let record =
             record.map_err(|e| ConfigError::new(field, format!("{}: {e}", path.display())))?;
         let row: Result<Vec<f64>, _> = record.iter().map(str::parse::<f64>).collect();
-        let row = row.map_err(|e| {
-            ConfigError::new(field, format!("{} line {}: {e}", path.display(), i + 2))
-        })?;
-        if row.len() != 3 {
+        let row = row
+            .map_err(|e| ConfigError::new(field, format!("{} line {line}: {e}", path.display())))?;
+        if row.len() != dim + 1 {
             return Err(ConfigError::new(
                 field,
                 format!(
-                    "{} line {}: needs t and 2 values, got {} columns",
+                    "{} line {line}: needs t and {dim} values, got {} columns",
                     path.display(),
-                    i + 2,
                     row.len()
                 ),
             ));
@@ -189,23 +299,28 @@ fn read_waypoints(path: &Path) -> Result<Vec<Vec<f64>>, ConfigError> {
     Ok(rows)
 }
 
-/// `q0, q̇0` from the reference at t = 0 and the initial error in the controller's space.
+/// `q0, q̇0`: given, or from the reference at t = 0 and the initial error.
 fn initial_state(
     exp: &Experiment,
-    arm: &TwoLinkArm,
+    arm: &Arm,
     space: Space,
     reference: &dyn Trajectory,
 ) -> Result<(Vec<f64>, Vec<f64>), ConfigError> {
-    let (mut pos, mut vel, mut acc) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    if let Some(q) = &exp.initial.q {
+        let dq = exp.initial.dq.clone().unwrap_or(vec![0.0; q.len()]);
+        return Ok((q.clone(), dq));
+    }
+    let n = reference.dim();
+    let (mut pos, mut vel, mut acc) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     reference.sample(0.0, &mut pos, &mut vel, &mut acc);
-    let e0 = Experiment::expand(&exp.initial.error, 2);
-    let de0 = Experiment::expand(&exp.initial.error_rate, 2);
-    let start: Vec<f64> = (0..2).map(|i| pos[i] - e0[i]).collect();
-    let rate: Vec<f64> = (0..2).map(|i| vel[i] - de0[i]).collect();
-    match space {
-        Space::Joint => Ok((start, rate)),
-        Space::Task => {
-            let q = arm
+    let e0 = Experiment::expand(&exp.initial.error, n);
+    let de0 = Experiment::expand(&exp.initial.error_rate, n);
+    let start: Vec<f64> = (0..n).map(|i| pos[i] - e0[i]).collect();
+    let rate: Vec<f64> = (0..n).map(|i| vel[i] - de0[i]).collect();
+    match (space, arm.two_link()) {
+        (Space::Joint, _) => Ok((start, rate)),
+        (Space::Task, Some(two_link)) => {
+            let q = two_link
                 .inverse_kinematics(start[0], start[1], ELBOW)
                 .ok_or_else(|| {
                     ConfigError::new(
@@ -216,29 +331,37 @@ fn initial_state(
                         ),
                     )
                 })?;
-            let j: Matrix2<f64> = arm.jacobian(&q);
-            let dq = j.try_inverse().ok_or_else(|| {
+            let j_inv = two_link.jacobian(&q).try_inverse().ok_or_else(|| {
                 ConfigError::new("initial.error", "the initial posture is singular")
-            })? * Vector2::new(rate[0], rate[1]);
+            })?;
+            let dq = j_inv * nalgebra::Vector2::new(rate[0], rate[1]);
             Ok((q.to_vec(), dq.as_slice().to_vec()))
         }
+        (Space::Task, None) => Err(ConfigError::new(
+            "initial.q",
+            "task-space control of a URDF robot needs the initial joint posture q",
+        )),
     }
 }
 
 fn controller(
     exp: &Experiment,
-    model: TwoLinkArm,
+    model: Box<dyn Robot>,
     space: Space,
     reference: &dyn Trajectory,
+    q0: &[f64],
 ) -> Result<Box<dyn Controller>, ConfigError> {
     let c = &exp.controller;
     let name = c.kind.name();
+    let (dof, task_dim) = (model.dof(), model.task_dim());
     let bad = |m: String| ConfigError::new("controller", m);
     match c.kind {
         ControllerKind::Oaca | ControllerKind::Pd => {
             let law = if c.kind == ControllerKind::Oaca {
-                let bounds =
-                    Experiment::expand(c.accel_bound.as_deref().unwrap_or(&[f64::INFINITY]), 2);
+                let bounds = Experiment::expand(
+                    c.accel_bound.as_deref().unwrap_or(&[f64::INFINITY]),
+                    reference.dim(),
+                );
                 let axes: Result<Vec<Oaca>, _> = bounds
                     .iter()
                     .map(|&b| {
@@ -253,24 +376,48 @@ fn controller(
             } else {
                 ErrorLaw::Pd { alpha: c.alpha }
             };
-            let ct = ComputedTorque::new(name, model, space, law)
+            let mut ct = ComputedTorque::new(name, model, space, law)
                 .map_err(bad)?
                 .with_period(exp.period);
+            if space == Space::Task {
+                let redundant = dof > task_dim;
+                ct = ct.with_damping(c.damping.unwrap_or(if redundant {
+                    REDUNDANT_DAMPING
+                } else {
+                    0.0
+                }));
+                if redundant {
+                    // Critically damped pull towards the start posture, in the null space.
+                    let posture = Posture {
+                        q: q0.to_vec(),
+                        kp: 0.25 * c.alpha * c.alpha,
+                        kd: c.alpha,
+                    };
+                    ct = ct.with_posture(posture).map_err(bad)?;
+                }
+            }
             Ok(Box::new(ct))
         }
         ControllerKind::IjPd | ControllerKind::IjPid => {
             // Tuned at the reference posture at t = 0.
-            let (mut q, mut v, mut a) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+            let (mut q, mut v, mut a) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
             reference.sample(0.0, &mut q, &mut v, &mut a);
             let limit = exp
                 .plant
                 .torque_limit
                 .clone()
-                .unwrap_or(vec![f64::INFINITY; 2]);
+                .unwrap_or(vec![f64::INFINITY; dof]);
             let integral = c.kind == ControllerKind::IjPid;
-            Ok(Box::new(IndependentJoint::new(
-                name, model, c.alpha, exp.period, integral, &q, &limit,
-            )))
+            let ij = IndependentJoint::new(name, model, c.alpha, exp.period, integral, &q, &limit);
+            if let Some((i, _)) = ij
+                .gains()
+                .iter()
+                .enumerate()
+                .find(|(_, g)| g.kp.is_nan() || g.kp <= 0.0)
+            {
+                return Err(bad(format!("joint {i} has no inertia at the start posture, so no gain can be tuned from alpha")));
+            }
+            Ok(Box::new(ij))
         }
     }
 }
