@@ -156,6 +156,7 @@ fn run_one(config: &Path, out: Option<PathBuf>) -> Result<(), String> {
         "overshoot_joint": result.metrics.joint.overshoot,
         "overshoot_task": result.metrics.task.overshoot,
         "settling_time_joint": result.metrics.joint.settling_time,
+        "settling_time_task": result.metrics.task.settling_time,
         "peak_torque": result.metrics.peak_torque,
         "rms_torque": result.metrics.rms_torque,
         "law_share": {"pd": result.metrics.law_share[0], "bisected": result.metrics.law_share[1], "cea": result.metrics.law_share[2], "saturated": result.metrics.law_share[3]},

@@ -527,20 +527,21 @@ fn bench_dynamics_ends_with_one_json_line() {
 fn urdf_examples_run_and_oaca_stops_where_pd_overshoots() {
     let dir = tempfile::tempdir().unwrap();
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
-    let text = std::fs::read_to_string(examples.join("ur5_joint_steps.toml")).unwrap();
+    // A copy in the temporary directory, with the URDF path made absolute.
+    let text = std::fs::read_to_string(examples.join("ur5_joint_steps.toml"))
+        .unwrap()
+        .replace(
+            "../crates/dynamics/tests/urdf/ur5_robot.urdf",
+            &urdf("ur5_robot.urdf"),
+        );
     let mut overshoot = Vec::new();
     for kind in ["oaca", "pd"] {
-        let config = examples.join(format!(".test-{kind}.toml"));
-        std::fs::write(
-            &config,
-            text.replace("kind = \"oaca\"", &format!("kind = \"{kind}\"")),
-        )
-        .unwrap();
-        let o = oaca(
-            &["run", &config.to_string_lossy(), "--out", kind],
+        let config = write(
             dir.path(),
+            &format!("{kind}.toml"),
+            &text.replace("kind = \"oaca\"", &format!("kind = \"{kind}\"")),
         );
-        std::fs::remove_file(&config).unwrap();
+        let o = oaca(&["run", &config, "--out", kind], dir.path());
         assert!(o.status.success(), "{}", stderr(&o));
         let csv = std::fs::read_to_string(dir.path().join(kind).join("run.csv")).unwrap();
         assert!(

@@ -31,7 +31,7 @@
 //!   When the stop needs more than the bound (CEA beyond it), no law can avoid the
 //!   crossing: the axis brakes at the bound and reports [`Law::Saturated`].
 
-use crate::pd::pd_error_acceleration;
+use crate::pd::{in_overshoot_region, pd_error_acceleration};
 
 /// The law applied on one axis during one period.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -168,16 +168,22 @@ impl Oaca {
         e * de >= 0.0 || de * de <= 2.0 * self.accel_bound * e.abs()
     }
 
-    /// The error acceleration for the coming period, from the error `e` and its rate `de`.
-    pub fn update(&self, e: f64, de: f64) -> OacaCommand {
+    /// The PD acceleration clipped to the bound, as a command.
+    fn pd(&self, e: f64, de: f64) -> OacaCommand {
         let bound = self.accel_bound;
         let pd = pd_error_acceleration(self.alpha, e, de).clamp(-bound, bound);
+        OacaCommand {
+            error_acceleration: pd,
+            law: Law::Pd,
+        }
+    }
+
+    /// The error acceleration for the coming period, from the error `e` and its rate `de`.
+    pub fn update(&self, e: f64, de: f64) -> OacaCommand {
         let tol = self.position_tolerance;
+        let pd = self.pd(e, de);
         if e == 0.0 || (e.abs() <= tol && de.abs() <= self.alpha * tol) {
-            return OacaCommand {
-                error_acceleration: pd,
-                law: Law::Pd,
-            };
+            return pd;
         }
         // Work with a positive error: the law is odd in (e, ė, ë).
         let s = e.signum();
@@ -186,9 +192,9 @@ impl Oaca {
             de: s * de,
             alpha: self.alpha,
             h: self.period,
-            bound,
+            bound: self.accel_bound,
         };
-        let (a, law) = axis.decide(s * pd);
+        let (a, law) = axis.decide(s * pd.error_acceleration);
         OacaCommand {
             error_acceleration: s * a,
             law,
@@ -225,12 +231,7 @@ impl OacaAxis {
         let grazed = self.last_e * e < 0.0 && e.abs() < de.abs() * self.law.period;
         self.last_e = e;
         if grazed {
-            let bound = self.law.accel_bound;
-            let pd = pd_error_acceleration(self.law.alpha, e, de).clamp(-bound, bound);
-            return OacaCommand {
-                error_acceleration: pd,
-                law: Law::Pd,
-            };
+            return self.law.pd(e, de);
         }
         self.law.update(e, de)
     }
@@ -247,30 +248,63 @@ struct Normalised {
 
 impl Normalised {
     fn decide(&self, pd: f64) -> (f64, Law) {
-        if self.de + 0.5 * self.alpha * self.e < 0.0 {
+        if in_overshoot_region(self.alpha, self.e, self.de) {
             return self.cea();
         }
         if self.is_safe(pd) {
             return (pd, Law::Pd);
         }
-        // Halve ë_in towards zero until it is safe: that is ë_out.
+        // The safe set is a half-line [a*, ∞). A PD that accelerates towards zero is
+        // halved towards zero (the paper's ë_in → ë_out) while coasting is safe; otherwise
+        // the axis has to brake harder than the PD asks.
+        let (unsafe_a, safe_a) = if pd < 0.0 && self.is_safe(0.0) {
+            self.halved(pd)
+        } else {
+            match self.harder_braking(pd.max(0.0)) {
+                Some(pair) => pair,
+                None => return self.cea(),
+            }
+        };
+        (self.bisect(unsafe_a, safe_a), Law::Bisected)
+    }
+
+    /// Halves an unsafe `pd < 0` until it is safe: the last unsafe and the first safe value.
+    fn halved(&self, pd: f64) -> (f64, f64) {
         let mut unsafe_a = pd;
-        let mut safe_a = None;
-        let mut candidate = pd;
         for _ in 0..MAX_HALVINGS {
-            candidate *= 0.5;
+            let candidate = 0.5 * unsafe_a;
             if self.is_safe(candidate) {
-                safe_a = Some(candidate);
-                break;
+                return (unsafe_a, candidate);
             }
             unsafe_a = candidate;
         }
-        let mut safe_a = match safe_a {
-            Some(a) => a,
-            // 64 halvings leave |ë| below 1e-19 of the start: coasting decides.
-            None if self.is_safe(0.0) => 0.0,
-            None => return self.cea(),
+        // 64 halvings leave |ë| below 1e-19 of the start; coasting was checked safe.
+        (unsafe_a, 0.0)
+    }
+
+    /// From an unsafe braking `lo ≥ 0`, doubles from the larger of `lo` and the stopping
+    /// acceleration until a safe braking is found within the bound.
+    fn harder_braking(&self, lo: f64) -> Option<(f64, f64)> {
+        let stop = if self.de < 0.0 {
+            self.de * self.de / (2.0 * self.e)
+        } else {
+            0.0
         };
+        let mut hi = lo.max(stop).max(f64::MIN_POSITIVE);
+        for _ in 0..MAX_HALVINGS {
+            if hi >= self.bound {
+                return self.is_safe(self.bound).then_some((lo, self.bound));
+            }
+            if self.is_safe(hi) {
+                return Some((lo, hi));
+            }
+            hi *= 2.0;
+        }
+        None
+    }
+
+    /// Averages between an unsafe and a safe value, keeping the safe end.
+    fn bisect(&self, mut unsafe_a: f64, mut safe_a: f64) -> f64 {
         for _ in 0..BISECTIONS {
             let mid = 0.5 * (unsafe_a + safe_a);
             if self.is_safe(mid) {
@@ -279,7 +313,7 @@ impl Normalised {
                 unsafe_a = mid;
             }
         }
-        (safe_a, Law::Bisected)
+        safe_a
     }
 
     /// Constant Error Acceleration `ė² / 2e`, or the bound when that is not enough.

@@ -44,15 +44,19 @@ impl Pid {
         self.integral
     }
 
-    pub fn reset(&mut self) {
-        self.integral = 0.0;
+    /// One period of length `h` with the output bounded to `±limit`.
+    pub fn update(&mut self, e: f64, de: f64, h: f64) -> f64 {
+        self.update_within(e, de, h, -self.limit, self.limit)
     }
 
-    /// One period of length `h`: returns the clamped output and advances the integral.
-    pub fn update(&mut self, e: f64, de: f64, h: f64) -> f64 {
+    /// One period with the output bounded to `[lower, upper]`: for a drive whose torque
+    /// bound applies to the sum of this output and a feedforward (e.g. gravity).
+    /// Returns the bounded output and advances the integral unless that would wind up.
+    pub fn update_within(&mut self, e: f64, de: f64, h: f64, lower: f64, upper: f64) -> f64 {
         let candidate = self.integral + e * h;
         let unclamped = self.kp * e + self.ki * candidate + self.kd * de;
-        let u = unclamped.clamp(-self.limit, self.limit);
+        // max/min rather than clamp: no panic for an empty or NaN range.
+        let u = unclamped.min(upper).max(lower);
         let winding_up = u != unclamped && (e * unclamped) > 0.0;
         if !winding_up {
             self.integral = candidate;
@@ -87,6 +91,22 @@ mod tests {
         // A sign change of the error leaves saturation at once.
         let u = pid.update(-1.0, 0.0, 0.01);
         assert!(u < 0.0, "u = {u}");
+    }
+
+    #[test]
+    fn asymmetric_bounds_and_bad_limits_never_panic() {
+        let mut pid = Pid::new(1.0, 10.0, 0.0, -1.0);
+        assert!(pid.update(1.0, 0.0, 0.01).is_finite());
+        let mut pid = Pid::new(1.0, 10.0, 0.0, f64::INFINITY);
+        // Gravity takes 90 of a 100 bound: the feedback may use only 10 upwards.
+        for _ in 0..1000 {
+            assert_eq!(pid.update_within(50.0, 0.0, 0.01, -190.0, 10.0), 10.0);
+        }
+        assert!(
+            pid.integral() < 0.5,
+            "integral wound up to {}",
+            pid.integral()
+        );
     }
 
     #[test]

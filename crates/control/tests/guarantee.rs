@@ -53,7 +53,8 @@ fn stoppable_state(bound: f64) -> impl Strategy<Value = (f64, f64)> {
 }
 
 fn gains() -> impl Strategy<Value = (f64, f64)> {
-    (0.5..1000.0_f64, 0.01..1.0_f64).prop_map(|(alpha, ah)| (alpha, ah / alpha))
+    // The configs accept any α h < 2 (the sampled loop's stability limit).
+    (0.5..1000.0_f64, 0.01..1.99_f64).prop_map(|(alpha, ah)| (alpha, ah / alpha))
 }
 
 proptest! {
@@ -123,8 +124,11 @@ proptest! {
     }
 
     #[test]
-    fn oaca_is_pd_where_pd_is_safe(((alpha, h), (mag, ratio)) in (gains(), (1e-3..10.0_f64, -0.4..5.0_f64))) {
-        // States well outside the region, near rest: PD is applied unchanged.
+    fn oaca_is_pd_where_pd_is_safe(((alpha, ah), (mag, ratio)) in ((0.5..1000.0_f64, 0.01..1.0_f64), (1e-3..10.0_f64, -0.4..5.0_f64))) {
+        // States well outside the region, near rest: PD is applied unchanged. (Above
+        // α h = 4 - 2√2 ≈ 1.17 the sampled PD itself alternates sign, NOTES §5, and OACA
+        // rightly reduces it even from rest.)
+        let h = ah / alpha;
         let (e0, de0) = (mag, ratio * alpha * mag * 0.1);
         let c = Oaca::new(alpha, h).unwrap().update(e0, de0);
         prop_assert_eq!(c.law, Law::Pd);

@@ -247,6 +247,8 @@ impl Default for InitialConfig {
 
 /// Most samples a run may have, to refuse a typo like `period = 1e-9` up front.
 pub const MAX_SAMPLES: f64 = 5e6;
+/// Most values a run may record (about 400 MB), checked once the robot is known.
+pub const MAX_VALUES: f64 = 5e7;
 
 impl Experiment {
     /// Parses TOML; relative trajectory files are resolved against `base`.
@@ -327,6 +329,12 @@ impl Experiment {
         let i = &self.initial;
         if i.dq.is_some() && i.q.is_none() {
             return Err(ConfigError::new("initial.dq", "needs initial.q"));
+        }
+        if i.q.is_some() && (i.error != zero() || i.error_rate != zero()) {
+            return Err(ConfigError::new(
+                "initial.q",
+                "give either the joint posture or an initial error, not both",
+            ));
         }
         let lists = [
             ("initial.error", Some(&i.error)),
@@ -473,6 +481,15 @@ impl Experiment {
             SpaceConfig::Task => task_dim,
         };
         let axes = dim(self.controller.space);
+        // t, q, q̇, q_ref, τ, x, x_ref and the laws, per sample.
+        let columns = 1 + 4 * dof + 2 * task_dim + axes;
+        let values = (self.duration / self.period + 1.0) * columns as f64;
+        if values > MAX_VALUES {
+            return Err(ConfigError::new(
+                "period",
+                format!("{values:.1e} recorded values ({columns} per sample) is more than the {MAX_VALUES:e} a run may hold in memory"),
+            ));
+        }
         for (name, v) in [
             ("plant.torque_limit", &self.plant.torque_limit),
             ("plant.damping", &self.plant.damping),

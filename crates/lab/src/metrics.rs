@@ -89,8 +89,14 @@ pub fn mean_absolute(errors: &[f64]) -> f64 {
     errors.iter().map(|e| e.abs()).sum::<f64>() / errors.len() as f64
 }
 
-/// Largest excursion past zero against the sign each stretch started with.
+/// Largest excursion past zero against the sign each stretch started with: the sign of
+/// its first error that is clear of zero (a stretch that starts on the reference takes
+/// the sign of its first departure). NaN if any error is NaN.
 pub fn overshoot(errors: &[f64], t: &[f64], jumps: &[f64]) -> f64 {
+    if errors.iter().any(|e| e.is_nan()) {
+        return f64::NAN;
+    }
+    let clear = 1e-9 * errors.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
     let mut worst = 0.0_f64;
     let mut start = 0;
     while start < errors.len() {
@@ -101,9 +107,10 @@ pub fn overshoot(errors: &[f64], t: &[f64], jumps: &[f64]) -> f64 {
             .map(|&j| t.partition_point(|&ti| ti < j))
             .unwrap_or(errors.len())
             .max(start + 1);
-        let sign = errors[start].signum();
-        if errors[start] != 0.0 {
-            for e in &errors[start..end] {
+        let stretch = &errors[start..end];
+        if let Some(first) = stretch.iter().position(|e| e.abs() > clear) {
+            let sign = stretch[first].signum();
+            for e in &stretch[first..] {
                 worst = worst.max(-sign * e);
             }
         }
@@ -139,6 +146,9 @@ mod tests {
         assert_eq!(overshoot(&e, &t, &[]), 1.0);
         assert!((overshoot(&e, &t, &[3.0]) - 0.5).abs() < 1e-15);
         assert_eq!(overshoot(&[1.0, 0.5, 0.0], &t[..3], &[]), 0.0);
+        // Starting on the reference: the first departure sets the sign.
+        assert_eq!(overshoot(&[0.0, 0.4, -0.1], &t[..3], &[]), 0.1);
+        assert!(overshoot(&[1.0, f64::NAN], &t[..2], &[]).is_nan());
     }
 
     #[test]

@@ -359,13 +359,13 @@ fn report(results: &[(Group, RunOutput)], timings: &[(&str, f64)]) -> Document {
         let mut row = vec![
             (i + 1).to_string(),
             alpha.to_string(),
-            f(paper[0]),
-            f(paper[1]),
+            format!("{:.6}", paper[0]),
+            format!("{:.6}", paper[1]),
         ];
         for kind in ControllerKind::ALL {
             let m = &table3_runs(results, kind)[i].metrics.task.mae;
-            row.push(f(m[0]));
-            row.push(f(m[1]));
+            row.push(format!("{:.6}", m[0]));
+            row.push(format!("{:.6}", m[1]));
         }
         rows.push(row);
     }
@@ -466,10 +466,16 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
         })
         .collect();
     let paper_last = PAPER_TABLE3[4].1[0] / PAPER_TABLE3[5].1[0];
+    // Diminishing returns: the last step of α buys less than 80% of its ratio.
+    let last = &oaca[oaca.len() - 2..];
+    let last_gain = (mae(last[0]) / mae(last[1]))
+        / (last[1].experiment.controller.alpha / last[0].experiment.controller.alpha);
     d.p(format!(
-        "**Falls: {}. Diminishing returns: not seen.** With OACA the MAE (x + y) falls at every step: {}. A critically damped error has ∫|e| dt ≈ 4 e0 / α, so the MAE should fall in proportion to α, and it does, up to α = 400 (α h = 0.4). The paper's table falls faster than that between α = 40 and 100 (÷{:.0} in x for ×2.5 in α), which no critically damped error can do, and then almost stops (÷{:.1} in x from 100 to 400). Both suggest that its larger-α runs differ in setting (a shorter span, another step size or integrator) rather than a property of OACA.",
+        "**Falls: {}. Diminishing returns: {}.** With OACA the MAE (x + y) falls at every step: {}. A critically damped error has ∫|e| dt ≈ 4 e0 / α, so the MAE should fall in proportion to α; the last step of α gives {:.0}% of that. The paper's table falls faster than that between α = 40 and 100 (÷{:.0} in x for ×2.5 in α), which no critically damped error can do, and then almost stops (÷{:.1} in x from 100 to 400). Both suggest that its larger-α runs differ in setting (a shorter span, another step size or integrator) rather than a property of OACA.",
         if falls(&oaca) { "agrees" } else { "does not hold" },
+        if last_gain < 0.8 { "seen" } else { "not seen" },
         steps.join("; "),
+        100.0 * last_gain,
         PAPER_TABLE3[3].1[0] / PAPER_TABLE3[4].1[0],
         paper_last,
     ));
@@ -493,9 +499,11 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
             .fold(init, f)
     };
     d.p(format!(
-        "**Not reproduced against the like-for-like baseline.** From e0 = 1, ė0 = 0.1 the state is outside the overshoot region (ė/e = 0.1 > -α/2), and an exact computed-torque PD does not enter it, so OACA and `pd` give the same result: the largest relative MAE difference over the six α is {:.1e}. OACA leaves PD on {:.1}% of the samples on average, all late in the approach: the critically damped error tends to the region's boundary (its ė/e = -α/2 + 1/(t + e0/k) approaches -α/2 from above), so sampling residuals of order 1e-5 rad tip it across, and CEA then brakes with half the PD's acceleration for a while. Against the independent-joint PD (`ij-pd`), OACA's MAE is lower at every α (÷{:.2} to ÷{:.2}), but that gap comes from the model-based torque, which `pd` has too, not from the overshoot logic.",
+        "**Not reproduced against the like-for-like baseline.** From e0 = 1, ė0 = 0.1 the state is outside the overshoot region (ė/e = 0.1 > -α/2), and an exact computed-torque PD does not enter it, so OACA and `pd` give the same result: the largest relative MAE difference over the six α is {:.1e}. OACA leaves PD on {:.1}% of the samples on average, all late in the approach: the critically damped error tends to the region's boundary (its ė/e = -α/2 + 1/(t + e0/k) approaches -α/2 from above), so sampling residuals of order 1e-5 rad tip it across, and CEA then brakes with half the PD's acceleration for a while. Against the independent-joint PD (`ij-pd`), OACA's MAE (x + y) is lower at {} of the {} α (ratio ij-pd / oaca from {:.2} to {:.2}), and where it is, the gap comes from the model-based torque, which `pd` has too, not from the overshoot logic.",
         max_diff,
         100.0 * switched,
+        oaca.iter().zip(&ij_pd).filter(|(o, p)| mae(o) < mae(p)).count(),
+        oaca.len(),
         ij(f64::min, f64::INFINITY),
         ij(f64::max, 0.0),
     ));
@@ -563,7 +571,7 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
     );
     let (o, p) = (&fig10[0].metrics.joint, &fig10[1].metrics.joint);
     d.p(format!(
-        "The Fig. 10 reference jumps at t = 1.15 s and 2.62 s to a target just ahead of the arm while it still moves towards the previous one. The computed-torque PD overshoots those targets by {} / {} rad; OACA switches to CEA and stops on them (overshoot {} / {} rad), with an MAE of {} / {} rad against the PD's {} / {} rad.",
+        "The Fig. 10 reference jumps at t = 1.15 s and 2.62 s to a target just ahead of the arm while it still moves towards the previous one. The computed-torque PD overshoots those targets by {} / {} rad; OACA switches to CEA there, and overshoots by {} / {} rad, with an MAE of {} / {} rad against the PD's {} / {} rad.",
         f(p.overshoot[0]), f(p.overshoot[1]), f(o.overshoot[0]), f(o.overshoot[1]), f(o.mae[0]), f(o.mae[1]), f(p.mae[0]), f(p.mae[1])
     ));
 
@@ -601,13 +609,13 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
             .unwrap_or("never".into())
     };
     d.p(format!(
-        "**{} on MAE, {} on overshoot.** θ1's MAE is {} rad under OACA and {} rad under the independent-joint PID; the PID overshoots θ1 by {} rad ({:.0}% of e0) where OACA stays within {} rad, and settles to 2% in {} against OACA's {}. The PID's gains (a triple pole at -α/2) are stiffer than the PD's double pole, which buys it a faster first approach and a lower MAE at the price of the overshoot that OACA exists to prevent. Without a model, it also needs the integral to undo the lag behind the moving reference.",
+        "**{} on MAE, {} on overshoot.** θ1's MAE is {} rad under OACA and {} rad under the independent-joint PID; the PID overshoots θ1 by {} rad ({:.0}% of e0) where OACA stays within {} rad, and settles to 2% in {} against OACA's {}. The PID's gains (a triple pole at -α/2) are stiffer than the PD's double pole: three times its kp (3α²/4 against α²/4). Without a model, it relies on the integral to undo the lag behind the moving reference, and the integral is what overshoots.",
         if o.mae[0] < p.mae[0] { "Agrees" } else { "Does not hold" },
         if o.overshoot[0] < p.overshoot[0] { "agrees" } else { "does not hold" },
         f(o.mae[0]),
         f(p.mae[0]),
         f(p.overshoot[0]),
-        100.0 * p.overshoot[0],
+        100.0 * p.overshoot[0] / fig11[1].experiment.initial.error[0].abs(),
         f(o.overshoot[0]),
         settle(p),
         settle(o),
@@ -620,11 +628,11 @@ fn choices(d: &mut Document) {
         "**Model**: the textbook two-link arm of NOTES §7 (k_r2 not squared in b12), g = 9.81 along -y, no friction, no torque limits (as in the paper).".into(),
         "**Error space and units**: joint space, e0 = 1 rad and ė0 = 0.1 rad/s on both joints. Table III reports x and y MAE of the tip; joint-space errors explain why the paper's x and y MAE differ. Task-space control (`space = \"task\"`) is supported too.".into(),
         "**Desired path** (Fig. 4 is not given): a circle of radius 0.5 m around (1.0, 0.5) m, one lap in 10 s, starting at (1.5, 0.5). It is C∞, with exact feedforward velocity and acceleration; joint references come from analytic inverse kinematics (elbow down), q̇ = J⁻¹ẋ, q̈ = J⁻¹(ẍ - J̇q̇).".into(),
-        "**Time**: 10 s runs, control period h = 1 ms (α h ≤ 0.4 < 4 - 2√2, NOTES §5), torque held between samples, RK4 with 4 substeps.".into(),
+        "**Time**: 10 s runs for Table III and Fig. 11, 4 s for Fig. 10, 2 s from inside the region; control period h = 1 ms (α h ≤ 0.4 < 4 - 2√2, NOTES §5), torque held between samples, RK4 with 4 substeps.".into(),
         "**Torque computation**: computed torque, evaluated at the state predicted for mid-period so the held torque produces the commanded acceleration to O(h²).".into(),
-        "**OACA switching**: a candidate acceleration is safe if the held-acceleration parabola keeps the sign of e over the whole period, the next state is outside the region, and the next state can still stop within the bound (with a 1% reserve). The safe set is a half-line, so halving (up to 64 times) then averaging (32 times, keeping the safe end) is a bisection to its edge. If no halving is safe the axis brakes with CEA; if CEA needs more than the bound it brakes at the bound and reports `saturated`. At e = 0 PD applies; a graze past zero within one period's travel counts as arrival.".into(),
+        "**OACA switching**: a candidate acceleration is safe if the held-acceleration parabola keeps the sign of e over the whole period, the next state is outside the region, and the next state can still stop within the bound (with a 1% reserve). The safe set is a half-line: a PD that accelerates towards zero is halved (up to 64 times, the paper's ë_in → ë_out), a PD that brakes too little is raised by doubling, and then 32 averages keep the safe end. If no safe value exists within the bound the axis brakes with CEA; if CEA needs more than the bound it brakes at the bound and reports `saturated`. At e = 0 PD applies; a graze past zero within one period's travel counts as arrival.".into(),
         "**Fig. 10 reference**: joint-space steps with two reversals (examples/fig10_discontinuous.toml), initial error (0.5, -0.5) rad.".into(),
-        "**Fig. 11**: α = 10 on the Table III setting; the PID is independent-joint with gravity compensation, triple pole at -α/2 through the diagonal inertia at the start posture, conditional-integration anti-windup.".into(),
+        "**Fig. 11**: α = 10 on the Table III setting; the PID is independent-joint with gravity compensation, triple pole at -α/2 through the diagonal inertia at the reference's start posture, conditional-integration anti-windup.".into(),
         "**Metrics**: MAE per eq. 5 over all samples; overshoot per stretch between reference jumps; settling to 2% of the initial error.".into(),
     ]);
 }

@@ -17,7 +17,6 @@ pub enum Block {
         stem: String,
         caption: String,
     },
-    Code(String),
 }
 
 pub struct Document {
@@ -59,10 +58,6 @@ impl Document {
         });
     }
 
-    pub fn code(&mut self, text: impl Into<String>) {
-        self.blocks.push(Block::Code(text.into()));
-    }
-
     pub fn markdown(&self) -> String {
         let mut s = format!("# {}\n\n", self.title);
         for b in &self.blocks {
@@ -89,7 +84,6 @@ impl Document {
                 Block::Figure { stem, caption } => {
                     s += &format!("![{caption}]({stem}.png)\n\n*{caption}*\n\n")
                 }
-                Block::Code(t) => s += &format!("```\n{t}\n```\n\n"),
             }
         }
         s
@@ -137,7 +131,6 @@ impl Document {
                         escape(caption)
                     );
                 }
-                Block::Code(t) => s += &format!("<pre>{}</pre>\n", escape(t)),
             }
         }
         s += "</body></html>\n";

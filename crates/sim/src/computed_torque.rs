@@ -57,6 +57,8 @@ pub struct ComputedTorque<R: Robot> {
     j: DMatrix<f64>,
     x: Vec<f64>,
     jdv: Vec<f64>,
+    /// J z for the null-space projection.
+    jz: Vec<f64>,
     axis_acc: Vec<f64>,
     qdd: Vec<f64>,
     null: Vec<f64>,
@@ -106,6 +108,7 @@ impl<R: Robot> ComputedTorque<R> {
             j: DMatrix::zeros(task, dof),
             x: vec![0.0; task],
             jdv: vec![0.0; task],
+            jz: vec![0.0; task],
             axis_acc: vec![0.0; axes],
             qdd: vec![0.0; dof],
             null: vec![0.0; dof],
@@ -142,10 +145,6 @@ impl<R: Robot> ComputedTorque<R> {
         Ok(self)
     }
 
-    pub fn model(&self) -> &R {
-        &self.model
-    }
-
     fn task_space_qdd(
         &mut self,
         q: &[f64],
@@ -171,9 +170,9 @@ impl<R: Robot> ComputedTorque<R> {
                 self.null[k] = p.kp * (p.q[k] - q[k]) - p.kd * dq[k];
             }
             for a in 0..self.x.len() {
-                self.jdv[a] = (0..q.len()).map(|k| self.j[(a, k)] * self.null[k]).sum();
+                self.jz[a] = (0..q.len()).map(|k| self.j[(a, k)] * self.null[k]).sum();
             }
-            damped_pseudo_inverse(&self.j, self.damping2, &self.jdv, &mut self.projected)?;
+            damped_pseudo_inverse(&self.j, self.damping2, &self.jz, &mut self.projected)?;
             for k in 0..q.len() {
                 self.qdd[k] += self.null[k] - self.projected[k];
             }
@@ -197,10 +196,11 @@ fn damped_pseudo_inverse(
             jjt[(a, b)] = dot + if a == b { damping2 } else { 0.0 };
         }
     }
-    // Relative to the scale of J Jᵀ, so the test does not depend on units.
-    let det = jjt.determinant();
-    let scale = jjt.trace() / 3.0;
-    if det.is_nan() || det.abs() <= 1e-12 * scale.powi(3) {
+    // Relative to the scale of the rows×rows block, so the test does not depend on units.
+    let block = jjt.view((0, 0), (rows, rows));
+    let det = block.determinant();
+    let scale = block.trace() / rows as f64;
+    if det.is_nan() || det.abs() <= 1e-12 * scale.powi(rows as i32) {
         return Err(ControlError::SingularJacobian { det });
     }
     let inv = jjt

@@ -18,11 +18,12 @@ pub struct IndependentJoint<R: Robot> {
     pids: Vec<Pid>,
     period: f64,
     gravity: Vec<f64>,
+    limit: Vec<f64>,
 }
 
 impl<R: Robot> IndependentJoint<R> {
     /// PD (`integral = false`) or PID on every joint, tuned at the posture `nominal_q`.
-    /// `torque_limit` bounds each joint's feedback term (and drives the anti-windup).
+    /// `torque_limit` bounds each joint's total torque (and drives the anti-windup).
     pub fn new(
         name: impl Into<String>,
         mut model: R,
@@ -51,6 +52,7 @@ impl<R: Robot> IndependentJoint<R> {
             pids,
             period,
             gravity: vec![0.0; n],
+            limit: torque_limit.to_vec(),
         }
     }
 
@@ -83,12 +85,16 @@ impl<R: Robot> Controller for IndependentJoint<R> {
         check_finite(dq, "joint velocity")?;
         self.model.gravity(q, &mut self.gravity);
         for (i, pid) in self.pids.iter_mut().enumerate() {
-            let u = pid.update(
+            // The drive's bound applies to gravity plus feedback: the feedback gets what is left.
+            let (g, l) = (self.gravity[i], self.limit[i]);
+            let u = pid.update_within(
                 reference.pos[i] - q[i],
                 reference.vel[i] - dq[i],
                 self.period,
+                -l - g,
+                l - g,
             );
-            out.tau[i] = self.gravity[i] + u;
+            out.tau[i] = g + u;
             out.laws[i] = Law::Pd;
         }
         check_finite(&out.tau, "torque")

@@ -101,6 +101,9 @@ pub struct SimError {
     pub reason: String,
 }
 
+/// Most samples one run may record (each holds a few rows of joint values).
+pub const MAX_SAMPLES: f64 = 1e8;
+
 /// Beyond this the state is taken as diverged, before it overflows.
 const DIVERGED: f64 = 1e8;
 
@@ -137,8 +140,18 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
             ));
         }
     }
-    if !(opts.period > 0.0 && opts.duration >= 0.0 && opts.substeps > 0) {
-        return Err("the period, duration and substeps must be positive".into());
+    if !(opts.period > 0.0
+        && opts.duration >= 0.0
+        && opts.duration.is_finite()
+        && opts.substeps > 0)
+    {
+        return Err("the period and substeps must be positive and the duration finite".into());
+    }
+    if opts.duration / opts.period > MAX_SAMPLES {
+        return Err(format!(
+            "{} samples is more than the {MAX_SAMPLES:e} a run may record",
+            opts.duration / opts.period
+        ));
     }
     let samples = (opts.duration / opts.period).round() as usize + 1;
     let mut record = Record::with_capacity(

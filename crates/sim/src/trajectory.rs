@@ -131,10 +131,6 @@ impl Waypoints {
         })
     }
 
-    pub fn times(&self) -> &[f64] {
-        &self.times
-    }
-
     fn point(&self, i: usize) -> &[f64] {
         &self.points[i * self.dim..(i + 1) * self.dim]
     }

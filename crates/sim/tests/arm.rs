@@ -101,10 +101,9 @@ fn oaca_stops_without_crossing_where_pd_overshoots() {
         )
         .unwrap();
         for k in 0..rec.len() {
+            // e0 = (+0.5, -0.5): an excursion past zero is e1 < 0 or e2 > 0.
             let e = [target[0] - rec.q[2 * k], target[1] - rec.q[2 * k + 1]];
-            worst[i] = worst[i]
-                .max(-e[0] * 0.5_f64.signum())
-                .max(e[1] * 0.5_f64.signum());
+            worst[i] = worst[i].max(-e[0]).max(e[1]);
         }
         if i == 1 {
             assert!(rec.laws.contains(&Law::Cea), "OACA never used CEA");
@@ -148,7 +147,7 @@ fn task_space_oaca_tracks_the_tip_path() {
 }
 
 #[test]
-fn a_singular_jacobian_stops_the_run_and_keeps_the_record() {
+fn a_singular_jacobian_stops_the_run_with_a_named_error() {
     let arm = TwoLinkArm::default();
     let mut ctl =
         ComputedTorque::new("oaca", arm.clone(), Space::Task, oaca(10.0, 1e-3, 2)).unwrap();
