@@ -1,7 +1,7 @@
 //! Composite rigid-body algorithm for the joint-space inertia matrix (Featherstone, RBDA
 //! §6.2, Table 6.2), in body coordinates: the composite inertia of each subtree is carried
 //! to its parent, and `M_ji = S_jᵀ X*_{j←i} I^c_i S_i` is read off while `F_i = I^c_i S_i`
-//! is carried up to the root. With every joint about or along `z`, `F_i` is a column of
+//! is carried up to the root, a whole subtree of columns per step as in Pinocchio. With every joint about or along `z`, `F_i` is a column of
 //! `I^c_i` and `S_jᵀ F` is one component.
 
 use crate::joint;
@@ -26,9 +26,10 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     let m = data.m.as_mut_slice(); // column-major, nv × nv
     for i in (1..nb).rev() {
         let k = i - 1;
+        let kind = model.kinds[i];
         // F = I^c_i S_i: the third (or sixth) column of the 6×6 composite inertia.
         let ic = &data.ycrb[i];
-        let mut f = match model.kinds[i] {
+        let mut f = match kind {
             Kind::Revolute => Force {
                 n: ic.i_o.column(2).into(),
                 f: Vector3::new(-ic.h.y, ic.h.x, 0.0),
@@ -38,31 +39,34 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
                 f: Vector3::new(0.0, 0.0, ic.mass),
             },
         };
-        m[k * nv + k] = s_dot(model.kinds[i], &f) + model.armature[i];
+        m[k * nv + k] = s_dot(kind, &f) + model.armature[i];
         // A rotor on the parent turning at k_r q̇_i about z adds the momentum k_r I_m z to
         // what every ancestor sees.
         f.n.z += model.rotor_coupling[i];
-        // Row and column i: ancestors from F carried up, zero elsewhere.
-        for c in model.subtree_end[i]..nb {
+        data.fcrb[i] = f;
+        // Row and column i: M_ic = S_iᵀ F_c for the descendants c, whose F are already in
+        // this body's frame; zero for the bodies after the subtree (neither descendants
+        // nor ancestors; the ancestors fill their own rows).
+        let end = model.subtree_end[i];
+        for c in i + 1..end {
+            let x = s_dot(kind, &data.fcrb[c]);
+            m[(c - 1) * nv + k] = x;
+            m[k * nv + c - 1] = x;
+        }
+        for c in end..nb {
             m[(c - 1) * nv + k] = 0.0;
             m[k * nv + c - 1] = 0.0;
         }
-        let mut j = i;
-        loop {
-            let p = model.parents[j];
-            if p == 0 {
-                break;
-            }
-            f = data.li_m_i[j].act_force(&f);
-            j = p;
-            let x = s_dot(model.kinds[j], &f);
-            m[(j - 1) * nv + k] = x;
-            m[k * nv + j - 1] = x;
-        }
-        // I^c_λ += X*_{λ←i} I^c_i X_{i←λ}.
+        // Carry the subtree's F and the composite inertia to the parent. The columns are
+        // independent, so this loop pipelines (a walk up the ancestors of one column would
+        // be one long dependency chain).
         let p = model.parents[i];
         if p > 0 {
-            let y = data.ycrb[i].transformed(&data.li_m_i[i]);
+            let li = data.li_m_i[i];
+            for c in i..end {
+                data.fcrb[c] = li.act_force(&data.fcrb[c]);
+            }
+            let y = data.ycrb[i].transformed(&li);
             data.ycrb[p] += y;
         }
     }

@@ -40,6 +40,8 @@ pub struct Data {
 
     // CRBA: composite inertias (body frames).
     pub(crate) ycrb: Vec<Inertia>,
+    // CRBA: F_c = I^c_c S_c of each body, carried up towards the root.
+    pub(crate) fcrb: Vec<Force>,
     // ABA (world frame, [angular; linear] 6-vectors).
     pub(crate) o_s: Vec<Motion>,
     pub(crate) o_yaba: Vec<Matrix6<f64>>,
@@ -72,6 +74,7 @@ impl Data {
             qdd: DVector::zeros(nv),
             jacobian: DMatrix::zeros(6, nv),
             ycrb: vec![Inertia::zero(); nb],
+            fcrb: vec![Force::zero(); nb],
             o_s: vec![Motion::zero(); nb],
             o_yaba: vec![Matrix6::zeros(); nb],
             o_pa: vec![Vector6::zeros(); nb],
