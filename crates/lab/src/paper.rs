@@ -44,6 +44,7 @@ enum Group {
     Fig10,
     Fig11,
     Region,
+    Beyond,
 }
 
 /// What `oaca paper` produced, for the caller to print.
@@ -113,8 +114,40 @@ fn experiments() -> Result<Vec<(Group, Experiment)>, ConfigError> {
             all.push((Group::Region, with_kind(&e, kind)));
         }
     }
+    // Beyond the paper: the Fig. 10 reference with what the paper leaves as future work.
+    type Change = fn(&mut Experiment);
+    let cases: [(&str, Change); 4] = [
+        ("payload20", |e| e.plant.payload = 20.0),
+        ("mass1.2", |e| e.plant.mass_scale = Some(1.2)),
+        ("torque-limit", |e| {
+            e.plant.torque_limit = Some(TORQUE_LIMIT.to_vec())
+        }),
+        ("torque-limit-bounded", |e| {
+            e.plant.torque_limit = Some(TORQUE_LIMIT.to_vec());
+            e.controller.accel_bound = Some(vec![ACCEL_BOUND]);
+        }),
+    ];
+    for (name, apply) in cases {
+        let mut e = fig10.clone();
+        e.name = format!("beyond-{name}");
+        let kinds: &[ControllerKind] = if name.ends_with("bounded") {
+            &[ControllerKind::Oaca]
+        } else {
+            &[ControllerKind::Oaca, ControllerKind::Pd]
+        };
+        for &kind in kinds {
+            let mut run = with_kind(&e, kind);
+            apply(&mut run);
+            all.push((Group::Beyond, run));
+        }
+    }
     Ok(all)
 }
+
+/// Torque bounds (N m) for the limited runs: about a third of the peaks Fig. 10 asks for.
+pub const TORQUE_LIMIT: [f64; 2] = [15000.0, 6000.0];
+/// OACA's error-acceleration bound (rad/s²) that keeps those torques in reach.
+pub const ACCEL_BOUND: f64 = 40.0;
 
 fn run_file(run: &RunOutput) -> String {
     format!(
@@ -394,6 +427,7 @@ fn report(results: &[(Group, RunOutput)], timings: &[(&str, f64)]) -> Document {
         d.figure(stem, caption);
     }
 
+    beyond(&mut d, results);
     choices(&mut d);
 
     d.h(1, "Every run");
@@ -620,6 +654,76 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
         settle(p),
         settle(o),
     ));
+}
+
+fn beyond(d: &mut Document, results: &[(Group, RunOutput)]) {
+    d.h(
+        1,
+        "Beyond the paper: payload, model error and torque limits",
+    );
+    d.p(format!(
+        "The paper leaves payload, model uncertainty and torque limits to future work. These runs repeat Fig. 10 (α = 40, the step reference with two reversals) with a plant that differs from the controller's model: a 20 kg point mass at the tip, every mass and inertia 20% heavier, and torque bounds of {} / {} N m (about a third of the peaks the reference asks for); the last run also gives OACA an error-acceleration bound of {ACCEL_BOUND} rad/s².",
+        TORQUE_LIMIT[0], TORQUE_LIMIT[1]
+    ));
+    let rows = group(results, Group::Beyond)
+        .iter()
+        .map(|r| {
+            let m = &r.metrics;
+            vec![
+                r.experiment.name.trim_start_matches("beyond-").to_string(),
+                r.experiment.controller.kind.name().to_string(),
+                format!("{} / {}", f(m.joint.overshoot[0]), f(m.joint.overshoot[1])),
+                format!("{} / {}", f(m.joint.mae[0]), f(m.joint.mae[1])),
+                format!("{} / {}", f(m.peak_torque[0]), f(m.peak_torque[1])),
+                m.law_share
+                    .iter()
+                    .map(|s| pct(*s))
+                    .collect::<Vec<_>>()
+                    .join(" / "),
+                r.failure
+                    .as_ref()
+                    .map(|f| f.to_string())
+                    .unwrap_or_default(),
+            ]
+        })
+        .collect();
+    d.table(
+        &[
+            "case",
+            "controller",
+            "overshoot θ1/θ2 (rad)",
+            "MAE θ1/θ2 (rad)",
+            "peak τ1/τ2 (N m)",
+            "PD/bisected/CEA/saturated",
+            "stopped",
+        ],
+        rows,
+    );
+    let find = |case: &str, kind: ControllerKind| {
+        group(results, Group::Beyond).into_iter().find(|r| {
+            r.experiment.name == format!("beyond-{case}") && r.experiment.controller.kind == kind
+        })
+    };
+    let worst = |r: &RunOutput| {
+        r.metrics
+            .joint
+            .overshoot
+            .iter()
+            .fold(0.0_f64, |a, &b| a.max(b))
+    };
+    let peak = |r: &RunOutput| r.metrics.peak_torque.iter().fold(0.0_f64, |a, &b| a.max(b));
+    if let (Some(po), Some(pp), Some(mo), Some(mp)) = (
+        find("payload20", ControllerKind::Oaca),
+        find("payload20", ControllerKind::Pd),
+        find("mass1.2", ControllerKind::Oaca),
+        find("mass1.2", ControllerKind::Pd),
+    ) {
+        d.p(format!(
+            "OACA's guarantee assumes the model. With a plant it does not know, the error no longer follows the commanded acceleration and crossings return, but smaller than PD's: {} against {} rad with the payload, {} against {} rad with the heavier arm. Without a bound CEA can also ask for very large accelerations when the mismatch leaves a small error with a large rate: the heavier arm's peak torque is {} N m under OACA against {} N m under PD. Torque clipping alone keeps OACA's overshoot at {} rad here; with the acceleration bound the plan stays within what the actuators deliver, at the price of a slower approach (see the MAE).",
+            f(worst(po)), f(worst(pp)), f(worst(mo)), f(worst(mp)), f(peak(mo)), f(peak(mp)),
+            find("torque-limit", ControllerKind::Oaca).map(|r| f(worst(r))).unwrap_or_default(),
+        ));
+    }
 }
 
 fn choices(d: &mut Document) {
