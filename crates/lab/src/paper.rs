@@ -363,6 +363,27 @@ fn f(v: f64) -> String {
     }
 }
 
+/// The first two values, as in the "θ1 / θ2" columns.
+fn pair(v: &[f64]) -> String {
+    format!("{} / {}", f(v[0]), f(v[1]))
+}
+
+/// The share of samples under each law, in the order PD / bisected / CEA / saturated.
+fn shares(m: &crate::metrics::RunMetrics) -> String {
+    m.law_share
+        .iter()
+        .map(|s| pct(*s))
+        .collect::<Vec<_>>()
+        .join(" / ")
+}
+
+fn stopped(r: &RunOutput) -> String {
+    r.failure
+        .as_ref()
+        .map(|f| f.to_string())
+        .unwrap_or_default()
+}
+
 fn pct(v: f64) -> String {
     format!("{:.1}%", 100.0 * v)
 }
@@ -437,25 +458,18 @@ fn report(results: &[(Group, RunOutput)], timings: &[(&str, f64)]) -> Document {
         rows.push(vec![
             run_file(r),
             r.experiment.controller.alpha.to_string(),
-            format!("{} / {}", f(m.joint.mae[0]), f(m.joint.mae[1])),
-            format!("{} / {}", f(m.joint.overshoot[0]), f(m.joint.overshoot[1])),
+            pair(&m.joint.mae),
+            pair(&m.joint.overshoot),
             m.joint
                 .settling_time
                 .iter()
                 .map(|s| s.map(|v| format!("{v:.3}")).unwrap_or("-".into()))
                 .collect::<Vec<_>>()
                 .join(" / "),
-            format!("{} / {}", f(m.peak_torque[0]), f(m.peak_torque[1])),
-            format!("{} / {}", f(m.rms_torque[0]), f(m.rms_torque[1])),
-            m.law_share
-                .iter()
-                .map(|s| pct(*s))
-                .collect::<Vec<_>>()
-                .join(" / "),
-            r.failure
-                .as_ref()
-                .map(|f| f.to_string())
-                .unwrap_or_default(),
+            pair(&m.peak_torque),
+            pair(&m.rms_torque),
+            shares(m),
+            stopped(r),
         ]);
     }
     d.table(
@@ -545,18 +559,17 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
     d.p("OACA does pay off where the PD would overshoot: initial states inside the region, and reference jumps that land there.");
     let mut rows = Vec::new();
     for alpha in REGION_ALPHAS {
-        let pair: Vec<&RunOutput> = group(results, Group::Region)
+        let runs = group(results, Group::Region)
             .into_iter()
-            .filter(|r| r.experiment.controller.alpha == alpha)
-            .collect();
-        for r in pair {
+            .filter(|r| r.experiment.controller.alpha == alpha);
+        for r in runs {
             let m = &r.metrics;
             rows.push(vec![
                 alpha.to_string(),
                 r.experiment.controller.kind.name().to_string(),
-                format!("{} / {}", f(m.joint.overshoot[0]), f(m.joint.overshoot[1])),
-                format!("{} / {}", f(m.joint.mae[0]), f(m.joint.mae[1])),
-                format!("{} / {}", f(m.peak_torque[0]), f(m.peak_torque[1])),
+                pair(&m.joint.overshoot),
+                pair(&m.joint.mae),
+                pair(&m.peak_torque),
                 pct(m.share(oaca_control::Law::Cea)),
             ]);
         }
@@ -582,14 +595,10 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
             let m = &r.metrics;
             vec![
                 r.experiment.controller.kind.name().to_string(),
-                format!("{} / {}", f(m.joint.overshoot[0]), f(m.joint.overshoot[1])),
-                format!("{} / {}", f(m.joint.mae[0]), f(m.joint.mae[1])),
-                format!("{} / {}", f(m.peak_torque[0]), f(m.peak_torque[1])),
-                m.law_share
-                    .iter()
-                    .map(|s| pct(*s))
-                    .collect::<Vec<_>>()
-                    .join(" / "),
+                pair(&m.joint.overshoot),
+                pair(&m.joint.mae),
+                pair(&m.peak_torque),
+                shares(m),
             ]
         })
         .collect();
@@ -672,18 +681,11 @@ fn beyond(d: &mut Document, results: &[(Group, RunOutput)]) {
             vec![
                 r.experiment.name.trim_start_matches("beyond-").to_string(),
                 r.experiment.controller.kind.name().to_string(),
-                format!("{} / {}", f(m.joint.overshoot[0]), f(m.joint.overshoot[1])),
-                format!("{} / {}", f(m.joint.mae[0]), f(m.joint.mae[1])),
-                format!("{} / {}", f(m.peak_torque[0]), f(m.peak_torque[1])),
-                m.law_share
-                    .iter()
-                    .map(|s| pct(*s))
-                    .collect::<Vec<_>>()
-                    .join(" / "),
-                r.failure
-                    .as_ref()
-                    .map(|f| f.to_string())
-                    .unwrap_or_default(),
+                pair(&m.joint.overshoot),
+                pair(&m.joint.mae),
+                pair(&m.peak_torque),
+                shares(m),
+                stopped(r),
             ]
         })
         .collect();
