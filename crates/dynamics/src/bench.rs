@@ -67,11 +67,7 @@ pub fn random_states(model: &Model, states: usize, seed: u64) -> [Vec<f64>; 4] {
     for _ in 0..states {
         for j in model.joints() {
             let l = &j.limits;
-            let (lo, hi) = if l.lower.is_finite() && l.upper.is_finite() && l.upper > l.lower {
-                (l.lower, l.upper)
-            } else {
-                (-std::f64::consts::PI, std::f64::consts::PI)
-            };
+            let (lo, hi) = l.sampling_range();
             out[0].push(rng.uniform(lo, hi));
             let v = bound(l.velocity);
             out[1].push(rng.uniform(-v, v));

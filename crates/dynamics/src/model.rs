@@ -62,6 +62,18 @@ pub struct JointLimits {
     pub effort: f64,
 }
 
+impl JointLimits {
+    /// The range to draw random positions from: the limits, or [-π, π] where they are
+    /// missing, infinite or empty (double_pendulum_simple says lower = upper = 0).
+    pub fn sampling_range(&self) -> (f64, f64) {
+        if self.lower.is_finite() && self.upper.is_finite() && self.upper > self.lower {
+            (self.lower, self.upper)
+        } else {
+            (-std::f64::consts::PI, std::f64::consts::PI)
+        }
+    }
+}
+
 /// A `<mimic>` element, kept for information only (the joint is independent).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mimic {

@@ -30,11 +30,7 @@ pub fn random_state(model: &Model, rng: &mut SplitMix64) -> (Vec<f64>, Vec<f64>,
     let mut q = Vec::new();
     for j in model.joints() {
         let l = &j.limits;
-        let (lo, hi) = if l.lower.is_finite() && l.upper.is_finite() && l.upper > l.lower {
-            (l.lower, l.upper)
-        } else {
-            (-std::f64::consts::PI, std::f64::consts::PI)
-        };
+        let (lo, hi) = l.sampling_range();
         q.push(rng.uniform(lo, hi));
     }
     let v = (0..model.nv()).map(|_| rng.uniform(-1.5, 1.5)).collect();
