@@ -2,7 +2,7 @@
 //!
 //! [`Robot`] is what the controllers and the simulator see: inverse and forward dynamics,
 //! the mass matrix, the bias and gravity torques, and the kinematics of one tool point.
-//! [`TwoLinkArm`] is the closed-form planar arm of the paper (NOTES §7).
+//! [`TwoLinkArm`] is the closed-form planar arm of the paper (`docs/paper.md` §7).
 //!
 //! Every method writes into buffers the caller owns and allocates nothing, so a model can
 //! sit inside a control loop. Implementations keep their scratch space inside `self`,

@@ -1,4 +1,4 @@
-//! The two-link planar arm of Sciavicco & Siciliano, in closed form (NOTES §7).
+//! The two-link planar arm of Sciavicco & Siciliano, in closed form (`docs/paper.md` §7).
 //!
 //! The arm moves in a vertical plane with gravity along -y. θ2 is relative to link 1.
 //! Names follow the textbook: link `l` and motor (rotor) `m` masses and inertias, the

@@ -1,4 +1,4 @@
-//! The closed-form two-link arm against NOTES §7 and its own invariants.
+//! The closed-form two-link arm against `docs/paper.md` §7 and its own invariants.
 
 use approx::assert_relative_eq;
 use nalgebra::{DMatrix, Matrix2, Vector2};
@@ -11,7 +11,7 @@ fn arm() -> TwoLinkArm {
 
 #[test]
 fn matches_the_closed_form_numbers_of_the_notes() {
-    // NOTES §7: b11 = 200.01 + 50 c2, b12 = 23.5 + 25 c2, b22 = 122.5, h = -25 s2,
+    // docs/paper.md §7: b11 = 200.01 + 50 c2, b12 = 23.5 + 25 c2, b22 = 122.5, h = -25 s2,
     // g1 = 784.8 c1 + 245.25 c12, g2 = 245.25 c12.
     let mut arm = arm();
     for &(q1, q2, v1, v2, a1, a2) in &[

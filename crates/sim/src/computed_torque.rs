@@ -1,4 +1,4 @@
-//! Computed-torque control (NOTES §6): a per-axis error law picks `ë*`, the axis is
+//! Computed-torque control (`docs/paper.md` §6): a per-axis error law picks `ë*`, the axis is
 //! commanded with `ẍ* = ẍ_d - ë*`, and the model's inverse dynamics turns the joint
 //! acceleration into torque, `τ = B(q) q̈* + C(q, q̇) q̇ + g(q)`.
 //!

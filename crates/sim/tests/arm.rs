@@ -168,7 +168,7 @@ fn a_singular_jacobian_stops_the_run_with_a_named_error() {
 
 #[test]
 fn an_unstable_sampling_rate_is_reported_as_divergence() {
-    // α h = 3 > 2: the sampled PD loop is unstable (NOTES §5).
+    // α h = 3 > 2: the sampled PD loop is unstable (`docs/paper.md` §5).
     let (alpha, h) = (300.0, 1e-2);
     let arm = TwoLinkArm::default();
     let mut ctl =

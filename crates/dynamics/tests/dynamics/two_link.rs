@@ -1,4 +1,4 @@
-//! The general engine against the paper's closed-form two-link arm (NOTES §7, Siciliano
+//! The general engine against the paper's closed-form two-link arm (`docs/paper.md` §7, Siciliano
 //! eq. 7.82), on tests/urdf/two_link.urdf. See docs/dynamics.md for the rotor coupling.
 
 use crate::common::load;
