@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use nalgebra::Vector3;
+use oaca_control::{Oaca, OacaAxis};
 use oaca_dynamics::{Model, UrdfRobot};
 use oaca_lab::config::Experiment;
 use oaca_lab::figures::run_figure;
@@ -11,6 +12,7 @@ use oaca_lab::plot::render;
 use oaca_lab::query::{answer, parse_list, Query};
 use oaca_lab::run::run;
 use oaca_robot::{Robot, TwoLinkArm, TwoLinkParams};
+use oaca_verify::campaign::Campaign;
 use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -46,6 +48,52 @@ enum Command {
     /// Time the dynamics algorithms.
     #[command(subcommand)]
     Bench(BenchCommand),
+    /// Run the OACA law on one axis in exact error space; CSV on stdout.
+    Axis(AxisArgs),
+    /// Check the OACA guarantee at scale.
+    #[command(subcommand)]
+    Verify(VerifyCommand),
+}
+
+#[derive(clap::Args)]
+struct AxisArgs {
+    /// Critically damped gain α (1/s).
+    #[arg(long, allow_hyphen_values = true)]
+    alpha: f64,
+    /// Control period h (s); α h must be at most 1.
+    #[arg(long, allow_hyphen_values = true)]
+    period: f64,
+    /// Bound on |ë| (units/s²); none by default.
+    #[arg(long, allow_hyphen_values = true)]
+    accel_bound: Option<f64>,
+    /// Arrival box: |e| ≤ T and |ė| ≤ α T count as arrived (PD applies).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    position_tolerance: f64,
+    /// Initial error.
+    #[arg(long, allow_hyphen_values = true)]
+    e0: f64,
+    /// Initial error rate.
+    #[arg(long, allow_hyphen_values = true)]
+    de0: f64,
+    /// Periods to run (at most 10⁷). Prints N + 1 rows: the samples k = 0..N, each with the
+    /// error acceleration held from it (the last is the command the law would hold next).
+    #[arg(long, default_value_t = 10_000)]
+    periods: u64,
+}
+
+#[derive(Subcommand)]
+enum VerifyCommand {
+    /// The law on one axis: one-period induction cases over the strata, and full runs.
+    Axis {
+        /// One-period cases.
+        #[arg(long)]
+        cases: u64,
+        /// Full runs, each until it converges.
+        #[arg(long, default_value_t = 0)]
+        runs: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
 }
 
 #[derive(Subcommand)]
@@ -102,6 +150,10 @@ fn main() -> ExitCode {
             calls,
             rounds,
         }) => bench_dynamics(&urdf, calls, rounds),
+        Command::Axis(args) => axis(&args),
+        Command::Verify(VerifyCommand::Axis { cases, runs, seed }) => {
+            verify_axis(Campaign { cases, runs, seed })
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -159,7 +211,10 @@ fn run_one(config: &Path, out: Option<PathBuf>) -> Result<(), String> {
         "settling_time_task": result.metrics.task.settling_time,
         "peak_torque": result.metrics.peak_torque,
         "rms_torque": result.metrics.rms_torque,
-        "law_share": {"pd": result.metrics.law_share[0], "bisected": result.metrics.law_share[1], "cea": result.metrics.law_share[2], "saturated": result.metrics.law_share[3]},
+        "law_share": oaca_control::Law::ALL
+            .iter()
+            .map(|&l| (l.name().to_string(), result.metrics.share(l).into()))
+            .collect::<serde_json::Map<_, _>>(),
         "stopped": result.failure.as_ref().map(|f| f.to_string()),
     });
     let text = serde_json::to_string_pretty(&json).expect("a JSON value serialises");
@@ -262,6 +317,77 @@ fn robot(args: &DynamicsArgs) -> Result<Box<dyn Robot>, String> {
         other => Err(format!(
             "--robot: unknown robot {other:?} (known: two-link)"
         )),
+    }
+}
+
+/// The most periods `oaca axis` runs.
+const MAX_AXIS_PERIODS: u64 = 10_000_000;
+
+fn axis(args: &AxisArgs) -> Result<(), String> {
+    for (flag, value) in [("--e0", args.e0), ("--de0", args.de0)] {
+        if !value.is_finite() {
+            return Err(format!("{flag} must be finite, not {value}"));
+        }
+    }
+    if args.periods > MAX_AXIS_PERIODS {
+        return Err(format!(
+            "--periods {} is above the limit of {MAX_AXIS_PERIODS}",
+            args.periods
+        ));
+    }
+    let flag = |e: oaca_control::ParamError| format!("--{} {}", e.name.replace('_', "-"), e.reason);
+    let law = Oaca::new(args.alpha, args.period)
+        .and_then(|l| l.with_accel_bound(args.accel_bound.unwrap_or(f64::INFINITY)))
+        .and_then(|l| l.with_position_tolerance(args.position_tolerance))
+        .map_err(flag)?;
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    let mut f = ryu::Buffer::new();
+    let mut g = ryu::Buffer::new();
+    let mut written = writeln!(out, "k,t,e,de,dde,law").and_then(|()| {
+        oaca_verify::axis::simulate(OacaAxis::new(law), args.e0, args.de0, args.periods, |s| {
+            write!(out, "{},{},", s.k, f.format(s.t))?;
+            write!(out, "{},", g.format(s.e))?;
+            write!(out, "{},", f.format(s.de))?;
+            writeln!(out, "{},{}", g.format(s.dde), s.law.name())
+        })
+    });
+    written = written.and_then(|()| out.flush());
+    match written {
+        // A reader that stops early (`| head`) is not an error.
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(format!("writing: {e}")),
+        _ => Ok(()),
+    }
+}
+
+fn verify_axis(campaign: Campaign) -> Result<(), String> {
+    if campaign.cases == 0 && campaign.runs == 0 {
+        return Err("--cases and --runs are both 0: nothing to check".into());
+    }
+    let start = std::time::Instant::now();
+    let bar = indicatif::ProgressBar::new(campaign.cases + campaign.runs);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cases and runs, {eta} left")
+            .expect("a valid template"),
+    );
+    let report = oaca_verify::campaign::run(campaign, &|n| bar.inc(n));
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    println!(
+        "oaca verify axis: {} cases and {} runs, seed {}, {} threads, {seconds:.1} s ({:.3e} cases/s)",
+        campaign.cases,
+        campaign.runs,
+        campaign.seed,
+        rayon::current_num_threads(),
+        campaign.cases as f64 / seconds
+    );
+    print!("{report}");
+    match report.violations() {
+        0 => {
+            println!("0 violations");
+            Ok(())
+        }
+        n => Err(format!("{n} violations of the guarantee")),
     }
 }
 

@@ -53,6 +53,8 @@ fn every_broken_config_value_is_named() {
         ("alpha = 20.0", "alpha = 0.0", "controller.alpha"),
         ("alpha = 20.0", "alpha = -3.0", "controller.alpha"),
         ("alpha = 20.0", "alpha = 5000.0", "controller.alpha"),
+        // OACA's guarantee holds up to α h = 1 (h = 1 ms here).
+        ("alpha = 20.0", "alpha = 1000.5", "controller.alpha"),
         ("duration = 0.5", "duration = -1.0", "duration"),
         ("duration = 0.5", "duration = 0.5\nperiod = 0.0", "period"),
         ("duration = 0.5", "duration = 0.5\nsubsteps = 0", "substeps"),
@@ -155,9 +157,14 @@ fn a_good_run_writes_its_files() {
     let header = csv.lines().next().unwrap();
     assert_eq!(
         header,
-        "t,q1,q2,dq1,dq2,q1_ref,q2_ref,x,y,x_ref,y_ref,tau1,tau2,mode1,mode2"
+        "t,q1,q2,dq1,dq2,q1_ref,q2_ref,x,y,x_ref,y_ref,tau1,tau2,law1,law2"
     );
     assert_eq!(csv.lines().count(), 1 + 501);
+    let laws = ["pd", "cea", "stop", "saturated"];
+    for line in csv.lines().skip(1) {
+        let fields: Vec<_> = line.split(',').collect();
+        assert!(fields[13..].iter().all(|l| laws.contains(l)), "{line}");
+    }
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap(),
     )
@@ -227,7 +234,7 @@ fn dynamics_answers_json_and_checks_its_input() {
     ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
-    // NOTES §7: b22 = 122.5 and g2 = 245.25 cos(θ1 + θ2).
+    // docs/paper.md §7: b22 = 122.5 and g2 = 245.25 cos(θ1 + θ2).
     assert!((v["mass_matrix"][1][1].as_f64().unwrap() - 122.5).abs() < 1e-12);
     assert!((v["gravity_torque"][1].as_f64().unwrap() - 245.25 * (1.4f64).cos()).abs() < 1e-9);
 
@@ -482,7 +489,7 @@ fn the_two_link_urdf_differs_from_the_closed_form_by_the_rotor_terms_only() {
         assert!((a - b).abs() < 1e-9, "g{j}: {a} vs {b}");
     }
     // A URDF has no rotors (Pinocchio's armature is zero too): the mass matrices differ by
-    // exactly the rotor terms of NOTES §7, k_r² I_m on the diagonal and k_r2 I_m2 in b12.
+    // exactly the rotor terms of docs/paper.md §7, k_r² I_m on the diagonal and k_r2 I_m2 in b12.
     let b = |v: &serde_json::Value, i: usize, j: usize| v["mass_matrix"][i][j].as_f64().unwrap();
     for (i, j, rotor) in [(0, 0, 100.0), (0, 1, 1.0), (1, 0, 1.0), (1, 1, 100.0)] {
         let d = b(&c, i, j) - b(&g, i, j);
@@ -571,4 +578,115 @@ fn urdf_examples_run_and_oaca_stops_where_pd_overshoots() {
         );
         assert!(o.status.success(), "{name}: {}", stderr(&o));
     }
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn axis_prints_the_exact_plant_sample_by_sample() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "axis",
+        "--alpha",
+        "40",
+        "--period",
+        "1e-3",
+        "--accel-bound",
+        "1000",
+        "--e0",
+        "1",
+        "--de0",
+        "-41.7",
+        "--periods",
+        "300",
+    ];
+    let o = oaca(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("k,t,e,de,dde,law"));
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert_eq!(rows.len(), 301);
+    let num = |r: &[String], i: usize| r[i].parse::<f64>().unwrap();
+    for (k, pair) in rows.windows(2).enumerate() {
+        let (r, next) = (&pair[0], &pair[1]);
+        assert_eq!(r[0], k.to_string());
+        // The printed numbers round-trip, so the step can be checked to the bit.
+        let (e, de, a, h) = (num(r, 2), num(r, 3), num(r, 4), 1e-3);
+        assert_eq!(num(next, 2), e + de * h + 0.5 * a * h * h, "row {k}");
+        assert_eq!(num(next, 3), de + a * h, "row {k}");
+        assert!(a.abs() <= 1000.0 && num(r, 2) >= 0.0, "row {k}");
+        assert!(["pd", "cea", "stop", "saturated"].contains(&r[5].as_str()));
+    }
+    assert!(rows.iter().any(|r| r[5] == "cea") && rows.iter().any(|r| r[5] == "stop"));
+}
+
+#[test]
+fn axis_rejects_bad_arguments_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [
+        "axis", "--alpha", "40", "--period", "1e-3", "--e0", "1", "--de0", "-2",
+    ];
+    let with = |extra: &[&str]| {
+        let mut v: Vec<&str> = base.to_vec();
+        v.extend_from_slice(extra);
+        oaca(&v, dir.path())
+    };
+    let cases: [(&[&str], &str); 6] = [
+        (&["--alpha", "2000"], "--alpha"),
+        (&["--accel-bound", "0"], "--accel-bound"),
+        (&["--position-tolerance", "-1"], "--position-tolerance"),
+        (&["--periods", "10000001"], "--periods"),
+        (&["--e0", "NaN"], "--e0"),
+        (&["--de0", "inf"], "--de0"),
+    ];
+    for (extra, needle) in cases {
+        assert_clean_failure(&with(extra), needle);
+    }
+    assert_clean_failure(&oaca(&["axis", "--alpha", "40"], dir.path()), "--period");
+}
+
+#[test]
+fn verify_axis_reports_every_stratum_and_no_violation() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "verify", "axis", "--cases", "20000", "--runs", "90", "--seed", "5",
+    ];
+    let o = oaca(&args, dir.path());
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let text = stdout(&o);
+    for stratum in [
+        "region",
+        "region-boundary",
+        "outside-region",
+        "knife-edge",
+        "grid-limit",
+        "moving-away",
+        "alpha-h-edge",
+        "extreme-magnitudes",
+        "uncovered",
+        "with-tolerance",
+    ] {
+        assert!(
+            text.contains(&format!("  {stratum} ")),
+            "{stratum} missing in {text}"
+        );
+    }
+    assert!(text.contains("0 violations"), "{text}");
+    // The same seed gives the same report.
+    assert_eq!(
+        stdout(&oaca(&args, dir.path()))
+            .lines()
+            .skip(1)
+            .collect::<Vec<_>>(),
+        text.lines().skip(1).collect::<Vec<_>>()
+    );
+    assert_clean_failure(
+        &oaca(&["verify", "axis", "--cases", "0"], dir.path()),
+        "--cases",
+    );
 }

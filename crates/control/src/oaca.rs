@@ -1,37 +1,38 @@
 //! OACA, the Overshoot Avoiding Control Algorithm, for one axis in error space.
 //!
-//! The law follows NOTES §4, with the decisions the paper leaves open made here:
+//! Read this against `docs/paper.md` §1-4 (the article's law) and `docs/guarantee.md` (what
+//! this implementation guarantees, and why). Each period, with `e` made positive (the law
+//! is odd in `(e, ė, ë)`):
 //!
-//! * **Safety of a candidate `ë`.** The acceleration is held for one period `h`, so over
-//!   the period the error is the parabola `e(t) = e + ė t + ½ ë t²`. A candidate is *safe*
-//!   when (a) that parabola keeps the sign of `e` on all of `[0, h]` (touching zero is
-//!   allowed), (b) the predicted state is outside the PD overshoot region, and (c) the
-//!   predicted state can still be stopped within the acceleration bound, with a reserve,
-//!   `ė⁺² ≤ 2 (1 - STOP_RESERVE) a_max |e⁺|` when it moves towards zero. Each condition only gets easier as
-//!   the candidate brakes harder, so the safe set is a half-line of accelerations and the
-//!   halving/averaging below is a bisection towards its end.
-//! * **Halving.** An unsafe PD acceleration `ë_in` is halved up to [`MAX_HALVINGS`] times.
-//!   If no halving is safe, coasting itself is unsafe (the axis is heading into the region)
-//!   and the axis brakes with CEA instead.
-//! * **Averaging.** Between the last unsafe `ë_in` and the first safe `ë_out` the average is
-//!   re-checked [`BISECTIONS`] times, keeping the safe end, so the applied value is always
-//!   one that passed the check, within `2^-BISECTIONS` of the boundary. The cost per
-//!   update is bounded and fixed.
-//! * **`e → 0`.** At `e = 0` the axis has arrived and PD is applied. An optional
-//!   `position_tolerance` (a sensor's noise floor) widens that to `|e| ≤ tol` with
-//!   `|ė| ≤ α tol`: from there the PD's own excursion past zero is below about `tol`, so
-//!   noise-level errors do not flip the law while a real approach is still braked. Elsewhere CEA's `ė² / 2e` is used
-//!   however small `e` is: along a stop it is constant, so it stays finite as `e → 0`.
-//!   A tiny error with a large rate needs a large acceleration; the bound caps it
-//!   ([`Law::Saturated`]), and without a bound the result is capped at `f64::MAX` so the
-//!   law never returns a non-finite value for finite input. On a real plant, the
-//!   stateful [`OacaAxis`] also stops a hair-thin graze past zero from being braked as a
-//!   new approach.
-//! * **Bound.** `accel_bound` limits `|ë|`, the feedback acceleration. PD is clipped to it.
-//!   When the stop needs more than the bound (CEA beyond it), no law can avoid the
-//!   crossing: the axis brakes at the bound and reports [`Law::Saturated`].
+//! 1. **The article's law.** CEA `ė²/2e` in the overshoot region, else PD clipped to the
+//!    bound `A`.
+//! 2. **The grid interval.** The acceleration is held for the whole period, so it is
+//!    clamped into the held accelerations `[lo, hi]` (within `±A`) that keep the axis in the
+//!    covered set `S`:
+//!    - `hi = |ė|/h` while approaching: the period must not turn an approach back;
+//!    - `lo`: the next state must leave room for a stop on the grid, `|e⁺| ≥ D(|ė⁺|)`
+//!      (module `grid`).
+//!
+//!    A clamped value is the law [`Law::Stop`]: the final periods of a stop, planned so
+//!    that the axis arrives at `e = ė = 0` at a sample.
+//! 3. **Outside `S`** no held acceleration avoids the crossing (`lo > hi`). The axis brakes
+//!    as hard as it may without turning back, `min(A, |ė|/h)`, which crosses by the least
+//!    amount, `D − |e|`, and reports [`Law::Saturated`].
+//!
+//! The article also halves and averages a PD acceleration that would enter the overshoot
+//! region. For `α h ≤ 1`, which [`Oaca::new`] enforces, a held PD never enters the region
+//! from outside it (`docs/paper.md` §5), so that step never fires and the grid interval
+//! takes its place: its ends are what a bisection would converge to, found in closed form.
 
+use crate::grid::GridStop;
 use crate::pd::{in_overshoot_region, pd_error_acceleration};
+
+/// The largest `α h` accepted: the guarantee is proven and tested up to here.
+pub const MAX_ALPHA_PERIOD: f64 = 1.0;
+
+/// How many times the rounding of one period the grid interval keeps out of its decisions
+/// (see `Oaca::interval`).
+pub const ROUNDING_MARGIN: f64 = 4.0;
 
 /// The law applied on one axis during one period.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -39,22 +40,24 @@ use crate::pd::{in_overshoot_region, pd_error_acceleration};
 pub enum Law {
     /// The PD acceleration (clipped to the bound), applied as is.
     Pd = 0,
-    /// The PD acceleration reduced by halving and averaging (the paper's `ë_in`/`ë_out`).
-    Bisected = 1,
     /// Constant Error Acceleration, `ë = ė² / 2e`: brings `e` and `ė` to zero together.
-    Cea = 2,
-    /// The stop needs more than the bound: braking at the bound, a crossing will follow.
+    Cea = 1,
+    /// The article's law moved to the nearest held acceleration that keeps a stop on the
+    /// sample grid feasible without turning back: the final periods of a stop.
+    Stop = 2,
+    /// No held acceleration within the bound avoids a crossing: braking as hard as
+    /// allowed without turning back, which crosses by the least possible amount.
     Saturated = 3,
 }
 
 impl Law {
-    pub const ALL: [Law; 4] = [Law::Pd, Law::Bisected, Law::Cea, Law::Saturated];
+    pub const ALL: [Law; 4] = [Law::Pd, Law::Cea, Law::Stop, Law::Saturated];
 
     pub fn name(self) -> &'static str {
         match self {
             Law::Pd => "pd",
-            Law::Bisected => "bisected",
             Law::Cea => "cea",
+            Law::Stop => "stop",
             Law::Saturated => "saturated",
         }
     }
@@ -83,16 +86,6 @@ impl std::fmt::Display for ParamError {
 
 impl std::error::Error for ParamError {}
 
-/// How many times an unsafe PD acceleration is halved before the axis brakes with CEA.
-pub const MAX_HALVINGS: u32 = 64;
-/// How many averaging steps refine the reduced acceleration.
-pub const BISECTIONS: u32 = 32;
-
-/// Share of the bound that condition (c) keeps in reserve: the halving steers only into
-/// states that stop with 99% of the bound, so rounding and small disturbances along the
-/// stopping parabola never push a planned stop past the bound.
-pub const STOP_RESERVE: f64 = 0.01;
-
 /// OACA for one axis: immutable parameters, no state between periods.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Oaca {
@@ -100,11 +93,12 @@ pub struct Oaca {
     period: f64,
     accel_bound: f64,
     position_tolerance: f64,
+    grid: GridStop,
 }
 
 impl Oaca {
-    /// Critically damped gain `alpha` (1/s) and control period `period` (s), with no
-    /// acceleration bound and no position tolerance.
+    /// Critically damped gain `alpha` (1/s) and control period `period` (s), with
+    /// `alpha · period ≤ 1`, no acceleration bound and no position tolerance.
     pub fn new(alpha: f64, period: f64) -> Result<Self, ParamError> {
         if !(alpha.is_finite() && alpha > 0.0) {
             return Err(ParamError {
@@ -118,11 +112,18 @@ impl Oaca {
                 reason: "must be finite and positive",
             });
         }
+        if alpha * period > MAX_ALPHA_PERIOD {
+            return Err(ParamError {
+                name: "alpha",
+                reason: "times the period must be at most 1 (the guarantee's range)",
+            });
+        }
         Ok(Self {
             alpha,
             period,
             accel_bound: f64::INFINITY,
             position_tolerance: 0.0,
+            grid: GridStop::new(period, f64::INFINITY),
         })
     }
 
@@ -135,10 +136,12 @@ impl Oaca {
             });
         }
         self.accel_bound = bound;
+        self.grid = GridStop::new(self.period, bound);
         Ok(self)
     }
 
-    /// Within `|e| ≤ tol` and `|ė| ≤ α tol` the axis counts as arrived and PD is applied.
+    /// Within `|e| ≤ tol` and `|ė| ≤ α tol` the axis counts as arrived and PD is applied:
+    /// a sensor's noise floor (see `docs/guarantee.md` for what this changes).
     pub fn with_position_tolerance(mut self, tol: f64) -> Result<Self, ParamError> {
         if !(tol.is_finite() && tol >= 0.0) {
             return Err(ParamError {
@@ -162,65 +165,151 @@ impl Oaca {
         self.accel_bound
     }
 
-    /// Whether a state can be brought to rest at zero error without crossing, within the
-    /// bound: `ė² ≤ 2 a_max |e|` when it moves towards zero.
-    pub fn can_stop(&self, e: f64, de: f64) -> bool {
-        e * de >= 0.0 || de * de <= 2.0 * self.accel_bound * e.abs()
+    pub fn position_tolerance(&self) -> f64 {
+        self.position_tolerance
     }
 
-    /// The PD acceleration clipped to the bound, as a command.
-    fn pd(&self, e: f64, de: f64) -> OacaCommand {
-        let bound = self.accel_bound;
-        let pd = pd_error_acceleration(self.alpha, e, de).clamp(-bound, bound);
-        OacaCommand {
-            error_acceleration: pd,
-            law: Law::Pd,
-        }
+    /// `D(v)`: the least distance in which a held-acceleration stop from speed `v ≥ 0`
+    /// comes to rest at a sample, within the bound.
+    pub fn stop_distance(&self, speed: f64) -> f64 {
+        self.grid.distance(speed)
+    }
+
+    /// Whether the state is in the covered set `S`: moving away, at rest, or with room for
+    /// a stop on the grid (`|e| ≥ D(|ė|)`). From `S` the law never crosses zero.
+    pub fn covers(&self, e: f64, de: f64) -> bool {
+        let (e, de) = on_positive_side(e, de).1;
+        self.interval(e, de).is_some()
     }
 
     /// The error acceleration for the coming period, from the error `e` and its rate `de`.
     pub fn update(&self, e: f64, de: f64) -> OacaCommand {
-        let tol = self.position_tolerance;
-        let pd = self.pd(e, de);
-        if e == 0.0 || (e.abs() <= tol && de.abs() <= self.alpha * tol) {
-            return pd;
-        }
-        // Work with a positive error: the law is odd in (e, ė, ë).
-        let s = e.signum();
-        let axis = Normalised {
-            e: s * e,
-            de: s * de,
-            alpha: self.alpha,
-            h: self.period,
-            bound: self.accel_bound,
-        };
-        let (a, law) = axis.decide(s * pd.error_acceleration);
+        let (side, (e, de)) = on_positive_side(e, de);
+        let (a, law) = self.decide(e, de);
         OacaCommand {
-            error_acceleration: s * a,
+            error_acceleration: side * finite(a),
             law,
         }
     }
+
+    /// Steps 1-3 of the module doc, for `e ≥ 0`. Inside the arrival box the article's law
+    /// is PD even in the overshoot region, so noise-level errors do not switch to CEA; the
+    /// grid interval still applies, so the box changes nothing the guarantee states.
+    fn decide(&self, e: f64, de: f64) -> (f64, Law) {
+        let tol = self.position_tolerance;
+        let arrived = e <= tol && de.abs() <= self.alpha * tol;
+        let (article, law) = if !arrived && in_overshoot_region(self.alpha, e, de) {
+            // ė²/2e, ordered so that huge states overflow to ±∞ rather than ∞/∞.
+            ((de / e) * (0.5 * de), Law::Cea)
+        } else {
+            (self.clipped_pd(e, de), Law::Pd)
+        };
+        match self.interval(e, de) {
+            Some((lo, hi)) => {
+                let a = article.clamp(lo, hi);
+                // A move below rounding (an arrival's subnormal residue) is not a stop.
+                let moved = (a - article).abs() * self.period * self.period;
+                (
+                    a,
+                    if moved > rounding(e, de, self.period) {
+                        Law::Stop
+                    } else {
+                        law
+                    },
+                )
+            }
+            None => (self.braking(de), Law::Saturated),
+        }
+    }
+
+    /// The held accelerations that keep the axis in `S` (for `e ≥ 0`), or `None` outside
+    /// `S`. Both ends are monotone conditions on the acceleration, so this is an interval.
+    ///
+    /// Rounding (see [`rounding`]) is kept out of both decisions:
+    /// - a state within that much of `S` counts as in it: the command is the same either
+    ///   way (the hardest braking), and it is not labelled `saturated`;
+    /// - the lower end aims that much inside `S` per period of stop still ahead, so that the
+    ///   plant's rounding along a long stop at the bound never drifts the axis out of `S`.
+    ///   Where there is no room for it, the lower end is the hardest braking allowed.
+    fn interval(&self, e: f64, de: f64) -> Option<(f64, f64)> {
+        let (h, bound) = (self.period, self.accel_bound);
+        let hi = if de <= 0.0 { self.braking(de) } else { bound };
+        // The next error is `room − w h/2` when the next rate is `−w`.
+        let room = e + 0.5 * de * h;
+        let rounding = rounding(e, de, h);
+        let lower_end = |w: f64| (-(w + de) / h).max(-bound);
+        if lower_end(self.grid.fastest_arrival(room + rounding)?) > hi {
+            return None;
+        }
+        let periods_left = 1.0 + de.abs() / (bound * h);
+        let w = self.grid.fastest_arrival(room - rounding * periods_left);
+        Some((lower_end(w.unwrap_or(0.0)).min(hi), hi))
+    }
+
+    /// The hardest braking against the rate `de` that does not reverse it within the
+    /// period: `min(A, |ė|/h)`.
+    fn braking(&self, de: f64) -> f64 {
+        -(de / self.period).clamp(-self.accel_bound, self.accel_bound)
+    }
+
+    fn clipped_pd(&self, e: f64, de: f64) -> f64 {
+        pd_error_acceleration(self.alpha, e, de).clamp(-self.accel_bound, self.accel_bound)
+    }
 }
 
-/// OACA with one sample of memory, for a plant that only approximately follows the
-/// commanded error acceleration (a real arm under a held torque).
+/// The side of zero the error is on (at `e = 0`, the side it moves to), and the state
+/// seen from that side, so that `e ≥ 0`.
+fn on_positive_side(e: f64, de: f64) -> (f64, (f64, f64)) {
+    let side = if e != 0.0 { e.signum() } else { de.signum() };
+    (side, (side * e, side * de))
+}
+
+/// [`ROUNDING_MARGIN`] times the rounding of one period from `(e, ė)`, as a length:
+/// `ε (|e| + |ė| h)` plus the smallest subnormal.
+fn rounding(e: f64, de: f64, h: f64) -> f64 {
+    ROUNDING_MARGIN * (f64::EPSILON * (e.abs() + de.abs() * h) + f64::from_bits(1))
+}
+
+/// The command as a finite number: an acceleration beyond `f64::MAX` is held at it.
+fn finite(a: f64) -> f64 {
+    a.clamp(-f64::MAX, f64::MAX)
+}
+
+/// OACA with one sample of memory: the stateful axis every controller uses.
 ///
-/// A model mismatch can let the error graze past zero by a hair at the end of a stop.
-/// Seen afresh, that state is in the overshoot region on the *other* side, and CEA would
-/// brake hard against the return to the side the axis came from, leaving it with a large
-/// rebound velocity. So when the error has changed sign since the last update and sits
-/// within one period's travel of zero (`|e| < |ė| h`), the axis counts as arrived and PD
-/// applies. A reference jump that flips the sign moves the error far from zero and is
-/// treated as a new approach.
+/// The stateless law cannot know what the last period meant to do, and two stops need it:
+/// - **A saturated stop.** Outside `S` the law brakes as hard as allowed, and the crossing
+///   follows. Past zero the state is *moving away* on the other side, where the stateless
+///   law would apply PD and brake more gently. The axis finishes the stop, still braking as
+///   hard as allowed without turning back, so the crossing is exactly the least possible,
+///   `D − |e|`, and the axis comes to rest.
+/// - **A stop's last period.** A command that removes the whole rate (`ë = −ė/h`) means to
+///   arrive at rest. Whatever rate is left at the next sample (the plant's rounding,
+///   `O(ε |ė|)`, or a real plant's residual) is removed the same way. Seen afresh, a
+///   leftover rate at `e = 0` would look like a new departure, and PD would let it drift
+///   for about `1/α h` periods.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OacaAxis {
     law: Oaca,
-    last_e: f64,
+    stop: StopUnderWay,
+}
+
+/// What the last period's command meant to finish.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum StopUnderWay {
+    None,
+    /// A saturated approach from this side (±1).
+    Saturated(f64),
+    /// The last period removed the whole rate.
+    LastPeriod,
 }
 
 impl OacaAxis {
     pub fn new(law: Oaca) -> Self {
-        Self { law, last_e: 0.0 }
+        Self {
+            law,
+            stop: StopUnderWay::None,
+        }
     }
 
     pub fn law(&self) -> &Oaca {
@@ -228,144 +317,45 @@ impl OacaAxis {
     }
 
     pub fn update(&mut self, e: f64, de: f64) -> OacaCommand {
-        let grazed = self.last_e * e < 0.0 && e.abs() < de.abs() * self.law.period;
-        self.last_e = e;
-        if grazed {
-            return self.law.pd(e, de);
-        }
-        self.law.update(e, de)
-    }
-}
-
-/// One axis with its error made positive (`e > 0`), so that braking means `ë > 0`.
-struct Normalised {
-    e: f64,
-    de: f64,
-    alpha: f64,
-    h: f64,
-    bound: f64,
-}
-
-impl Normalised {
-    fn decide(&self, pd: f64) -> (f64, Law) {
-        if in_overshoot_region(self.alpha, self.e, self.de) {
-            return self.cea();
-        }
-        if self.is_safe(pd) {
-            return (pd, Law::Pd);
-        }
-        // The safe set is a half-line [a*, ∞). A PD that accelerates towards zero is
-        // halved towards zero (the paper's ë_in → ë_out) while coasting is safe; otherwise
-        // the axis has to brake harder than the PD asks.
-        let (unsafe_a, safe_a) = if pd < 0.0 && self.is_safe(0.0) {
-            self.halved(pd)
-        } else {
-            match self.harder_braking(pd.max(0.0)) {
-                Some(pair) => pair,
-                None => return self.cea(),
-            }
+        let brake = finite(self.law.braking(de));
+        let finish = match self.stop {
+            // Past zero and still moving on, by more than rounding can tell from rest.
+            StopUnderWay::Saturated(side) => (side * e <= 0.0
+                && side * de < 0.0
+                && de.abs() * self.law.period > f64::EPSILON * e.abs())
+            .then_some(Law::Saturated),
+            StopUnderWay::LastPeriod => (brake != 0.0).then_some(Law::Stop),
+            StopUnderWay::None => None,
         };
-        (self.bisect(unsafe_a, safe_a), Law::Bisected)
-    }
-
-    /// Halves an unsafe `pd < 0` until it is safe: the last unsafe and the first safe value.
-    fn halved(&self, pd: f64) -> (f64, f64) {
-        let mut unsafe_a = pd;
-        for _ in 0..MAX_HALVINGS {
-            let candidate = 0.5 * unsafe_a;
-            if self.is_safe(candidate) {
-                return (unsafe_a, candidate);
-            }
-            unsafe_a = candidate;
-        }
-        // 64 halvings leave |ë| below 1e-19 of the start; coasting was checked safe.
-        (unsafe_a, 0.0)
-    }
-
-    /// From an unsafe braking `lo ≥ 0`, doubles from the larger of `lo` and the stopping
-    /// acceleration until a safe braking is found within the bound.
-    fn harder_braking(&self, lo: f64) -> Option<(f64, f64)> {
-        let stop = if self.de < 0.0 {
-            self.de * self.de / (2.0 * self.e)
-        } else {
-            0.0
+        let command = match finish {
+            Some(law) => OacaCommand {
+                error_acceleration: brake,
+                law,
+            },
+            None => self.law.update(e, de),
         };
-        let mut hi = lo.max(stop).max(f64::MIN_POSITIVE);
-        for _ in 0..MAX_HALVINGS {
-            if hi >= self.bound {
-                return self.is_safe(self.bound).then_some((lo, self.bound));
+        // This command removes the whole rate: the stop's last period.
+        let last = de != 0.0
+            && command.error_acceleration == brake
+            && (de / self.law.period).abs() <= self.law.accel_bound;
+        self.stop = match (command.law, self.stop) {
+            // One removal of what a last period left: on a real plant some rate is always
+            // left, and chaining removals would hold the rate and let the error drift.
+            _ if finish == Some(Law::Stop) => StopUnderWay::None,
+            _ if last => StopUnderWay::LastPeriod,
+            (Law::Saturated, StopUnderWay::Saturated(side)) if finish.is_some() => {
+                StopUnderWay::Saturated(side)
             }
-            if self.is_safe(hi) {
-                return Some((lo, hi));
-            }
-            hi *= 2.0;
-        }
-        None
-    }
-
-    /// Averages between an unsafe and a safe value, keeping the safe end.
-    fn bisect(&self, mut unsafe_a: f64, mut safe_a: f64) -> f64 {
-        for _ in 0..BISECTIONS {
-            let mid = 0.5 * (unsafe_a + safe_a);
-            if self.is_safe(mid) {
-                safe_a = mid;
-            } else {
-                unsafe_a = mid;
-            }
-        }
-        safe_a
-    }
-
-    /// Constant Error Acceleration `ė² / 2e`, or the bound when that is not enough.
-    fn cea(&self) -> (f64, Law) {
-        if self.de * self.de <= 2.0 * self.bound * self.e {
-            let a = self.de * self.de / (2.0 * self.e);
-            (a.min(self.bound).min(f64::MAX), Law::Cea)
-        } else {
-            (self.bound, Law::Saturated)
-        }
-    }
-
-    /// The three conditions of the module doc, for `ë = a` held over one period.
-    fn is_safe(&self, a: f64) -> bool {
-        let (e, de, h) = (self.e, self.de, self.h);
-        let e_next = e + de * h + 0.5 * a * h * h;
-        let de_next = de + a * h;
-        // (a) no crossing inside the period: the parabola's vertex, if inside, stays ≥ 0.
-        if e_next < 0.0 {
-            return false;
-        }
-        if de < 0.0 && a > 0.0 && -de < a * h && e - de * de / (2.0 * a) < 0.0 {
-            return false;
-        }
-        // (b) not in the overshoot region afterwards.
-        if de_next + 0.5 * self.alpha * e_next < 0.0 {
-            return false;
-        }
-        // (c) still stoppable within the bound.
-        de_next >= 0.0 || de_next * de_next <= 2.0 * (1.0 - STOP_RESERVE) * self.bound * e_next
+            (Law::Saturated, _) => StopUnderWay::Saturated(e.signum()),
+            _ => StopUnderWay::None,
+        };
+        command
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_graze_past_zero_counts_as_arrival() {
-        let law = Oaca::new(20.0, 1e-3).unwrap();
-        let mut axis = OacaAxis::new(law);
-        // Approaching from above, then a hair below zero moving back up.
-        assert_eq!(axis.update(0.05, -2.0).law, Law::Cea);
-        let c = axis.update(-5e-9, 4e-4);
-        assert_eq!(c.law, Law::Pd);
-        assert_eq!(
-            c.error_acceleration,
-            pd_error_acceleration(20.0, -5e-9, 4e-4)
-        );
-        // Seen without memory the same state calls for a hard CEA brake.
-        assert_eq!(law.update(-5e-9, 4e-4).law, Law::Cea);
-    }
 
     #[test]
     fn the_noise_floor_needs_a_small_rate_too() {
@@ -380,9 +370,57 @@ mod tests {
     }
 
     #[test]
-    fn a_jump_across_zero_is_a_new_approach() {
-        let mut axis = OacaAxis::new(Oaca::new(20.0, 1e-3).unwrap());
-        axis.update(0.05, -2.0);
-        assert_eq!(axis.update(-0.3, 40.0).law, Law::Cea);
+    fn cea_is_applied_unchanged_while_the_stop_time_spans_two_periods() {
+        let (alpha, h) = (10.0, 1e-3);
+        let law = Oaca::new(alpha, h).unwrap();
+        // Stop time −2e/ė = 2.5 h: CEA holds, its next state still has room.
+        let (e, de) = (1.0, -2.0 / (2.5 * h));
+        let c = law.update(e, de);
+        assert_eq!(c.law, Law::Cea);
+        assert_eq!(c.error_acceleration, de * de / (2.0 * e));
+        // Stop time 1.5 h: CEA would end the period half a period from zero, where no
+        // held acceleration stops in time; the stop brakes harder.
+        let de = -2.0 / (1.5 * h);
+        let c = law.update(e, de);
+        assert_eq!(c.law, Law::Stop);
+        assert!(c.error_acceleration > de * de / (2.0 * e));
+    }
+
+    #[test]
+    fn the_last_period_lands_at_rest_on_zero() {
+        let law = Oaca::new(10.0, 1e-3).unwrap();
+        // On the grid limit without a bound, |e| = |ė| h / 2: one period of ë = |ė|/h.
+        let (e, de) = (0.5 * 3.0 * 1e-3, -3.0);
+        let c = law.update(e, de);
+        assert_eq!(c.error_acceleration, 3.0 / 1e-3);
+        let (e1, de1) = (
+            e + de * 1e-3 + 0.5 * c.error_acceleration * 1e-6,
+            de + c.error_acceleration * 1e-3,
+        );
+        assert!(e1.abs() < 1e-18 && de1.abs() < 1e-15, "{e1} {de1}");
+    }
+
+    #[test]
+    fn a_saturated_stop_is_finished_past_zero() {
+        let law = Oaca::new(20.0, 1e-3)
+            .unwrap()
+            .with_accel_bound(100.0)
+            .unwrap();
+        let mut axis = OacaAxis::new(law);
+        assert_eq!(axis.update(1e-3, -2.0).law, Law::Saturated);
+        // Past zero and still moving on: the stateless law would see a state moving away
+        // and apply PD; the axis keeps braking at the bound.
+        assert_eq!(law.update(-1e-4, -1.5).law, Law::Pd);
+        let c = axis.update(-1e-4, -1.5);
+        assert_eq!((c.law, c.error_acceleration), (Law::Saturated, 100.0));
+        // At rest the stop is over.
+        assert_eq!(axis.update(-5e-3, 0.0).law, Law::Pd);
+    }
+
+    #[test]
+    fn rejects_alpha_period_above_one() {
+        assert!(Oaca::new(1000.0, 1e-3).is_ok());
+        assert_eq!(Oaca::new(1000.0, 1.001e-3).unwrap_err().name, "alpha");
+        assert_eq!(Oaca::new(1.5e29, 3.05e-5).unwrap_err().name, "alpha");
     }
 }

@@ -1,9 +1,12 @@
-//! The critically damped PD law in error space (NOTES §1-2).
+//! The critically damped PD law in error space (`docs/paper.md` §1-2).
 
 /// `ë = -α ė - (α²/4) e`: a double pole at `-α/2`.
+///
+/// Written as `-α (ė + α e / 4)`, which is never NaN for finite input: an overflow gives
+/// an infinity of the right sign, where the expanded form could give `∞ − ∞`.
 #[inline]
 pub fn pd_error_acceleration(alpha: f64, e: f64, de: f64) -> f64 {
-    -alpha * de - 0.25 * alpha * alpha * e
+    -alpha * (de + 0.25 * alpha * e)
 }
 
 /// Closed-form solution of the PD error dynamics:
@@ -16,7 +19,7 @@ pub fn critically_damped_error(alpha: f64, e0: f64, de0: f64, t: f64) -> (f64, f
     (e, de)
 }
 
-/// The PD overshoot region (NOTES §2, the paper's eq. 1 with its sign restored):
+/// The PD overshoot region (`docs/paper.md` §2, the article's eq. 1 with its sign restored):
 /// `ė / e < -α/2`, written without the division as `e (ė + α e / 2) < 0`.
 /// From such a state the PD error crosses zero at a finite time.
 #[inline]

@@ -1,6 +1,7 @@
 //! The description of one experiment, as read from TOML by `oaca run` and as built by
 //! `oaca paper`. Every field is checked before anything runs; errors name the field.
 
+use oaca_control::{Oaca, MAX_ALPHA_PERIOD};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -382,12 +383,19 @@ impl Experiment {
     fn validate_controller(&self) -> Result<(), ConfigError> {
         let c = &self.controller;
         positive("controller.alpha", c.alpha)?;
-        if c.alpha * self.period >= 2.0 {
+        let alpha_period = c.alpha * self.period;
+        if c.kind == ControllerKind::Oaca {
+            if Oaca::new(c.alpha, self.period).is_err() {
+                return Err(ConfigError::new(
+                    "controller.alpha",
+                    format!("α h = {alpha_period} must be at most {MAX_ALPHA_PERIOD}, the range of OACA's guarantee (docs/guarantee.md §8)"),
+                ));
+            }
+        } else if alpha_period >= 2.0 {
             return Err(ConfigError::new(
                 "controller.alpha",
                 format!(
-                    "α h = {} must be below 2, or the sampled PD loop is unstable (NOTES §5)",
-                    c.alpha * self.period
+                    "α h = {alpha_period} must be below 2, or the sampled PD loop is unstable (docs/paper.md §5)"
                 ),
             ));
         }

@@ -70,11 +70,15 @@ pub fn run_figure(run: &RunOutput) -> Figure {
     fig
 }
 
-/// The law on each axis over time (0 PD, 1 bisected, 2 CEA, 3 saturated).
+/// The law on each axis over time, coded by its place in `Law::ALL`.
 pub fn law_panel(r: &Record) -> Panel {
     let axes = r.axes();
+    let legend: Vec<_> = Law::ALL
+        .iter()
+        .map(|l| format!("{} {}", *l as u8, l.name()))
+        .collect();
     let mut panel = Panel::new(
-        "law per axis: 0 PD, 1 bisected, 2 CEA, 3 saturated",
+        format!("law per axis: {}", legend.join(", ")),
         "t (s)",
         "law",
     );

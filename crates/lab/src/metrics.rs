@@ -11,6 +11,8 @@ pub struct AxisMetrics {
     /// Largest excursion past zero error, opposite to the error each stretch of the
     /// reference started with (stretches are split at reference jumps).
     pub overshoot: Vec<f64>,
+    /// Largest rise of `|e|` after the error first heads for zero, per stretch ([`growth`]).
+    pub growth: Vec<f64>,
     /// Time after which `|e|` stays within 2% of its initial value (None: never).
     pub settling_time: Vec<Option<f64>>,
 }
@@ -66,6 +68,7 @@ fn axis_metrics(record: &Record, reference: &[f64], actual: &[f64], width: usize
     let mut m = AxisMetrics {
         mae: Vec::new(),
         overshoot: Vec::new(),
+        growth: Vec::new(),
         settling_time: Vec::new(),
     };
     for i in 0..width {
@@ -76,6 +79,8 @@ fn axis_metrics(record: &Record, reference: &[f64], actual: &[f64], width: usize
         m.mae.push(mean_absolute(&errors));
         m.overshoot
             .push(overshoot(&errors, &record.t, &record.discontinuities));
+        m.growth
+            .push(growth(&errors, &record.t, &record.discontinuities));
         m.settling_time.push(settling_time(&errors, &record.t));
     }
     m
@@ -89,6 +94,29 @@ pub fn mean_absolute(errors: &[f64]) -> f64 {
     errors.iter().map(|e| e.abs()).sum::<f64>() / errors.len() as f64
 }
 
+/// The stretches of a run between reference jumps, as index ranges: each runs to the first
+/// sample at or after the next jump.
+fn stretches<'a>(
+    t: &'a [f64],
+    jumps: &'a [f64],
+) -> impl Iterator<Item = std::ops::Range<usize>> + 'a {
+    let mut start = 0;
+    std::iter::from_fn(move || {
+        if start >= t.len() {
+            return None;
+        }
+        let end = jumps
+            .iter()
+            .find(|&&j| j > t[start])
+            .map(|&j| t.partition_point(|&ti| ti < j))
+            .unwrap_or(t.len())
+            .max(start + 1);
+        let range = start..end;
+        start = end;
+        Some(range)
+    })
+}
+
 /// Largest excursion past zero against the sign each stretch started with: the sign of
 /// its first error that is clear of zero (a stretch that starts on the reference takes
 /// the sign of its first departure). NaN if any error is NaN.
@@ -98,23 +126,41 @@ pub fn overshoot(errors: &[f64], t: &[f64], jumps: &[f64]) -> f64 {
     }
     let clear = 1e-9 * errors.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
     let mut worst = 0.0_f64;
-    let mut start = 0;
-    while start < errors.len() {
-        // The stretch runs to the first sample at or after the next jump.
-        let end = jumps
-            .iter()
-            .find(|&&j| j > t[start])
-            .map(|&j| t.partition_point(|&ti| ti < j))
-            .unwrap_or(errors.len())
-            .max(start + 1);
-        let stretch = &errors[start..end];
+    for range in stretches(t, jumps) {
+        let stretch = &errors[range];
         if let Some(first) = stretch.iter().position(|e| e.abs() > clear) {
             let sign = stretch[first].signum();
             for e in &stretch[first..] {
                 worst = worst.max(-sign * e);
             }
         }
-        start = end;
+    }
+    worst
+}
+
+/// Largest rise of `|e|` after the error first heads for zero, in each stretch of the
+/// reference: an axis that arrives and then backs away, which a count of sign changes
+/// never sees. A crossing counts too, as `|e|` rising again from zero. NaN if any error
+/// is NaN.
+pub fn growth(errors: &[f64], t: &[f64], jumps: &[f64]) -> f64 {
+    if errors.iter().any(|e| e.is_nan()) {
+        return f64::NAN;
+    }
+    let mut worst = 0.0_f64;
+    for range in stretches(t, jumps) {
+        let stretch = &errors[range];
+        let Some(start) = stretch.windows(2).position(|w| w[1].abs() < w[0].abs()) else {
+            continue;
+        };
+        let mut lowest = f64::INFINITY;
+        for (k, e) in stretch[start..].iter().enumerate() {
+            // |e| passes through zero between samples of opposite sign.
+            if k > 0 && e * stretch[start + k - 1] < 0.0 {
+                lowest = 0.0;
+            }
+            worst = worst.max(e.abs() - lowest);
+            lowest = lowest.min(e.abs());
+        }
     }
     worst
 }
@@ -137,6 +183,20 @@ pub fn settling_time(errors: &[f64], t: &[f64]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn growth_is_a_return_after_the_approach_started() {
+        let t: Vec<f64> = (0..6).map(f64::from).collect();
+        // Rising first is not growth: the approach starts at the peak.
+        assert_eq!(growth(&[0.5, 1.0, 0.4, 0.1, 0.1, 0.0], &t, &[]), 0.0);
+        // Arrives at 0.1, then backs away to 0.3.
+        assert!((growth(&[1.0, 0.5, 0.1, 0.2, 0.3, 0.2], &t, &[]) - 0.2).abs() < 1e-15);
+        // A crossing to -0.25 is a rise of |e| from zero.
+        assert_eq!(growth(&[1.0, 0.5, 0.25, -0.25, -0.125, 0.0], &t, &[]), 0.25);
+        // A jump starts a new stretch: the rise across it does not count.
+        assert_eq!(growth(&[1.0, 0.5, 0.9, 0.4, 0.2, 0.1], &t, &[2.0]), 0.0);
+        assert!(growth(&[1.0, f64::NAN], &t[..2], &[]).is_nan());
+    }
 
     #[test]
     fn overshoot_is_measured_per_stretch() {

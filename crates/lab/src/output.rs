@@ -27,7 +27,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     }
 }
 
-/// Column names of a run CSV: `t, q1.., dq1.., q1_ref.., x, y[, z], x_ref.., tau1.., mode1..`.
+/// Column names of a run CSV: `t, q1.., dq1.., q1_ref.., x, y[, z], x_ref.., tau1.., law1..`.
 pub fn run_csv_header(record: &Record) -> Vec<String> {
     let task = ["x", "y", "z"];
     let n = record.dof;
@@ -38,11 +38,11 @@ pub fn run_csv_header(record: &Record) -> Vec<String> {
     h.extend(task[..record.task_dim].iter().map(|s| s.to_string()));
     h.extend(task[..record.task_dim].iter().map(|s| format!("{s}_ref")));
     h.extend((1..=n).map(|i| format!("tau{i}")));
-    h.extend((1..=record.axes()).map(|i| format!("mode{i}")));
+    h.extend((1..=record.axes()).map(|i| format!("law{i}")));
     h
 }
 
-/// The run as CSV text. Modes are the law codes: 0 PD, 1 bisected, 2 CEA, 3 saturated.
+/// The run as CSV text. The `law` columns name the law each axis held (`Law::name`).
 pub fn run_csv(record: &Record) -> Vec<u8> {
     let mut out =
         Vec::with_capacity(record.len() * 24 * (4 * record.dof + 2 * record.task_dim + 3));
@@ -78,7 +78,7 @@ pub fn run_csv(record: &Record) -> Vec<u8> {
         }
         for law in &record.laws[k * a..(k + 1) * a] {
             out.push(b',');
-            out.push(b'0' + *law as u8);
+            out.extend_from_slice(law.name().as_bytes());
         }
         out.push(b'\n');
     }

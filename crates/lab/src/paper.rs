@@ -368,7 +368,13 @@ fn pair(v: &[f64]) -> String {
     format!("{} / {}", f(v[0]), f(v[1]))
 }
 
-/// The share of samples under each law, in the order PD / bisected / CEA / saturated.
+/// The column heading of [`shares`]: the laws' names in the order of `Law::ALL`.
+fn shares_heading() -> String {
+    let names: Vec<_> = oaca_control::Law::ALL.iter().map(|l| l.name()).collect();
+    format!("share {}", names.join("/"))
+}
+
+/// The share of samples under each law, in the order of `Law::ALL`.
 fn shares(m: &crate::metrics::RunMetrics) -> String {
     m.law_share
         .iter()
@@ -389,10 +395,11 @@ fn pct(v: f64) -> String {
 }
 
 fn report(results: &[(Group, RunOutput)], timings: &[(&str, f64)]) -> Document {
+    let laws = shares_heading();
     let mut d = Document::new("OACA on the two-link arm: the paper, reproduced");
     let total: f64 = timings.iter().map(|t| t.1).sum();
     d.p(format!(
-        "Produced by `oaca paper`: {} simulated runs of the Sciavicco-Siciliano two-link arm (NOTES §7, textbook model), control period h = 1 ms with the torque held between samples, RK4 with 4 substeps. Wall time {:.2} s ({}).",
+        "Produced by `oaca paper`: {} simulated runs of the Sciavicco-Siciliano two-link arm (docs/paper.md §7, textbook model), control period h = 1 ms with the torque held between samples, RK4 with 4 substeps. Wall time {:.2} s ({}).",
         results.len(),
         total,
         timings.iter().map(|(n, s)| format!("{n} {s:.3} s")).collect::<Vec<_>>().join(", ")
@@ -481,16 +488,17 @@ fn report(results: &[(Group, RunOutput)], timings: &[(&str, f64)]) -> Document {
             "settling θ1/θ2 (s)",
             "peak τ1/τ2 (N m)",
             "RMS τ1/τ2 (N m)",
-            "PD/bisected/CEA/saturated",
+            laws.as_str(),
             "stopped",
         ],
         rows,
     );
-    d.p("Overshoot is the largest excursion past zero error, against the sign the error had at the start of each stretch of the reference (stretches are split at reference jumps). Settling is the time after which |e| stays within 2% of its value at t = 0. Each run's samples are in `runs/`, with columns `t,q1,q2,dq1,dq2,q1_ref,q2_ref,x,y,x_ref,y_ref,tau1,tau2,mode1,mode2` (mode: 0 PD, 1 bisected, 2 CEA, 3 saturated).");
+    d.p("Overshoot is the largest excursion past zero error, against the sign the error had at the start of each stretch of the reference (stretches are split at reference jumps). Settling is the time after which |e| stays within 2% of its value at t = 0. Each run's samples are in `runs/`, with columns `t,q1,q2,dq1,dq2,q1_ref,q2_ref,x,y,x_ref,y_ref,tau1,tau2,law1,law2` (law: the law each axis held over the period that starts at the sample).");
     d
 }
 
 fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
+    let laws = shares_heading();
     d.h(1, "The paper's claims, checked");
     let oaca = table3_runs(results, ControllerKind::Oaca);
     let pd = table3_runs(results, ControllerKind::Pd);
@@ -608,7 +616,7 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
             "overshoot θ1/θ2 (rad)",
             "MAE θ1/θ2 (rad)",
             "peak τ1/τ2 (N m)",
-            "PD/bisected/CEA/saturated",
+            laws.as_str(),
         ],
         rows,
     );
@@ -666,6 +674,7 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
 }
 
 fn beyond(d: &mut Document, results: &[(Group, RunOutput)]) {
+    let laws = shares_heading();
     d.h(
         1,
         "Beyond the paper: payload, model error and torque limits",
@@ -696,7 +705,7 @@ fn beyond(d: &mut Document, results: &[(Group, RunOutput)]) {
             "overshoot θ1/θ2 (rad)",
             "MAE θ1/θ2 (rad)",
             "peak τ1/τ2 (N m)",
-            "PD/bisected/CEA/saturated",
+            laws.as_str(),
             "stopped",
         ],
         rows,
@@ -731,10 +740,10 @@ fn beyond(d: &mut Document, results: &[(Group, RunOutput)]) {
 fn choices(d: &mut Document) {
     d.h(1, "Choices made where the paper is silent");
     d.list(vec![
-        "**Model**: the textbook two-link arm of NOTES §7 (k_r2 not squared in b12), g = 9.81 along -y, no friction, no torque limits (as in the paper).".into(),
+        "**Model**: the textbook two-link arm of docs/paper.md §7 (k_r2 not squared in b12), g = 9.81 along -y, no friction, no torque limits (as in the paper).".into(),
         "**Error space and units**: joint space, e0 = 1 rad and ė0 = 0.1 rad/s on both joints. Table III reports x and y MAE of the tip; joint-space errors explain why the paper's x and y MAE differ. Task-space control (`space = \"task\"`) is supported too.".into(),
         "**Desired path** (Fig. 4 is not given): a circle of radius 0.5 m around (1.0, 0.5) m, one lap in 10 s, starting at (1.5, 0.5). It is C∞, with exact feedforward velocity and acceleration; joint references come from analytic inverse kinematics (elbow down), q̇ = J⁻¹ẋ, q̈ = J⁻¹(ẍ - J̇q̇).".into(),
-        "**Time**: 10 s runs for Table III and Fig. 11, 4 s for Fig. 10, 2 s from inside the region; control period h = 1 ms (α h ≤ 0.4 < 4 - 2√2, NOTES §5), torque held between samples, RK4 with 4 substeps.".into(),
+        "**Time**: 10 s runs for Table III and Fig. 11, 4 s for Fig. 10, 2 s from inside the region; control period h = 1 ms (α h ≤ 0.4, within OACA's α h ≤ 1, docs/guarantee.md §8), torque held between samples, RK4 with 4 substeps.".into(),
         "**Torque computation**: computed torque, evaluated at the state predicted for mid-period so the held torque produces the commanded acceleration to O(h²).".into(),
         "**OACA switching**: a candidate acceleration is safe if the held-acceleration parabola keeps the sign of e over the whole period, the next state is outside the region, and the next state can still stop within the bound (with a 1% reserve). The safe set is a half-line: a PD that accelerates towards zero is halved (up to 64 times, the paper's ë_in → ë_out), a PD that brakes too little is raised by doubling, and then 32 averages keep the safe end. If no safe value exists within the bound the axis brakes with CEA; if CEA needs more than the bound it brakes at the bound and reports `saturated`. At e = 0 PD applies; a graze past zero within one period's travel counts as arrival.".into(),
         "**Fig. 10 reference**: joint-space steps with two reversals (examples/fig10_discontinuous.toml), initial error (0.5, -0.5) rad.".into(),

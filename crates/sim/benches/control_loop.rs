@@ -14,20 +14,29 @@ fn benches(c: &mut Criterion) {
     let law = Oaca::new(alpha, h).unwrap();
 
     let mut g = c.benchmark_group("per-axis law");
-    g.bench_function("oaca, PD branch", |b| {
-        b.iter(|| law.update(black_box(0.5), black_box(-1.0)))
-    });
-    g.bench_function("oaca, CEA branch", |b| {
-        b.iter(|| law.update(black_box(0.5), black_box(-30.0)))
-    });
-    // PD would accelerate into a state that cannot stop within the bound: the halving
-    // and averaging run in full.
-    let bounded = law.with_accel_bound(16.3).unwrap();
-    assert_eq!(bounded.update(0.5, -4.0).law, Law::Bisected);
-    assert_eq!(law.update(0.5, -30.0).law, Law::Cea);
-    g.bench_function("oaca, bisected branch", |b| {
-        b.iter(|| bounded.update(black_box(0.5), black_box(-4.0)))
-    });
+    // One state per law, each checked so the bench measures what it names.
+    let bounded = law.with_accel_bound(40.0).unwrap();
+    let cases = [
+        ("pd", law, 0.5, -1.0, Law::Pd),
+        ("cea", law, 0.5, -30.0, Law::Cea),
+        // CEA's stop time 1.5 periods: the grid interval moves it.
+        ("stop", law, 0.5, -0.5 / 0.75e-3, Law::Stop),
+        // Just inside the grid limit, where CEA brakes too little: a stop at the bound.
+        (
+            "stop at the bound",
+            bounded,
+            bounded.stop_distance(2.02) * (1.0 + 1e-9),
+            -2.02,
+            Law::Stop,
+        ),
+        ("saturated", bounded, 0.01, -2.0, Law::Saturated),
+    ];
+    for (name, l, e, de, expected) in cases {
+        assert_eq!(l.update(e, de).law, expected, "{name}");
+        g.bench_function(format!("oaca, {name}"), |b| {
+            b.iter(|| l.update(black_box(e), black_box(de)))
+        });
+    }
     let mut axis = OacaAxis::new(law);
     g.bench_function("oaca axis (with memory)", |b| {
         b.iter(|| axis.update(black_box(0.5), black_box(-1.0)))

@@ -1,0 +1,146 @@
+//! Stopping on the sample grid (docs/guarantee.md, "The grid limit").
+//!
+//! The acceleration is held for whole periods `h` and bounded by `A`. A stop that neither
+//! crosses zero nor turns back must bring the speed to exactly zero *at a sample*, so it
+//! needs more room than the continuous `v²/2A`. The least room is that of the greedy stop
+//! (full braking `A` until the last period, which removes what is left):
+//!
+//! `D(v) = v²/2A + (A h²/2) f (1 − f)`, with `f = frac(v / A h)`,
+//!
+//! and `D(v) = v h / 2` when `v ≤ A h` (in particular with no bound). `D` is the
+//! piecewise-linear interpolant of `v²/2A` through the speeds `n A h`.
+
+/// The grid limit for one axis: period `h` and braking bound `A` (possibly infinite).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct GridStop {
+    period: f64,
+    /// `A h`: the speed one period at the bound removes (infinite without a bound).
+    quantum: f64,
+}
+
+impl GridStop {
+    pub(crate) fn new(period: f64, bound: f64) -> Self {
+        Self {
+            period,
+            quantum: bound * period,
+        }
+    }
+
+    /// `D(v)`: the least distance a stop from speed `v ≥ 0` covers on the grid.
+    pub(crate) fn distance(&self, speed: f64) -> f64 {
+        let (h, q) = (self.period, self.quantum);
+        if speed <= q {
+            return 0.5 * speed * h;
+        }
+        // v = q (n + f): D = (h/2) (v · v/q + q f (1 − f)). No cancellation, and an
+        // overflowing `v · v/q` gives +∞ (no finite room suffices), never NaN.
+        let periods = speed / q;
+        if periods.is_infinite() {
+            return f64::INFINITY; // `A h` underflowed: no braking at all.
+        }
+        let f = periods - periods.floor();
+        0.5 * h * (speed * periods + q * f * (1.0 - f))
+    }
+
+    /// The fastest approach speed `w ≥ 0` the axis may have at the next sample such that
+    /// the stop from there still fits: the largest `w` with `w h/2 + D(w) ≤ room`, where
+    /// `room = e + ė h/2` (the next error is `room − w h/2` for a held acceleration).
+    /// `None` when even arriving at rest (`w = 0`) would cross: `room < 0`.
+    pub(crate) fn fastest_arrival(&self, room: f64) -> Option<f64> {
+        if room.is_nan() || room < 0.0 {
+            return None;
+        }
+        let (h, q) = (self.period, self.quantum);
+        if q.is_infinite() {
+            // G(w) = w h/2 + D(w) = w h.
+            return Some(room / h);
+        }
+        // G(w) = h (n + 1) (w − q n / 2) with n = floor(w / q), which is linear between the
+        // grid speeds w = q m, where it equals h q m (m + 1) / 2. Find the last grid
+        // speed below `room`, then solve its segment.
+        if q == 0.0 {
+            return Some(0.0); // `A h` underflowed: only arriving at rest fits.
+        }
+        let r = room / h / q;
+        if r.is_infinite() {
+            // Beyond f64 in grid units: the grid's correction is far below rounding, and the
+            // continuous stop `w h/2 + w²/2A = room` holds, solved without overflow.
+            let a = q / h;
+            return Some(((2.0 * a).sqrt() * room.sqrt() - 0.5 * q).max(0.0));
+        }
+        let mut m = ((2.0 * r + 0.25).sqrt() - 0.5).floor().max(0.0);
+        // The square root may land one off near a grid speed.
+        if m * (m + 1.0) > 2.0 * r {
+            m -= 1.0;
+        } else if (m + 1.0) * (m + 2.0) <= 2.0 * r {
+            m += 1.0;
+        }
+        // w = q (r / (m + 1) + m / 2), written so that a tiny room does not underflow.
+        Some(room / h / (m + 1.0) + 0.5 * q * m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The greedy stop, period by period: the definition `D` must equal.
+    fn greedy_distance(speed: f64, period: f64, bound: f64) -> f64 {
+        let (mut v, mut travelled) = (speed, 0.0);
+        while v > 0.0 {
+            let next = (v - bound * period).max(0.0);
+            travelled += 0.5 * (v + next) * period;
+            v = next;
+        }
+        travelled
+    }
+
+    #[test]
+    fn distance_is_the_greedy_stop() {
+        let (h, a) = (1e-3, 40.0);
+        let grid = GridStop::new(h, a);
+        for k in 0..400 {
+            let v = 0.0137 * k as f64;
+            let exact = greedy_distance(v, h, a);
+            assert!(
+                (grid.distance(v) - exact).abs() <= 1e-12 * exact.max(1e-300),
+                "v={v}"
+            );
+            assert!(grid.distance(v) >= v * v / (2.0 * a) * (1.0 - 1e-15));
+        }
+        assert_eq!(GridStop::new(h, f64::INFINITY).distance(3.0), 1.5e-3);
+    }
+
+    #[test]
+    fn fastest_arrival_inverts_the_room_needed() {
+        for &(h, a) in &[(1e-3, 40.0), (1e-2, 3.0), (1e-3, f64::INFINITY)] {
+            let grid = GridStop::new(h, a);
+            for k in 0..500 {
+                let w = 0.0371 * k as f64;
+                let room = 0.5 * w * h + grid.distance(w);
+                let back = grid.fastest_arrival(room).unwrap();
+                assert!(
+                    (back - w).abs() <= 1e-12 * w.max(1e-12),
+                    "w={w} back={back}"
+                );
+            }
+            assert_eq!(grid.fastest_arrival(-1e-300), None);
+            assert_eq!(grid.fastest_arrival(0.0), Some(0.0));
+        }
+    }
+
+    #[test]
+    fn extreme_magnitudes_stay_finite_or_infinite_never_nan() {
+        let grid = GridStop::new(1e-30, 1e-100);
+        assert_eq!(grid.distance(1e200), f64::INFINITY);
+        assert!(grid.fastest_arrival(1e300).unwrap().is_finite());
+        // Beyond f64 in grid units the continuous stop is exact to rounding, not f64::MAX.
+        let grid = GridStop::new(1.0, 1e-300);
+        let w = grid.fastest_arrival(1e10).unwrap();
+        assert!((w - (2e-290f64).sqrt()).abs() <= 1e-15 * w, "{w}");
+        assert!(GridStop::new(1e10, 1e300)
+            .fastest_arrival(f64::MAX)
+            .unwrap()
+            .is_finite());
+    }
+}

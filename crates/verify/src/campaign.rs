@@ -1,0 +1,256 @@
+//! The campaign: many cases and runs over the strata, on all cores, reproducible from a
+//! seed whatever the number of threads.
+
+use crate::check::{full_run, one_period, Outcome, RunLimits, Violation};
+use crate::strata::{draw, Case, Ranges, Stratum, Unit};
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rayon::prelude::*;
+use std::fmt;
+
+/// Cases per work item: each item has its own generator, seeded from the campaign's seed
+/// and the item's index.
+const CASES_PER_CHUNK: u64 = 1 << 16;
+const RUNS_PER_CHUNK: u64 = 64;
+/// The longest a full run may take to converge.
+pub const MAX_RUN_PERIODS: u64 = 1_000_000;
+/// One full run in this many has an arrival box, `position_tolerance` > 0.
+const TOLERANCE_EVERY: u64 = 10;
+
+/// What to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Campaign {
+    pub cases: u64,
+    pub runs: u64,
+    pub seed: u64,
+}
+
+/// One stratum's tally.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tally {
+    pub label: &'static str,
+    pub count: u64,
+    /// How many started in `S`.
+    pub covered: u64,
+    pub violations: u64,
+    pub worst_crossing: f64,
+    pub worst_growth: f64,
+    /// The longest run, in periods.
+    pub longest: u64,
+    /// The first violation met (in index order), with its case.
+    pub first_violation: Option<(Violation, Case)>,
+    /// The case with the worst crossing or growth, whichever used more of its tolerance.
+    pub worst_case: Option<Case>,
+    worst_share: f64,
+}
+
+impl Tally {
+    fn new(label: &'static str) -> Self {
+        Self {
+            label,
+            count: 0,
+            covered: 0,
+            violations: 0,
+            worst_crossing: 0.0,
+            worst_growth: 0.0,
+            longest: 0,
+            first_violation: None,
+            worst_case: None,
+            worst_share: -1.0,
+        }
+    }
+
+    fn add(&mut self, case: &Case, outcome: &Outcome, periods: u64) {
+        self.count += 1;
+        self.covered += u64::from(outcome.covered);
+        self.worst_crossing = self.worst_crossing.max(outcome.crossing);
+        self.worst_growth = self.worst_growth.max(outcome.growth);
+        self.longest = self.longest.max(periods);
+        let share = (outcome.crossing / crate::CROSSING_TOLERANCE)
+            .max(outcome.growth / crate::GROWTH_TOLERANCE);
+        if share > self.worst_share {
+            self.worst_share = share;
+            self.worst_case = Some(*case);
+        }
+        if let Some(v) = outcome.violation {
+            self.violations += 1;
+            self.first_violation = self.first_violation.or(Some((v, *case)));
+        }
+    }
+
+    /// Merges a later tally of the same label (`other` comes after `self` in index order).
+    fn merge(&mut self, other: Tally) {
+        self.count += other.count;
+        self.covered += other.covered;
+        self.violations += other.violations;
+        self.worst_crossing = self.worst_crossing.max(other.worst_crossing);
+        self.worst_growth = self.worst_growth.max(other.worst_growth);
+        self.longest = self.longest.max(other.longest);
+        self.first_violation = self.first_violation.or(other.first_violation);
+        if other.worst_share > self.worst_share {
+            self.worst_share = other.worst_share;
+            self.worst_case = other.worst_case;
+        }
+    }
+}
+
+/// The tallies of a campaign.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    pub campaign: Campaign,
+    pub cases: Vec<Tally>,
+    pub runs: Vec<Tally>,
+}
+
+impl Report {
+    pub fn violations(&self) -> u64 {
+        self.cases
+            .iter()
+            .chain(&self.runs)
+            .map(|t| t.violations)
+            .sum()
+    }
+}
+
+const TOLERANCE_LABEL: &str = "with-tolerance";
+
+fn tallies(with_tolerance: bool) -> Vec<Tally> {
+    let mut v: Vec<Tally> = Stratum::ALL.iter().map(|s| Tally::new(s.name())).collect();
+    if with_tolerance {
+        v.push(Tally::new(TOLERANCE_LABEL));
+    }
+    v
+}
+
+fn merge_all(mut a: Vec<Tally>, b: Vec<Tally>) -> Vec<Tally> {
+    for (x, y) in a.iter_mut().zip(b) {
+        x.merge(y);
+    }
+    a
+}
+
+fn generator(seed: u64, stream: u64, chunk: u64) -> Xoshiro256PlusPlus {
+    // Distinct, well-mixed seeds per (stream, chunk); SplitMix-style constants.
+    let mixed = seed
+        ^ stream.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ chunk.wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    Xoshiro256PlusPlus::seed_from_u64(mixed)
+}
+
+/// The stratum of the `index`-th case or run: round robin, so every stratum gets its share.
+fn stratum_of(index: u64) -> Stratum {
+    Stratum::ALL[(index % Stratum::ALL.len() as u64) as usize]
+}
+
+/// Runs the campaign. `progress` is called with the number of cases and runs finished
+/// since its last call (from any thread).
+pub fn run(campaign: Campaign, progress: &(dyn Fn(u64) + Sync)) -> Report {
+    let case_chunks = campaign.cases.div_ceil(CASES_PER_CHUNK);
+    let cases = (0..case_chunks)
+        .into_par_iter()
+        .map(|chunk| {
+            let mut rng = generator(campaign.seed, 0, chunk);
+            let mut t = tallies(false);
+            let start = chunk * CASES_PER_CHUNK;
+            let end = (start + CASES_PER_CHUNK).min(campaign.cases);
+            for index in start..end {
+                let stratum = stratum_of(index);
+                let case = draw(stratum, &mut rng, &Ranges::CASES);
+                t[stratum as usize].add(&case, &one_period(&case), 1);
+            }
+            progress(end - start);
+            t
+        })
+        .reduce(|| tallies(false), merge_all);
+    let run_chunks = campaign.runs.div_ceil(RUNS_PER_CHUNK);
+    let runs = (0..run_chunks)
+        .into_par_iter()
+        .map(|chunk| {
+            let mut rng = generator(campaign.seed, 1, chunk);
+            let mut t = tallies(true);
+            let start = chunk * RUNS_PER_CHUNK;
+            let end = (start + RUNS_PER_CHUNK).min(campaign.runs);
+            for index in start..end {
+                let stratum = stratum_of(index / TOLERANCE_EVERY);
+                let mut case = draw(stratum, &mut rng, &Ranges::RUNS);
+                let with_box = index % TOLERANCE_EVERY == TOLERANCE_EVERY - 1;
+                if with_box {
+                    // A box of 1e-9 to 1e-2 of the initial error.
+                    let share = (1e-9f64.ln() + rng.unit() * (1e-2f64.ln() - 1e-9f64.ln())).exp();
+                    case.tolerance = share * case.e.abs().max(case.de.abs() * case.period);
+                }
+                let limits = RunLimits {
+                    max_periods: MAX_RUN_PERIODS,
+                };
+                let run = full_run(&case, limits);
+                let slot = if with_box {
+                    Stratum::ALL.len()
+                } else {
+                    stratum as usize
+                };
+                t[slot].add(&case, &run.outcome, run.periods);
+            }
+            progress(end - start);
+            t
+        })
+        .reduce(|| tallies(true), merge_all);
+    Report {
+        campaign,
+        cases,
+        runs,
+    }
+}
+
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let table = |f: &mut fmt::Formatter<'_>, title: &str, rows: &[Tally], runs: bool| {
+            writeln!(f, "{title}")?;
+            writeln!(
+                f,
+                "  {:<20} {:>12} {:>12} {:>15} {:>15} {:>10}{}",
+                "stratum",
+                "count",
+                "in S",
+                "worst crossing",
+                "worst growth",
+                "violations",
+                if runs { "  longest" } else { "" }
+            )?;
+            for t in rows.iter().filter(|t| t.count > 0) {
+                write!(
+                    f,
+                    "  {:<20} {:>12} {:>12} {:>15.3e} {:>15.3e} {:>10}",
+                    t.label, t.count, t.covered, t.worst_crossing, t.worst_growth, t.violations
+                )?;
+                if runs {
+                    write!(f, "  {:>7}", t.longest)?;
+                }
+                writeln!(f)?;
+            }
+            for t in rows {
+                if let (Some(case), true) = (t.worst_case, t.worst_share > 0.0) {
+                    writeln!(f, "  worst {}: {case:?}", t.label)?;
+                }
+                if let Some((v, case)) = t.first_violation {
+                    writeln!(f, "  first {} violation in {}: {case:?}", v.name(), t.label)?;
+                }
+            }
+            Ok(())
+        };
+        table(
+            f,
+            "one-period cases (the induction step), relative to the period's largest |e|:",
+            &self.cases,
+            false,
+        )?;
+        if self.campaign.runs > 0 {
+            table(
+                f,
+                "full runs, relative to s (the largest |e| before the approach starts):",
+                &self.runs,
+                true,
+            )?;
+        }
+        Ok(())
+    }
+}

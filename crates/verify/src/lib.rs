@@ -1,0 +1,16 @@
+//! The OACA guarantee, checked (`docs/guarantee.md`).
+//!
+//! - [`spec`]: the statement written independently of the law: the grid limit `D`, the
+//!   covered set `S`, the exact held-acceleration plant and the tolerances.
+//! - [`strata`]: the states where the guarantee is hardest, sampled on purpose.
+//! - [`check`]: one period from a state (the induction step) and full runs.
+//! - [`campaign`]: both at scale on all cores, reproducible from a seed.
+//! - [`axis`]: the law on one axis in exact error space, sample by sample.
+
+pub mod axis;
+pub mod campaign;
+pub mod check;
+pub mod spec;
+pub mod strata;
+
+pub use spec::{CONVERGED, CROSSING_TOLERANCE, GROWTH_TOLERANCE};
