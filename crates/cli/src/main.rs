@@ -374,12 +374,11 @@ fn verify_axis(campaign: Campaign) -> Result<(), String> {
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
     println!(
-        "oaca verify axis: {} cases and {} runs, seed {}, {} threads, {seconds:.1} s ({:.3e} cases/s)",
+        "oaca verify axis: {} cases and {} runs, seed {}, {} threads, {seconds:.1} s",
         campaign.cases,
         campaign.runs,
         campaign.seed,
         rayon::current_num_threads(),
-        campaign.cases as f64 / seconds
     );
     print!("{report}");
     match report.violations() {

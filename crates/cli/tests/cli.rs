@@ -677,14 +677,14 @@ fn verify_axis_reports_every_stratum_and_no_violation() {
         );
     }
     assert!(text.contains("0 violations"), "{text}");
-    // The same seed gives the same report.
-    assert_eq!(
-        stdout(&oaca(&args, dir.path()))
-            .lines()
-            .skip(1)
-            .collect::<Vec<_>>(),
-        text.lines().skip(1).collect::<Vec<_>>()
-    );
+    // The same seed gives the same tallies (the timings aside).
+    let rows = |t: &str| -> Vec<String> {
+        t.lines()
+            .filter(|l| l.starts_with("  "))
+            .map(str::to_string)
+            .collect()
+    };
+    assert_eq!(rows(&stdout(&oaca(&args, dir.path()))), rows(&text));
     assert_clean_failure(
         &oaca(&["verify", "axis", "--cases", "0"], dir.path()),
         "--cases",

@@ -209,14 +209,8 @@ impl Oaca {
                 let a = article.clamp(lo, hi);
                 // A move below rounding (an arrival's subnormal residue) is not a stop.
                 let moved = (a - article).abs() * self.period * self.period;
-                (
-                    a,
-                    if moved > rounding(e, de, self.period) {
-                        Law::Stop
-                    } else {
-                        law
-                    },
-                )
+                let stopped = moved > rounding(e, de, self.period);
+                (a, if stopped { Law::Stop } else { law })
             }
             None => (self.braking(de), Law::Saturated),
         }
@@ -236,13 +230,13 @@ impl Oaca {
         let hi = if de <= 0.0 { self.braking(de) } else { bound };
         // The next error is `room − w h/2` when the next rate is `−w`.
         let room = e + 0.5 * de * h;
-        let rounding = rounding(e, de, h);
+        let slack = rounding(e, de, h);
         let lower_end = |w: f64| (-(w + de) / h).max(-bound);
-        if lower_end(self.grid.fastest_arrival(room + rounding)?) > hi {
+        if lower_end(self.grid.fastest_arrival(room + slack)?) > hi {
             return None;
         }
         let periods_left = 1.0 + de.abs() / (bound * h);
-        let w = self.grid.fastest_arrival(room - rounding * periods_left);
+        let w = self.grid.fastest_arrival(room - slack * periods_left);
         Some((lower_end(w.unwrap_or(0.0)).min(hi), hi))
     }
 

@@ -34,9 +34,13 @@ pub const PAPER_TABLE3: [(f64, [f64; 2]); 6] = [
 ];
 
 /// The α values and initial error of the extra experiments that start inside the
-/// overshoot region, with `ė0 = -α e0` (twice as fast as the region's boundary).
+/// overshoot region, with `ė0 = -k α e0` for each `k` of [`REGION_RATES`].
 pub const REGION_ALPHAS: [f64; 3] = [4.0, 10.0, 40.0];
 pub const REGION_ERROR: f64 = 0.1;
+/// `k = 1` is twice the speed the region's boundary allows, with the CEA stop time
+/// `-2 e0/ė0 = 2/α` a whole number of periods; `k = 1.0437` puts it between samples
+/// (479.06, 191.63 and 47.91 periods), where a CEA held over the last period turns back.
+pub const REGION_RATES: [f64; 2] = [1.0, 1.0437];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Group {
@@ -104,14 +108,19 @@ fn experiments() -> Result<Vec<(Group, Experiment)>, ConfigError> {
     }
     let base = parse(TABLE3[0])?;
     for alpha in REGION_ALPHAS {
-        let mut e = base.clone();
-        e.name = format!("region-alpha{alpha}");
-        e.duration = 2.0;
-        e.controller.alpha = alpha;
-        e.initial.error = vec![REGION_ERROR];
-        e.initial.error_rate = vec![-alpha * REGION_ERROR];
-        for kind in [ControllerKind::Oaca, ControllerKind::Pd] {
-            all.push((Group::Region, with_kind(&e, kind)));
+        for (i, rate) in REGION_RATES.iter().enumerate() {
+            let mut e = base.clone();
+            e.name = match i {
+                0 => format!("region-alpha{alpha}"),
+                _ => format!("region-offgrid-alpha{alpha}"),
+            };
+            e.duration = 2.0;
+            e.controller.alpha = alpha;
+            e.initial.error = vec![REGION_ERROR];
+            e.initial.error_rate = vec![-rate * alpha * REGION_ERROR];
+            for kind in [ControllerKind::Oaca, ControllerKind::Pd] {
+                all.push((Group::Region, with_kind(&e, kind)));
+            }
         }
     }
     // Beyond the paper: the Fig. 10 reference with what the paper leaves as future work.
@@ -555,7 +564,7 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
             .fold(init, f)
     };
     d.p(format!(
-        "**Not reproduced against the like-for-like baseline.** From e0 = 1, ė0 = 0.1 the state is outside the overshoot region (ė/e = 0.1 > -α/2), and an exact computed-torque PD does not enter it, so OACA and `pd` give the same result: the largest relative MAE difference over the six α is {:.1e}. OACA leaves PD on {:.1}% of the samples on average, all late in the approach: the critically damped error tends to the region's boundary (its ė/e = -α/2 + 1/(t + e0/k) approaches -α/2 from above), so sampling residuals of order 1e-5 rad tip it across, and CEA then brakes with half the PD's acceleration for a while. Against the independent-joint PD (`ij-pd`), OACA's MAE (x + y) is lower at {} of the {} α (ratio ij-pd / oaca from {:.2} to {:.2}), and where it is, the gap comes from the model-based torque, which `pd` has too, not from the overshoot logic.",
+        "**Not reproduced against the like-for-like baseline.** From e0 = 1, ė0 = 0.1 the state is outside the overshoot region (ė/e = 0.1 > -α/2), and an exact computed-torque PD does not enter it, so OACA and `pd` give the same result: the largest relative MAE difference over the six α is {:.1e}. OACA leaves PD on {:.1}% of the samples on average, all late in the approach. The critically damped error tends to the region's boundary (its ė/e = -α/2 + 1/(t + e0/k) approaches -α/2 from above), so sampling residuals of order 1e-5 rad tip it across, and CEA then brakes with half the PD's acceleration for a while. At the largest α most of it is `stop` at the tracking floor: errors of 1e-9 to 1e-6 rad with a residual rate sit near the grid limit, where the clamp keeps the next sample from passing zero. Neither moves the MAE beyond the difference above. Against the independent-joint PD (`ij-pd`), OACA's MAE (x + y) is lower at {} of the {} α (ratio ij-pd / oaca from {:.2} to {:.2}), and where it is, the gap comes from the model-based torque, which `pd` has too, not from the overshoot logic.",
         max_diff,
         100.0 * switched,
         oaca.iter().zip(&ij_pd).filter(|(o, p)| mae(o) < mae(p)).count(),
@@ -572,29 +581,47 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
             .filter(|r| r.experiment.controller.alpha == alpha);
         for r in runs {
             let m = &r.metrics;
+            let stop_time = 2.0 * REGION_ERROR / -r.experiment.initial.error_rate[0];
             rows.push(vec![
                 alpha.to_string(),
+                format!("{:.2}", stop_time / r.experiment.period),
                 r.experiment.controller.kind.name().to_string(),
                 pair(&m.joint.overshoot),
+                pair(&m.joint.growth),
                 pair(&m.joint.mae),
                 pair(&m.peak_torque),
-                pct(m.share(oaca_control::Law::Cea)),
+                shares(m),
             ]);
         }
     }
     d.table(
         &[
             "alpha",
+            "CEA stop time (periods)",
             "controller",
             "overshoot θ1/θ2 (rad)",
+            "growth θ1/θ2 (rad)",
             "MAE θ1/θ2 (rad)",
             "peak τ1/τ2 (N m)",
-            "CEA share",
+            laws.as_str(),
         ],
         rows,
     );
+    let offgrid = |kind: ControllerKind, worst: fn(f64, f64) -> f64, init: f64| {
+        group(results, Group::Region)
+            .into_iter()
+            .filter(|r| {
+                r.experiment.name.contains("offgrid") && r.experiment.controller.kind == kind
+            })
+            .flat_map(|r| r.metrics.joint.growth.clone())
+            .fold(init, worst)
+    };
     d.p(format!(
-        "Initial state inside the overshoot region: e0 = {REGION_ERROR} rad and ė0 = -α e0 on both joints (twice the speed the boundary allows), tracking the Table III path for 2 s."
+        "Initial states inside the overshoot region: e0 = {REGION_ERROR} rad and ė0 = -k α e0 on both joints, k = {} (twice the speed the boundary allows) and k = {}, tracking the Table III path for 2 s. *Growth* is the largest rise of |e| after the error first heads for zero: an arm that arrives and then backs away, which the overshoot column cannot see. From the off-grid starts, where CEA's stop time falls between samples, a CEA held over the whole last period turns the axis back and PD carries it away; the previous version of this law came back 1.5e-4 rad (0.15% of e0) there. OACA now plans the last periods on the sample grid (the `stop` law, docs/guarantee.md), and its growth is at most {} rad, against PD's {} rad or more. What remains is the arm's sampled-data residual (the held torque while B, C and g change within the period), not the law: in exact error space the growth is 0.",
+        REGION_RATES[0],
+        REGION_RATES[1],
+        f(offgrid(ControllerKind::Oaca, f64::max, 0.0)),
+        f(offgrid(ControllerKind::Pd, f64::min, f64::INFINITY)),
     ));
     let fig10 = group(results, Group::Fig10);
     let rows = fig10

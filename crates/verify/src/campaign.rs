@@ -100,6 +100,8 @@ pub struct Report {
     pub campaign: Campaign,
     pub cases: Vec<Tally>,
     pub runs: Vec<Tally>,
+    /// Wall time of the cases and of the runs (s).
+    pub seconds: (f64, f64),
 }
 
 impl Report {
@@ -145,6 +147,7 @@ fn stratum_of(index: u64) -> Stratum {
 /// Runs the campaign. `progress` is called with the number of cases and runs finished
 /// since its last call (from any thread).
 pub fn run(campaign: Campaign, progress: &(dyn Fn(u64) + Sync)) -> Report {
+    let start = std::time::Instant::now();
     let case_chunks = campaign.cases.div_ceil(CASES_PER_CHUNK);
     let cases = (0..case_chunks)
         .into_par_iter()
@@ -162,6 +165,8 @@ pub fn run(campaign: Campaign, progress: &(dyn Fn(u64) + Sync)) -> Report {
             t
         })
         .reduce(|| tallies(false), merge_all);
+    let cases_seconds = start.elapsed().as_secs_f64();
+    let start = std::time::Instant::now();
     let run_chunks = campaign.runs.div_ceil(RUNS_PER_CHUNK);
     let runs = (0..run_chunks)
         .into_par_iter()
@@ -198,6 +203,7 @@ pub fn run(campaign: Campaign, progress: &(dyn Fn(u64) + Sync)) -> Report {
         campaign,
         cases,
         runs,
+        seconds: (cases_seconds, start.elapsed().as_secs_f64()),
     }
 }
 
@@ -237,16 +243,20 @@ impl fmt::Display for Report {
             }
             Ok(())
         };
+        let (cases, runs) = self.seconds;
         table(
             f,
-            "one-period cases (the induction step), relative to the period's largest |e|:",
+            &format!(
+                "one-period cases (the induction step), relative to the period's largest |e|: {cases:.1} s, {:.3e} cases/s",
+                self.campaign.cases as f64 / cases
+            ),
             &self.cases,
             false,
         )?;
         if self.campaign.runs > 0 {
             table(
                 f,
-                "full runs, relative to s (the largest |e| before the approach starts):",
+                &format!("full runs, relative to s (the largest |e| before the approach starts): {runs:.1} s"),
                 &self.runs,
                 true,
             )?;
