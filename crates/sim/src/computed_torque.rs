@@ -60,6 +60,9 @@ pub struct ComputedTorque<R: Robot> {
     /// J z for the null-space projection.
     jz: Vec<f64>,
     axis_acc: Vec<f64>,
+    /// The axes' errors and rates, as the law sees them.
+    e: Vec<f64>,
+    de: Vec<f64>,
     qdd: Vec<f64>,
     null: Vec<f64>,
     projected: Vec<f64>,
@@ -110,6 +113,8 @@ impl<R: Robot> ComputedTorque<R> {
             jdv: vec![0.0; task],
             jz: vec![0.0; task],
             axis_acc: vec![0.0; axes],
+            e: vec![0.0; axes],
+            de: vec![0.0; axes],
             qdd: vec![0.0; dof],
             null: vec![0.0; dof],
             projected: vec![0.0; dof],
@@ -145,23 +150,55 @@ impl<R: Robot> ComputedTorque<R> {
         Ok(self)
     }
 
-    fn task_space_qdd(
+    /// The axes' errors and rates at `(q, dq)` against the reference `(pos, vel)`.
+    fn errors(&mut self, q: &[f64], dq: &[f64], pos: &[f64], vel: &[f64]) {
+        match self.space {
+            Space::Joint => {
+                for i in 0..q.len() {
+                    self.e[i] = pos[i] - q[i];
+                    self.de[i] = vel[i] - dq[i];
+                }
+            }
+            Space::Task => {
+                let robot = &mut self.model;
+                robot.tool_position(q, &mut self.x);
+                robot.tool_jacobian(q, &mut self.j);
+                for axis in 0..self.x.len() {
+                    let dx: f64 = (0..dq.len()).map(|k| self.j[(axis, k)] * dq[k]).sum();
+                    self.e[axis] = pos[axis] - self.x[axis];
+                    self.de[axis] = vel[axis] - dx;
+                }
+            }
+        }
+    }
+
+    /// The joint accelerations `q̈*` from the law on the errors `self.e, self.de`.
+    fn accelerations(
         &mut self,
         q: &[f64],
         dq: &[f64],
-        reference: &Reference,
+        acc: &[f64],
         laws: &mut [Law],
     ) -> Result<(), ControlError> {
-        self.model.tool_position(q, &mut self.x);
-        self.model.tool_jacobian(q, &mut self.j);
+        for axis in 0..self.e.len() {
+            let (dde, law) = self
+                .law
+                .error_acceleration(axis, self.e[axis], self.de[axis]);
+            laws[axis] = law;
+            self.axis_acc[axis] = acc[axis] - dde;
+        }
+        match self.space {
+            Space::Joint => self.qdd.copy_from_slice(&self.axis_acc),
+            Space::Task => self.task_space_qdd(q, dq)?,
+        }
+        Ok(())
+    }
+
+    /// `q̈* = J⁺ (ẍ* - J̇ q̇)`, plus the posture term, with `J` at `q` (set by `errors`).
+    fn task_space_qdd(&mut self, q: &[f64], dq: &[f64]) -> Result<(), ControlError> {
         self.model.tool_jacobian_dot_v(q, dq, &mut self.jdv);
         for axis in 0..self.x.len() {
-            let dx: f64 = (0..dq.len()).map(|k| self.j[(axis, k)] * dq[k]).sum();
-            let e = reference.pos[axis] - self.x[axis];
-            let de = reference.vel[axis] - dx;
-            let (dde, law) = self.law.error_acceleration(axis, e, de);
-            laws[axis] = law;
-            self.axis_acc[axis] = reference.acc[axis] - dde - self.jdv[axis];
+            self.axis_acc[axis] -= self.jdv[axis];
         }
         damped_pseudo_inverse(&self.j, self.damping2, &self.axis_acc, &mut self.qdd)?;
         if let Some(p) = &self.posture {
@@ -178,6 +215,18 @@ impl<R: Robot> ComputedTorque<R> {
             }
         }
         Ok(())
+    }
+
+    /// The torque that holds `q̈*` over the period: the model at the state predicted for
+    /// mid-period, so the average acceleration over the period is `q̈*` to O(h²).
+    fn held_torque(&mut self, q: &[f64], dq: &[f64], tau: &mut [f64]) {
+        let half = 0.5 * self.period;
+        for k in 0..q.len() {
+            self.q_mid[k] = q[k] + half * dq[k] + 0.5 * half * half * self.qdd[k];
+            self.dq_mid[k] = dq[k] + half * self.qdd[k];
+        }
+        self.model
+            .inverse_dynamics(&self.q_mid, &self.dq_mid, &self.qdd, tau);
     }
 }
 
@@ -237,30 +286,9 @@ impl<R: Robot> Controller for ComputedTorque<R> {
     ) -> Result<(), ControlError> {
         check_finite(q, "joint position")?;
         check_finite(dq, "joint velocity")?;
-        match self.space {
-            Space::Joint => {
-                for i in 0..q.len() {
-                    let (dde, law) = self.law.error_acceleration(
-                        i,
-                        reference.pos[i] - q[i],
-                        reference.vel[i] - dq[i],
-                    );
-                    out.laws[i] = law;
-                    self.qdd[i] = reference.acc[i] - dde;
-                }
-            }
-            Space::Task => self.task_space_qdd(q, dq, reference, &mut out.laws)?,
-        }
-        // The torque is held for the whole period: evaluate the model at the state predicted
-        // for mid-period, so the average acceleration over the period is q̈* to O(h²)
-        // rather than O(h).
-        let half = 0.5 * self.period;
-        for k in 0..q.len() {
-            self.q_mid[k] = q[k] + half * dq[k] + 0.5 * half * half * self.qdd[k];
-            self.dq_mid[k] = dq[k] + half * self.qdd[k];
-        }
-        self.model
-            .inverse_dynamics(&self.q_mid, &self.dq_mid, &self.qdd, &mut out.tau);
+        self.errors(q, dq, reference.pos, reference.vel);
+        self.accelerations(q, dq, reference.acc, &mut out.laws)?;
+        self.held_torque(q, dq, &mut out.tau);
         check_finite(&out.tau, "computed torque")
     }
 }

@@ -20,12 +20,16 @@ impl Space {
     }
 }
 
-/// The reference at one sample, in the controller's space: position, velocity and
-/// acceleration (the feedforward).
+/// The reference for one period, in the controller's space.
 #[derive(Clone, Copy, Debug)]
 pub struct Reference<'a> {
+    /// Position and velocity at the sample.
     pub pos: &'a [f64],
     pub vel: &'a [f64],
+    /// The feedforward acceleration to hold over the coming period: the reference's
+    /// acceleration at mid-period. The sample's own would lag a curving reference by half a
+    /// period, which a held torque turns into a tracking floor (1.4e-5 rad on the article's
+    /// circle at α = 4, against 0 with the mid-period value).
     pub acc: &'a [f64],
 }
 

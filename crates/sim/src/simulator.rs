@@ -165,6 +165,7 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
 
     let (mut q, mut dq) = (q0.to_vec(), dq0.to_vec());
     let (mut pos, mut vel, mut acc) = (vec![0.0; axes], vec![0.0; axes], vec![0.0; axes]);
+    let (mut pos_mid, mut vel_mid) = (vec![0.0; axes], vec![0.0; axes]);
     let (mut x, mut x_ref) = (vec![0.0; task_dim], vec![0.0; task_dim]);
     let mut out = Output::new(dof, axes);
     let dt = opts.period / opts.substeps as f64;
@@ -172,6 +173,8 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
     for k in 0..samples {
         let t = k as f64 * opts.period;
         reference.sample(t, &mut pos, &mut vel, &mut acc);
+        // The feedforward held over the period is the reference's at mid-period.
+        reference.sample(t + 0.5 * opts.period, &mut pos_mid, &mut vel_mid, &mut acc);
         let robot = &mut plant.robot;
         robot.tool_position(&q, &mut x);
         record.t.push(t);

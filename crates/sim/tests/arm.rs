@@ -15,6 +15,17 @@ fn options(period: f64, duration: f64) -> SimOptions {
     }
 }
 
+/// The article's tip circle: radius 0.5 m around (1.0, 0.5) m, one lap per `period`.
+fn article_circle(period: f64) -> Ellipse {
+    Ellipse {
+        center: vec![1.0, 0.5],
+        u: vec![0.5, 0.0],
+        v: vec![0.0, 0.5],
+        period,
+        phase: 0.0,
+    }
+}
+
 fn hold(point: [f64; 2]) -> Waypoints {
     Waypoints::new(vec![0.0], point.to_vec(), 2, Interpolation::Hold).unwrap()
 }
@@ -121,14 +132,10 @@ fn oaca_stops_without_crossing_where_pd_overshoots() {
 fn task_space_oaca_tracks_the_tip_path() {
     let (alpha, h) = (40.0, 1e-3);
     let arm = TwoLinkArm::default();
-    let path = Ellipse {
-        center: vec![1.0, 0.5],
-        u: vec![0.5, 0.0],
-        v: vec![0.0, 0.5],
-        period: 5.0,
-        phase: 0.0,
-    };
-    let mut ctl = ComputedTorque::new("oaca", arm.clone(), Space::Task, oaca(alpha, h, 2)).unwrap();
+    let path = article_circle(5.0);
+    let mut ctl = ComputedTorque::new("oaca", arm.clone(), Space::Task, oaca(alpha, h, 2))
+        .unwrap()
+        .with_period(h);
     let q0 = arm.inverse_kinematics(1.4, 0.6, Elbow::Down).unwrap();
     let (rec, failure) = simulate(
         &mut Plant::new(arm),
@@ -142,7 +149,8 @@ fn task_space_oaca_tracks_the_tip_path() {
     assert!(failure.is_none(), "{failure:?}");
     let last = rec.len() - 1;
     for i in 0..2 {
-        assert!((rec.x[2 * last + i] - rec.x_ref[2 * last + i]).abs() < 1e-6);
+        let err = (rec.x[2 * last + i] - rec.x_ref[2 * last + i]).abs();
+        assert!(err < 1e-6, "{err:e}");
     }
 }
 
@@ -266,5 +274,39 @@ proptest! {
             let worst = (0..rec.len()).map(|k| -(target[j] - rec.q[2 * k + j]) * e0[j].signum()).fold(0.0, f64::max);
             prop_assert!(worst <= 1e-4 * e0[j].abs(), "joint {j} crossed by {worst:e}");
         }
+    }
+}
+
+#[test]
+fn the_feedforward_held_over_a_period_is_the_references_at_mid_period() {
+    // The article's circle in joint space at α = 4, from the Table III start. With the
+    // sample's own reference acceleration held over the period, the error settled 1.4e-5
+    // rad past zero on θ1 (for OACA and PD alike); at mid-period it stays within 1.3e-8.
+    let (alpha, h) = (4.0, 1e-3);
+    let arm = TwoLinkArm::default();
+    let path =
+        TwoLinkJointPath::new(article_circle(10.0), arm.clone(), Elbow::Down, 10.0, 0.01).unwrap();
+    let (mut q0, mut v0, mut a0) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    path.sample(0.0, &mut q0, &mut v0, &mut a0);
+    let q_start = [q0[0] - 1.0, q0[1] - 1.0];
+    let dq_start = [v0[0] - 0.1, v0[1] - 0.1];
+    let mut ctl = ComputedTorque::new("oaca", arm.clone(), Space::Joint, oaca(alpha, h, 2))
+        .unwrap()
+        .with_period(h);
+    let (rec, failure) = simulate(
+        &mut Plant::new(arm),
+        &mut ctl,
+        &path,
+        &q_start,
+        &dq_start,
+        &options(h, 10.0),
+    )
+    .unwrap();
+    assert!(failure.is_none(), "{failure:?}");
+    for j in 0..2 {
+        let crossing = (0..rec.len())
+            .map(|k| -(rec.q_ref[2 * k + j] - rec.q[2 * k + j]))
+            .fold(0.0_f64, f64::max);
+        assert!(crossing < 1e-7, "joint {j} crossed by {crossing:e}");
     }
 }
