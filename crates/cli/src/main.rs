@@ -94,6 +94,23 @@ enum VerifyCommand {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+    /// The law on a full arm with the exact model: starts inside the region and target
+    /// jumps ahead of the moving arm, checked per joint and stretch at every RK4 substep.
+    Arm(VerifyArmArgs),
+}
+
+#[derive(clap::Args)]
+struct VerifyArmArgs {
+    /// A built-in robot: two-link (the paper's arm).
+    #[arg(long, default_value = "two-link", conflicts_with = "urdf")]
+    robot: String,
+    /// A URDF robot instead.
+    #[arg(long)]
+    urdf: Option<PathBuf>,
+    #[arg(long)]
+    runs: u64,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
 }
 
 #[derive(Subcommand)]
@@ -154,6 +171,7 @@ fn main() -> ExitCode {
         Command::Verify(VerifyCommand::Axis { cases, runs, seed }) => {
             verify_axis(Campaign { cases, runs, seed })
         }
+        Command::Verify(VerifyCommand::Arm(args)) => verify_arm(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -207,6 +225,8 @@ fn run_one(config: &Path, out: Option<PathBuf>) -> Result<(), String> {
         "mae_task": result.metrics.task.mae,
         "overshoot_joint": result.metrics.joint.overshoot,
         "overshoot_task": result.metrics.task.overshoot,
+        "growth_joint": result.metrics.joint.growth,
+        "growth_task": result.metrics.task.growth,
         "settling_time_joint": result.metrics.joint.settling_time,
         "settling_time_task": result.metrics.task.settling_time,
         "peak_torque": result.metrics.peak_torque,
@@ -387,6 +407,77 @@ fn verify_axis(campaign: Campaign) -> Result<(), String> {
             Ok(())
         }
         n => Err(format!("{n} violations of the guarantee")),
+    }
+}
+
+fn verify_arm(args: &VerifyArmArgs) -> Result<(), String> {
+    use oaca_verify::arm::{campaign, ArmRobot, Bounds, Start};
+    if args.runs == 0 {
+        return Err("--runs must be positive".into());
+    }
+    let (robot, name) = match &args.urdf {
+        Some(path) => {
+            let model = Model::from_urdf_file(path)
+                .map_err(|e| format!("--urdf {}: {e}", path.display()))?;
+            (ArmRobot::Urdf(Box::new(model)), path.display().to_string())
+        }
+        None if args.robot == "two-link" => (ArmRobot::TwoLink, "two-link".to_string()),
+        None => {
+            return Err(format!(
+                "--robot: unknown robot {:?} (known: two-link)",
+                args.robot
+            ))
+        }
+    };
+    let bar = indicatif::ProgressBar::new(args.runs);
+    let report = campaign(&robot, args.runs, args.seed, &|n| bar.inc(n));
+    bar.finish_and_clear();
+    let bounds = |b: Bounds| {
+        format!(
+            "crossing ≤ max({:e} |e_s|, {:e} rad), growth ≤ max({:e} |e_s|, {:e} rad)",
+            b.crossing.0, b.crossing.1, b.growth.0, b.growth.1
+        )
+    };
+    println!(
+        "oaca verify arm {name}: {} runs, seed {}, {:.1} s\n  stated: {}\n  goal:   {}",
+        report.runs,
+        args.seed,
+        report.seconds,
+        bounds(Bounds::STATED),
+        bounds(Bounds::GOAL)
+    );
+    println!(
+        "  {:<11} {:>9} {:>6} {:>24} {:>24} {:>9} {:>7}  worst joint",
+        "start", "alpha", "runs", "worst crossing", "worst growth", "over goal", "stated"
+    );
+    for row in &report.rows {
+        let kind = match row.start {
+            Start::InRegion => "in-region",
+            Start::StepAhead => "step-ahead",
+        };
+        println!(
+            "  {kind:<11} {:>4}-{:<4} {:>6} {:>9.2e} rad {:>9.2e} e_s {:>9.2e} rad {:>9.2e} e_s {:>9} {:>7}  {}",
+            row.alpha.0,
+            row.alpha.1,
+            row.runs,
+            row.crossing.0,
+            row.crossing.1,
+            row.growth.0,
+            row.growth.1,
+            row.over_goal,
+            row.over_stated,
+            report.joint_names[row.joint]
+        );
+    }
+    match report.first_over {
+        None => {
+            println!("0 runs over the stated bounds");
+            Ok(())
+        }
+        Some((case, outcome)) => Err(format!(
+            "{} runs over the stated bounds; the first: {outcome:?} for {case:?}",
+            report.rows.iter().map(|r| r.over_stated).sum::<u64>()
+        )),
     }
 }
 

@@ -690,3 +690,35 @@ fn verify_axis_reports_every_stratum_and_no_violation() {
         "--cases",
     );
 }
+
+#[test]
+fn verify_arm_reports_both_starts_and_checks_its_arguments() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = oaca(
+        &["verify", "arm", "--robot", "two-link", "--runs", "16"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let text = stdout(&o);
+    for needle in ["in-region", "step-ahead", "0 runs over the stated bounds"] {
+        assert!(text.contains(needle), "{needle} missing in {text}");
+    }
+    assert_clean_failure(
+        &oaca(&["verify", "arm", "--runs", "0"], dir.path()),
+        "--runs",
+    );
+    assert_clean_failure(
+        &oaca(
+            &["verify", "arm", "--urdf", "missing.urdf", "--runs", "2"],
+            dir.path(),
+        ),
+        "--urdf",
+    );
+    assert_clean_failure(
+        &oaca(
+            &["verify", "arm", "--robot", "scara", "--runs", "2"],
+            dir.path(),
+        ),
+        "--robot",
+    );
+}

@@ -29,6 +29,18 @@ fn reference(record: &Record, values: &[f64], width: usize, i: usize) -> Series 
 
 const TASK_AXES: [&str; 3] = ["x", "y", "z"];
 
+/// "overshoot …, growth …": what the guarantee is about, for a panel's title or a legend.
+fn guarantee_note(overshoot: f64, growth: f64) -> String {
+    let f = |v: f64| {
+        if v == 0.0 {
+            "0".to_string()
+        } else {
+            format!("{v:.1e}")
+        }
+    };
+    format!("overshoot {}, growth {}", f(overshoot), f(growth))
+}
+
 /// One run: joint and tool tracking, torques and the law per axis.
 pub fn run_figure(run: &RunOutput) -> Figure {
     let r = &run.record;
@@ -39,17 +51,24 @@ pub fn run_figure(run: &RunOutput) -> Figure {
         run.experiment.controller.alpha
     ))
     .with_columns(2);
+    let (joint, task) = (&run.metrics.joint, &run.metrics.task);
     for j in 0..r.dof {
         let name = &r.joint_names[j];
+        let note = if r.space == Space::Joint {
+            format!(" ({})", guarantee_note(joint.overshoot[j], joint.growth[j]))
+        } else {
+            String::new()
+        };
         fig.push(
-            Panel::new(format!("joint {name}"), "t (s)", "rad")
+            Panel::new(format!("joint {name}{note}"), "t (s)", "rad")
                 .with_series(reference(r, &r.q_ref, r.dof, j))
                 .with_series(series("actual", r, &r.q, r.dof, j, Style::Line)),
         );
     }
     for i in 0..r.task_dim {
+        let note = guarantee_note(task.overshoot[i], task.growth[i]);
         fig.push(
-            Panel::new(format!("tool {}", TASK_AXES[i]), "t (s)", "m")
+            Panel::new(format!("tool {} ({note})", TASK_AXES[i]), "t (s)", "m")
                 .with_series(reference(r, &r.x_ref, r.task_dim, i))
                 .with_series(series("actual", r, &r.x, r.task_dim, i, Style::Line)),
         );
@@ -210,7 +229,11 @@ pub fn joint_comparison(
             let e: Vec<(f64, f64)> = (0..r.len())
                 .map(|k| (r.t[k], r.q_ref[k * r.dof + j] - r.q[k * r.dof + j]))
                 .collect();
-            error.push(Series::line(label, e));
+            let m = &run.metrics.joint;
+            error.push(Series::line(
+                format!("{label} ({})", guarantee_note(m.overshoot[j], m.growth[j])),
+                e,
+            ));
         }
         fig.push(angle);
         fig.push(error);

@@ -476,6 +476,7 @@ fn report(results: &[(Group, RunOutput)], timings: &[(&str, f64)]) -> Document {
             r.experiment.controller.alpha.to_string(),
             pair(&m.joint.mae),
             pair(&m.joint.overshoot),
+            pair(&m.joint.growth),
             m.joint
                 .settling_time
                 .iter()
@@ -494,6 +495,7 @@ fn report(results: &[(Group, RunOutput)], timings: &[(&str, f64)]) -> Document {
             "alpha",
             "MAE θ1/θ2 (rad)",
             "overshoot θ1/θ2 (rad)",
+            "growth θ1/θ2 (rad)",
             "settling θ1/θ2 (s)",
             "peak τ1/τ2 (N m)",
             "RMS τ1/τ2 (N m)",
@@ -631,6 +633,7 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
             vec![
                 r.experiment.controller.kind.name().to_string(),
                 pair(&m.joint.overshoot),
+                pair(&m.joint.growth),
                 pair(&m.joint.mae),
                 pair(&m.peak_torque),
                 shares(m),
@@ -641,6 +644,7 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
         &[
             "Fig. 10 run",
             "overshoot θ1/θ2 (rad)",
+            "growth θ1/θ2 (rad)",
             "MAE θ1/θ2 (rad)",
             "peak τ1/τ2 (N m)",
             laws.as_str(),
@@ -663,6 +667,7 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
                 r.experiment.controller.kind.name().to_string(),
                 f(m.joint.mae[0]),
                 f(m.joint.overshoot[0]),
+                f(m.joint.growth[0]),
                 m.joint.settling_time[0]
                     .map(|s| format!("{s:.3}"))
                     .unwrap_or("-".into()),
@@ -675,6 +680,7 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
             "controller (alpha = 10)",
             "MAE θ1 (rad)",
             "overshoot θ1 (rad)",
+            "growth θ1 (rad)",
             "settling θ1 (s)",
             "peak τ1 (N m)",
         ],
@@ -718,6 +724,7 @@ fn beyond(d: &mut Document, results: &[(Group, RunOutput)]) {
                 r.experiment.name.trim_start_matches("beyond-").to_string(),
                 r.experiment.controller.kind.name().to_string(),
                 pair(&m.joint.overshoot),
+                pair(&m.joint.growth),
                 pair(&m.joint.mae),
                 pair(&m.peak_torque),
                 shares(m),
@@ -730,6 +737,7 @@ fn beyond(d: &mut Document, results: &[(Group, RunOutput)]) {
             "case",
             "controller",
             "overshoot θ1/θ2 (rad)",
+            "growth θ1/θ2 (rad)",
             "MAE θ1/θ2 (rad)",
             "peak τ1/τ2 (N m)",
             laws.as_str(),
@@ -775,6 +783,6 @@ fn choices(d: &mut Document) {
         "**OACA switching**: a candidate acceleration is safe if the held-acceleration parabola keeps the sign of e over the whole period, the next state is outside the region, and the next state can still stop within the bound (with a 1% reserve). The safe set is a half-line: a PD that accelerates towards zero is halved (up to 64 times, the paper's ë_in → ë_out), a PD that brakes too little is raised by doubling, and then 32 averages keep the safe end. If no safe value exists within the bound the axis brakes with CEA; if CEA needs more than the bound it brakes at the bound and reports `saturated`. At e = 0 PD applies; a graze past zero within one period's travel counts as arrival.".into(),
         "**Fig. 10 reference**: joint-space steps with two reversals (examples/fig10_discontinuous.toml), initial error (0.5, -0.5) rad.".into(),
         "**Fig. 11**: α = 10 on the Table III setting; the PID is independent-joint with gravity compensation, triple pole at -α/2 through the diagonal inertia at the reference's start posture, conditional-integration anti-windup.".into(),
-        "**Metrics**: MAE per eq. 5 over all samples; overshoot per stretch between reference jumps; settling to 2% of the initial error.".into(),
+        "**Metrics**: MAE per eq. 5 over all samples; overshoot (the largest excursion past zero) and growth (the largest rise of |e| after the error first heads for zero) per stretch between reference jumps, at the samples; settling to 2% of the initial error.".into(),
     ]);
 }

@@ -1,10 +1,11 @@
-//! One controller update and one simulated control period of the two-link arm.
+//! One controller update and one simulated control period of the two-link arm and the UR5.
 //!
 //! `cargo bench -p oaca-sim` (release, thin LTO, one codegen unit). The controller
 //! benches use a state in the middle of an approach, so OACA runs its full decision.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use oaca_control::{Law, Oaca, OacaAxis};
+use oaca_dynamics::UrdfRobot;
 use oaca_robot::TwoLinkArm;
 use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Output, Plant, Reference, Space};
 use std::hint::black_box;
@@ -91,6 +92,43 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             for _ in 0..4 {
                 plant.step(&mut q, &mut dq, black_box(&[100.0, 20.0]), 2.5e-4);
+            }
+        })
+    });
+    g.finish();
+
+    // The UR5: one control period is the controller's update and the plant's 8 RK4 steps.
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../dynamics/tests/urdf/ur5_robot.urdf"
+    );
+    let ur5 = || UrdfRobot::from_urdf_file(urdf).unwrap();
+    let q = [0.3, -1.2, 1.4, -1.6, -1.5, 0.2];
+    let dq = [0.5, -0.4, 0.8, 0.3, -0.6, 1.0];
+    let pos = [0.35, -1.15, 1.38, -1.58, -1.52, 0.25];
+    let zero = [0.0; 6];
+    let reference = Reference {
+        pos: &pos,
+        vel: &zero,
+        acc: &zero,
+    };
+    let mut out = Output::new(6, 6);
+    let mut g = c.benchmark_group("UR5 control period");
+    let mut ctl = ComputedTorque::new("oaca", ur5(), Space::Joint, ErrorLaw::oaca([law; 6]))
+        .unwrap()
+        .with_period(h);
+    g.bench_function("oaca joint update", |b| {
+        b.iter(|| {
+            ctl.update(black_box(&q), black_box(&dq), &reference, &mut out)
+                .unwrap()
+        })
+    });
+    let mut plant = Plant::new(ur5());
+    g.bench_function("plant, 8 RK4 substeps", |b| {
+        let (mut q, mut dq) = (q, dq);
+        b.iter(|| {
+            for _ in 0..8 {
+                plant.step(&mut q, &mut dq, black_box(&out.tau), h / 8.0);
             }
         })
     });

@@ -1,9 +1,8 @@
 //! The checks: one period from a state (the induction step), and a full run.
 
-use crate::spec::{
-    grid_limit, in_covered_set, period, step, CONVERGED, CROSSING_TOLERANCE, GROWTH_TOLERANCE,
-};
+use crate::spec::{grid_limit, in_covered_set, period, step, CROSSING_TOLERANCE, GROWTH_TOLERANCE};
 use crate::strata::Case;
+use crate::track::Track;
 use oaca_control::{Law, Oaca, OacaAxis, ParamError};
 
 /// What broke, if anything.
@@ -216,76 +215,4 @@ pub fn full_run(case: &Case, limits: RunLimits) -> RunOutcome {
         }
     };
     RunOutcome { outcome, periods }
-}
-
-/// The run's record: `s`, the largest `|e|` before the approach starts at `t_a`; then the
-/// deepest crossing against the side the approach started on, and the largest growth of
-/// `|e|` after `t_a`. Each period is cut at its turning point into pieces on which `e` is
-/// monotone; `|e|` changes direction only at those cuts and at zero.
-struct Track {
-    /// The approach's side once it has started, else 0.
-    side: f64,
-    before: f64,
-    lowest_since: f64,
-    crossing: f64,
-    growth: f64,
-}
-
-impl Track {
-    fn new(e: f64) -> Self {
-        Self {
-            side: 0.0,
-            before: e.abs(),
-            lowest_since: f64::INFINITY,
-            crossing: 0.0,
-            growth: 0.0,
-        }
-    }
-
-    fn scale(&self) -> f64 {
-        self.before.max(f64::MIN_POSITIVE)
-    }
-
-    fn converged(&self, e: f64, de: f64, h: f64) -> bool {
-        let s = self.scale();
-        e.abs() <= CONVERGED * s && de.abs() * h <= CONVERGED * s
-    }
-
-    /// Records the period from `(e, de)` under `a`.
-    fn period(&mut self, e: f64, de: f64, a: f64, h: f64) {
-        let (e1, _) = step(e, de, a, h);
-        let t = -de / a;
-        if a != 0.0 && t > 0.0 && t < h {
-            let turn = e + de * t + 0.5 * a * t * t;
-            self.piece(e, turn);
-            self.piece(turn, e1);
-        } else {
-            self.piece(e, e1);
-        }
-    }
-
-    /// A piece of the period on which `e` moves monotonically from `from` to `to`.
-    fn piece(&mut self, from: f64, to: f64) {
-        if self.side == 0.0 {
-            if from != 0.0 && from * (to - from) < 0.0 {
-                // Heading for zero: the approach starts here.
-                self.side = from.signum();
-                self.before = self.before.max(from.abs());
-                self.lowest_since = from.abs();
-            } else {
-                self.before = self.before.max(to.abs());
-                return;
-            }
-        }
-        if from * to < 0.0 {
-            self.visit(0.0);
-        }
-        self.visit(to);
-    }
-
-    fn visit(&mut self, x: f64) {
-        self.crossing = self.crossing.max(-self.side * x);
-        self.growth = self.growth.max(x.abs() - self.lowest_since);
-        self.lowest_since = self.lowest_since.min(x.abs());
-    }
 }

@@ -6,11 +6,14 @@
 //! - [`check`]: one period from a state (the induction step) and full runs.
 //! - [`campaign`]: both at scale on all cores, reproducible from a seed.
 //! - [`axis`]: the law on one axis in exact error space, sample by sample.
+//! - [`arm`]: the guarantee on a full arm, through computed torque on the exact model.
 
+pub mod arm;
 pub mod axis;
 pub mod campaign;
 pub mod check;
 pub mod spec;
 pub mod strata;
+mod track;
 
 pub use spec::{CONVERGED, CROSSING_TOLERANCE, GROWTH_TOLERANCE};

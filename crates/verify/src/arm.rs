@@ -1,0 +1,370 @@
+//! The guarantee on the arm: joint-space OACA through computed torque on the exact model,
+//! with the torque held over each period while `B`, `C` and `g` change within it.
+//!
+//! A run holds a joint target and may jump it once. Each stretch between jumps is checked
+//! per joint, at every RK4 substep of the plant: the crossing past zero and the growth of
+//! `|e|` after the error first heads for zero, against the error at the stretch's start.
+
+use crate::strata::Unit;
+use crate::track::Track;
+use oaca_control::{Oaca, OacaAxis};
+use oaca_dynamics::{Model, UrdfRobot};
+use oaca_robot::{Robot, TwoLinkArm};
+use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Output, Plant, Reference, Space};
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rayon::prelude::*;
+
+/// The control period of every run.
+pub const PERIOD: f64 = 1e-3;
+/// RK4 substeps of the plant per period: where the inside of a period is observed.
+pub const SUBSTEPS: usize = 8;
+/// The fastest joint rate a run starts with or reaches (rad/s, or m/s for a prismatic joint).
+pub const MAX_RATE: f64 = 2.0;
+
+/// The bounds a run must meet, relative to `|e_s|` (the error at the stretch's start) or
+/// absolute, whichever is larger.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    pub crossing: (f64, f64),
+    pub growth: (f64, f64),
+}
+
+impl Bounds {
+    /// The goal at joint rates up to [`MAX_RATE`] and h = 1 ms: met on the two-link arm, not
+    /// on every joint of the UR5 and the Panda (`docs/guarantee.md` §10). Runs over it are
+    /// counted.
+    pub const GOAL: Bounds = Bounds {
+        crossing: (1e-5, 1e-6),
+        growth: (1e-4, 1e-6),
+    };
+    /// What every run must meet, with the margin of two over the worst measured (the Panda,
+    /// 6.2e-6 rad crossing and 1.1e-5 rad growth in 3,400 runs): the campaign fails past it.
+    pub const STATED: Bounds = Bounds {
+        crossing: (1e-5, 1.5e-5),
+        growth: (1e-4, 2.5e-5),
+    };
+
+    fn exceeded(&self, crossing: f64, growth: f64, scale: f64) -> bool {
+        crossing > (self.crossing.0 * scale).max(self.crossing.1)
+            || growth > (self.growth.0 * scale).max(self.growth.1)
+    }
+}
+
+/// The robot a campaign runs on.
+#[derive(Clone, Debug)]
+pub enum ArmRobot {
+    TwoLink,
+    Urdf(Box<Model>),
+}
+
+impl ArmRobot {
+    fn build(&self) -> Box<dyn Robot> {
+        match self {
+            ArmRobot::TwoLink => Box::new(TwoLinkArm::default()),
+            ArmRobot::Urdf(model) => Box::new(UrdfRobot::new((**model).clone())),
+        }
+    }
+
+    /// Where the joints are drawn from: the URDF limits, else a turn.
+    fn ranges(&self) -> Vec<(f64, f64)> {
+        match self {
+            ArmRobot::TwoLink => vec![(-std::f64::consts::PI, std::f64::consts::PI); 2],
+            ArmRobot::Urdf(model) => model
+                .joints()
+                .iter()
+                .map(|j| j.limits.sampling_range())
+                .collect(),
+        }
+    }
+}
+
+/// How a run starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Start {
+    /// Every joint inside the overshoot region of a held target.
+    InRegion,
+    /// From rest towards a first target; then the target jumps just ahead of the moving
+    /// arm, into the overshoot region (the article's Fig. 10).
+    StepAhead,
+}
+
+/// One run: the gain, the start and the targets.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmCase {
+    pub start: Start,
+    pub alpha: f64,
+    pub q0: Vec<f64>,
+    pub dq0: Vec<f64>,
+    pub target: Vec<f64>,
+    /// The jump, if any: its time and the new target.
+    pub jump: Option<(f64, Vec<f64>)>,
+    pub duration: f64,
+}
+
+/// A run's worst joint and stretch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmOutcome {
+    /// The largest crossing in rad, and the largest relative to its stretch's `|e_s|`
+    /// (not always the same stretch).
+    pub crossing: (f64, f64),
+    pub growth: (f64, f64),
+    /// The joint with the largest crossing or growth in rad.
+    pub joint: usize,
+    /// Whether any stretch of any joint broke [`Bounds::GOAL`], and [`Bounds::STATED`].
+    pub over_goal: bool,
+    pub over_stated: bool,
+    /// A run that stopped early (divergence or a controller error), with why.
+    pub failure: Option<String>,
+}
+
+fn log_uniform(u: &mut impl Unit, lo: f64, hi: f64) -> f64 {
+    (lo.ln() + u.unit() * (hi.ln() - lo.ln())).exp()
+}
+
+fn sign(u: &mut impl Unit) -> f64 {
+    if u.unit() < 0.5 {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
+/// An error inside the overshoot region for `speed`, by a factor `k` from 1.05 to 20, and
+/// in `S`: `|e| ≥ |ė| h / 2` needs `k ≤ 4 / α h`.
+fn region_error(u: &mut impl Unit, alpha: f64, speed: f64) -> f64 {
+    let k = log_uniform(u, 1.05, (0.9 * 4.0 / (alpha * PERIOD)).clamp(1.06, 20.0));
+    2.0 * speed / (k * alpha)
+}
+
+/// Draws one run on `robot`: α from 5 to 300 s⁻¹, joint rates up to [`MAX_RATE`].
+pub fn draw(robot: &ArmRobot, u: &mut impl Unit) -> ArmCase {
+    let ranges = robot.ranges();
+    let n = ranges.len();
+    let alpha = log_uniform(u, 5.0, 300.0);
+    // Postures away from the limits, where the targets stay inside them.
+    let q0: Vec<f64> = ranges
+        .iter()
+        .map(|&(lo, hi)| lo + (0.1 + 0.8 * u.unit()) * (hi - lo))
+        .collect();
+    let span = |i: usize| ranges[i].1 - ranges[i].0;
+    if u.unit() < 0.5 {
+        let mut dq0 = vec![0.0; n];
+        let mut target = vec![0.0; n];
+        for i in 0..n {
+            let speed = log_uniform(u, 0.05, MAX_RATE).min(0.2 * span(i));
+            let e = region_error(u, alpha, speed);
+            let s = sign(u);
+            target[i] = q0[i] + s * e;
+            // e = target − q, so the error closes on zero when q moves towards the target.
+            dq0[i] = s * speed;
+        }
+        let e_max = (0..n)
+            .map(|i| (target[i] - q0[i]).abs())
+            .fold(0.0, f64::max);
+        ArmCase {
+            start: Start::InRegion,
+            alpha,
+            q0,
+            dq0,
+            target,
+            jump: None,
+            duration: e_max / 0.05 + 60.0 / alpha + 0.05,
+        }
+    } else {
+        // From rest, PD reaches at most 0.184 α |E|: keep that below MAX_RATE.
+        let target: Vec<f64> = (0..n)
+            .map(|i| q0[i] + sign(u) * (u.unit().max(0.05) * (10.0 / alpha)).min(0.3 * span(i)))
+            .collect();
+        let t_jump = (0.3 + 1.2 * u.unit()) * 2.0 / alpha;
+        // Where the arm will be: the error-space law it follows, per joint.
+        let law = Oaca::new(alpha, PERIOD).expect("α h ≤ 1");
+        let steps = (t_jump / PERIOD).round() as u64;
+        let mut jump_target = vec![0.0; n];
+        for i in 0..n {
+            let (mut e, mut de) = (target[i] - q0[i], 0.0);
+            let mut axis = OacaAxis::new(law);
+            for _ in 0..steps {
+                let a = axis.update(e, de).error_acceleration;
+                (e, de) = (e + de * PERIOD + 0.5 * a * PERIOD * PERIOD, de + a * PERIOD);
+            }
+            let (q, dq) = (target[i] - e, -de);
+            let ahead = region_error(u, alpha, dq.abs());
+            jump_target[i] = q + dq.signum() * ahead;
+        }
+        ArmCase {
+            start: Start::StepAhead,
+            alpha,
+            dq0: vec![0.0; n],
+            q0,
+            target,
+            jump: Some((steps as f64 * PERIOD, jump_target)),
+            duration: steps as f64 * PERIOD + 0.5 + 60.0 / alpha,
+        }
+    }
+}
+
+/// Runs one case and checks every stretch against the bounds.
+pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
+    let n = case.q0.len();
+    let law = Oaca::new(case.alpha, PERIOD).expect("α h ≤ 1");
+    let mut controller = ComputedTorque::new(
+        "oaca",
+        robot.build(),
+        Space::Joint,
+        ErrorLaw::oaca(vec![law; n]),
+    )
+    .expect("one axis per joint")
+    .with_period(PERIOD);
+    let mut plant = Plant::new(robot.build());
+    let (mut q, mut dq) = (case.q0.clone(), case.dq0.clone());
+    let zeros = vec![0.0; n];
+    let mut out = Output::new(n, n);
+    let mut outcome = ArmOutcome {
+        crossing: (0.0, 0.0),
+        growth: (0.0, 0.0),
+        joint: 0,
+        over_goal: false,
+        over_stated: false,
+        failure: None,
+    };
+    let mut target = &case.target;
+    let mut tracks: Vec<Track> = (0..n).map(|i| Track::new(target[i] - q[i])).collect();
+    let finish = |tracks: &[Track], outcome: &mut ArmOutcome| {
+        for (j, t) in tracks.iter().enumerate() {
+            let scale = t.scale();
+            let (c, g) = (t.crossing, t.growth);
+            if c.max(g) > outcome.crossing.0.max(outcome.growth.0) {
+                outcome.joint = j;
+            }
+            outcome.crossing = (outcome.crossing.0.max(c), outcome.crossing.1.max(c / scale));
+            outcome.growth = (outcome.growth.0.max(g), outcome.growth.1.max(g / scale));
+            outcome.over_goal |= Bounds::GOAL.exceeded(c, g, scale);
+            outcome.over_stated |= Bounds::STATED.exceeded(c, g, scale);
+        }
+    };
+    let samples = (case.duration / PERIOD).round() as usize;
+    let dt = PERIOD / SUBSTEPS as f64;
+    for k in 0..samples {
+        let t = k as f64 * PERIOD;
+        if let Some((t_jump, next)) = &case.jump {
+            if target != next && t >= t_jump - 0.5 * PERIOD {
+                finish(&tracks, &mut outcome);
+                target = next;
+                tracks = (0..n).map(|i| Track::new(target[i] - q[i])).collect();
+            }
+        }
+        let reference = Reference {
+            pos: target,
+            vel: &zeros,
+            acc: &zeros,
+        };
+        if let Err(e) = controller.update(&q, &dq, &reference, &mut out) {
+            outcome.failure = Some(format!("t = {t}: {e}"));
+            break;
+        }
+        for _ in 0..SUBSTEPS {
+            let before: Vec<f64> = (0..n).map(|i| target[i] - q[i]).collect();
+            plant.step(&mut q, &mut dq, &out.tau, dt);
+            for i in 0..n {
+                tracks[i].piece(before[i], target[i] - q[i]);
+            }
+        }
+        if q.iter().chain(&dq).any(|v| !v.is_finite() || v.abs() > 1e6) {
+            outcome.failure = Some(format!("t = {t}: the simulation diverged"));
+            break;
+        }
+    }
+    finish(&tracks, &mut outcome);
+    outcome.over_stated |= outcome.failure.is_some();
+    outcome.over_goal |= outcome.over_stated;
+    outcome
+}
+
+/// The bands of α a report splits the runs into.
+pub const ALPHA_BANDS: [(f64, f64); 3] = [(5.0, 20.0), (20.0, 80.0), (80.0, 300.0)];
+
+/// One row of a report: the runs of one start kind with α in one band.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmRow {
+    pub start: Start,
+    pub alpha: (f64, f64),
+    pub runs: u64,
+    /// The largest crossing and growth, in rad and relative to `|e_s|`.
+    pub crossing: (f64, f64),
+    pub growth: (f64, f64),
+    /// Runs over [`Bounds::GOAL`] and over [`Bounds::STATED`].
+    pub over_goal: u64,
+    pub over_stated: u64,
+    /// The joint of the largest crossing or growth in rad.
+    pub joint: usize,
+}
+
+/// A campaign's result on one robot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmReport {
+    pub runs: u64,
+    pub joint_names: Vec<String>,
+    pub rows: Vec<ArmRow>,
+    /// The first run over [`Bounds::STATED`], if any.
+    pub first_over: Option<(ArmCase, ArmOutcome)>,
+    pub seconds: f64,
+}
+
+/// `runs` runs on all cores, reproducible from `seed`.
+pub fn campaign(
+    robot: &ArmRobot,
+    runs: u64,
+    seed: u64,
+    progress: &(dyn Fn(u64) + Sync),
+) -> ArmReport {
+    let started = std::time::Instant::now();
+    let results: Vec<(ArmCase, ArmOutcome)> = (0..runs)
+        .into_par_iter()
+        .map(|index| {
+            let mut rng =
+                Xoshiro256PlusPlus::seed_from_u64(seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+            let case = draw(robot, &mut rng);
+            let outcome = run(robot, &case);
+            progress(1);
+            (case, outcome)
+        })
+        .collect();
+    let mut rows = Vec::new();
+    for start in [Start::InRegion, Start::StepAhead] {
+        for alpha in ALPHA_BANDS {
+            let mine: Vec<&ArmOutcome> = results
+                .iter()
+                .filter(|(c, _)| c.start == start && c.alpha >= alpha.0 && c.alpha < alpha.1)
+                .map(|(_, o)| o)
+                .collect();
+            let worst = |pick: fn(&ArmOutcome) -> (f64, f64)| {
+                mine.iter()
+                    .map(|o| pick(o))
+                    .fold((0.0_f64, 0.0_f64), |a, b| (a.0.max(b.0), a.1.max(b.1)))
+            };
+            let size = |o: &&&ArmOutcome| o.crossing.0.max(o.growth.0);
+            let joint = mine
+                .iter()
+                .max_by(|a, b| size(a).total_cmp(&size(b)))
+                .map_or(0, |o| o.joint);
+            rows.push(ArmRow {
+                start,
+                alpha,
+                runs: mine.len() as u64,
+                crossing: worst(|o| o.crossing),
+                growth: worst(|o| o.growth),
+                over_goal: mine.iter().filter(|o| o.over_goal).count() as u64,
+                over_stated: mine.iter().filter(|o| o.over_stated).count() as u64,
+                joint,
+            });
+        }
+    }
+    ArmReport {
+        runs,
+        joint_names: robot.build().joint_names().to_vec(),
+        rows,
+        first_over: results.into_iter().find(|(_, o)| o.over_stated),
+        seconds: started.elapsed().as_secs_f64(),
+    }
+}
