@@ -208,8 +208,10 @@ impl Oaca {
             Some((lo, hi)) => {
                 let a = article.clamp(lo, hi);
                 // A move below rounding (an arrival's subnormal residue) is not a stop.
-                let moved = (a - article).abs() * self.period * self.period;
-                let stopped = moved > rounding(e, de, self.period);
+                let h2 = self.period * self.period;
+                let noise = ROUNDING_MARGIN * (f64::EPSILON * a.abs().max(article.abs()))
+                    + rounding(0.0, 0.0, self.period) / h2;
+                let stopped = (a - article).abs() > noise;
                 (a, if stopped { Law::Stop } else { law })
             }
             None => (self.braking(de), Law::Saturated),
@@ -271,15 +273,17 @@ fn finite(a: f64) -> f64 {
 
 /// OACA with one sample of memory: the stateful axis every controller uses.
 ///
-/// The stateless law cannot know what the last period meant to do, and two stops need it:
-/// - **A saturated stop.** Outside `S` the law brakes as hard as allowed, and the crossing
-///   follows. Past zero the state is *moving away* on the other side, where the stateless
-///   law would apply PD and brake more gently. The axis finishes the stop, still braking as
-///   hard as allowed without turning back, so the crossing is exactly the least possible,
-///   `D − |e|`, and the axis comes to rest.
-/// - **A stop's last period.** A command that removes the whole rate (`ë = −ė/h`) means to
+/// The stateless law cannot know what the last period meant to do, and a stop needs it:
+/// - **A crossing.** Outside `S` the law brakes as hard as allowed, and the crossing follows.
+///   A real plant's residual can also carry a stop a hair past zero. Past zero the state is
+///   *moving away* on the other side, where the stateless law would apply PD and brake more
+///   gently. The axis finishes the stop, still braking as hard as allowed without turning
+///   back, so the crossing is as small as it can be (`D − |e|` from outside `S`), and the
+///   axis comes to rest. A state far past zero (farther than a period's travel) after an
+///   unsaturated approach is a jump of the reference, and gets the law.
+/// - **A stop's last period.** A command that removes the whole rate (`ë ≈ −ė/h`) means to
 ///   arrive at rest. Whatever rate is left at the next sample (the plant's rounding,
-///   `O(ε |ė|)`, or a real plant's residual) is removed the same way. Seen afresh, a
+///   `O(ε |ė|)`, or a real plant's residual) is removed once, the same way. Seen afresh, a
 ///   leftover rate at `e = 0` would look like a new departure, and PD would let it drift
 ///   for about `1/α h` periods.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -292,11 +296,16 @@ pub struct OacaAxis {
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum StopUnderWay {
     None,
-    /// A saturated approach from this side (±1).
+    /// An approach from this side (±1).
+    Approach(f64),
+    /// A saturated approach, or a crossing being finished, from this side.
     Saturated(f64),
     /// The last period removed the whole rate.
     LastPeriod,
 }
+
+/// A command that leaves at most this share of the rate is a stop's last period.
+const LAST_PERIOD: f64 = 1e-9;
 
 impl OacaAxis {
     pub fn new(law: Oaca) -> Self {
@@ -311,14 +320,22 @@ impl OacaAxis {
     }
 
     pub fn update(&mut self, e: f64, de: f64) -> OacaCommand {
+        let (h, bound) = (self.law.period, self.law.accel_bound);
         let brake = finite(self.law.braking(de));
+        // At or past zero and still moving on, by more than rounding can tell from rest.
+        let moving_on =
+            |side: f64| side * e <= 0.0 && side * de < 0.0 && de.abs() * h > f64::EPSILON * e.abs();
         let finish = match self.stop {
-            // Past zero and still moving on, by more than rounding can tell from rest.
-            StopUnderWay::Saturated(side) => (side * e <= 0.0
-                && side * de < 0.0
-                && de.abs() * self.law.period > f64::EPSILON * e.abs())
-            .then_some(Law::Saturated),
-            StopUnderWay::LastPeriod => (brake != 0.0).then_some(Law::Stop),
+            StopUnderWay::Saturated(side) => moving_on(side).then_some(Law::Saturated),
+            StopUnderWay::Approach(side) => {
+                (moving_on(side) && e.abs() <= de.abs() * h).then_some(Law::Saturated)
+            }
+            // What is left of the rate, if the stateless law would not saturate here (a jump
+            // after the last period is a new approach) and one period removes it.
+            StopUnderWay::LastPeriod => {
+                (brake != 0.0 && (de / h).abs() <= bound && self.law.covers(e, de))
+                    .then_some(Law::Stop)
+            }
             StopUnderWay::None => None,
         };
         let command = match finish {
@@ -328,20 +345,31 @@ impl OacaAxis {
             },
             None => self.law.update(e, de),
         };
-        // This command removes the whole rate: the stop's last period.
+        // The command removes the whole rate, to rounding (a stop that lands a hair short,
+        // by the lower end's margin, plans a next rate of ~ε |ė|).
+        let planned_rate = de + command.error_acceleration * h;
         let last = de != 0.0
-            && command.error_acceleration == brake
-            && (de / self.law.period).abs() <= self.law.accel_bound;
-        self.stop = match (command.law, self.stop) {
+            && command.law != Law::Pd
+            && planned_rate.abs() <= LAST_PERIOD * de.abs()
+            && (de / h).abs() <= bound;
+        let side = match self.stop {
+            StopUnderWay::Saturated(side) | StopUnderWay::Approach(side) if finish.is_some() => {
+                side
+            }
+            _ => e.signum(),
+        };
+        self.stop = if finish == Some(Law::Stop) {
             // One removal of what a last period left: on a real plant some rate is always
             // left, and chaining removals would hold the rate and let the error drift.
-            _ if finish == Some(Law::Stop) => StopUnderWay::None,
-            _ if last => StopUnderWay::LastPeriod,
-            (Law::Saturated, StopUnderWay::Saturated(side)) if finish.is_some() => {
-                StopUnderWay::Saturated(side)
-            }
-            (Law::Saturated, _) => StopUnderWay::Saturated(e.signum()),
-            _ => StopUnderWay::None,
+            StopUnderWay::None
+        } else if last {
+            StopUnderWay::LastPeriod
+        } else if command.law == Law::Saturated {
+            StopUnderWay::Saturated(side)
+        } else if e * de < 0.0 {
+            StopUnderWay::Approach(e.signum())
+        } else {
+            StopUnderWay::None
         };
         command
     }

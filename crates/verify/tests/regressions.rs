@@ -233,3 +233,76 @@ fn the_covered_set_beyond_f64_in_grid_units() {
     assert!(law.covers(1e10, -1e-156));
     assert_eq!(law.update(1e10, -1e-100).law, Law::Saturated);
 }
+
+// Found by the second adversarial review.
+
+/// Runs `axis` from `(e, de)` on a plant that realizes `gain` times the commanded error
+/// acceleration, and returns the deepest excursion past zero against `side`.
+fn crossing_on(
+    mut axis: OacaAxis,
+    (mut e, mut de): (f64, f64),
+    side: f64,
+    gain: f64,
+    periods: usize,
+) -> f64 {
+    let h = axis.law().period();
+    let mut worst = 0.0_f64;
+    for _ in 0..periods {
+        let a = gain * axis.update(e, de).error_acceleration;
+        (e, de) = (e + de * h + 0.5 * a * h * h, de + a * h);
+        worst = worst.max(-side * e);
+    }
+    worst
+}
+
+#[test]
+fn a_jump_after_a_stops_last_period_is_a_new_approach() {
+    // The last period of a stop, then a reference jump to a state outside S: the axis must
+    // brake as a fresh one would, and cross by the least amount, not 3.7 times more.
+    let law = Oaca::new(20.0, 1e-3)
+        .unwrap()
+        .with_accel_bound(100.0)
+        .unwrap();
+    let mut axis = OacaAxis::new(law);
+    assert_eq!(axis.update(5e-5, -0.1).error_acceleration, 100.0);
+    let (e, de) = (1e-3, -2.0);
+    assert_eq!(axis.update(e, de).law, Law::Saturated);
+    let least = grid_limit(2.0, 100.0, 1e-3) - e;
+    let h = 1e-3;
+    let a = 100.0;
+    let (e1, de1) = (e + de * h + 0.5 * a * h * h, de + a * h);
+    let crossing = crossing_on(axis, (e1, de1), 1.0, 1.0, 400);
+    assert!(
+        (crossing - least).abs() <= 1e-9 * least,
+        "{crossing} vs {least}"
+    );
+}
+
+#[test]
+fn a_real_plants_residual_after_a_stop_is_removed() {
+    // A plant that realizes 0.999999 of the command, at α h = 1e-4, from just inside the
+    // grid limit: the stop ends with the margin's clamp, and the plant leaves a rate that
+    // PD let drift to 1.55e-2 of the error. The axis removes it the period after.
+    let (alpha, h, bound) = (0.1, 1e-3, 100.0);
+    let law = Oaca::new(alpha, h)
+        .unwrap()
+        .with_accel_bound(bound)
+        .unwrap();
+    for share in [0.0, 1e-7] {
+        let e0 = grid_limit(0.05, bound, h) * (1.0 + share);
+        let crossing = crossing_on(OacaAxis::new(law), (e0, -0.05), 1.0, 0.999999, 200_000);
+        assert!(crossing <= 1e-5 * e0, "{share}: {:e} of e0", crossing / e0);
+    }
+}
+
+#[test]
+fn a_long_stops_clamp_is_labelled_stop() {
+    // 1e8 periods at the bound: the clamp moves the clipped PD (−1) to the bound (+1); the
+    // label compared the move with a length's rounding and called it `pd`.
+    let law = Oaca::new(400.0, 1e-3)
+        .unwrap()
+        .with_accel_bound(1.0)
+        .unwrap();
+    let c = law.update(5e9, -1e5);
+    assert_eq!((c.error_acceleration, c.law), (1.0, Law::Stop));
+}
