@@ -482,6 +482,15 @@ pub(crate) fn validate_inertia(
         });
     }
     finite3(&element, "centre of mass", com)?;
+    // The spatial inertia holds m c and m |c|²: they must not overflow either.
+    let moment = mass * com.amax() * com.amax();
+    if !moment.is_finite() {
+        return Err(not_finite(
+            &element,
+            "mass times centre of mass squared",
+            moment,
+        ));
+    }
     for (k, v) in inertia_com.iter().enumerate() {
         if !v.is_finite() {
             return Err(not_finite(
@@ -491,10 +500,14 @@ pub(crate) fn validate_inertia(
             ));
         }
     }
-    let mut ev: Vec<f64> = inertia_com
+    // Scaled to its largest entry first, so that entries near f64::MAX do not overflow
+    // the eigenvalue computation into a false pass.
+    let largest = inertia_com.amax();
+    let unit = if largest > 0.0 { largest } else { 1.0 };
+    let mut ev: Vec<f64> = (inertia_com / unit)
         .symmetric_eigenvalues()
         .iter()
-        .copied()
+        .map(|e| e * unit)
         .collect();
     ev.sort_by(|a, b| a.total_cmp(b));
     let scale = ev.iter().map(|e| e.abs()).fold(0.0, f64::max);

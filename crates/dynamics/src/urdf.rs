@@ -21,9 +21,38 @@ pub(crate) fn parse_file(path: &Path, options: &UrdfOptions) -> Result<Model, Mo
 }
 
 pub(crate) fn parse_str(xml: &str, options: &UrdfOptions) -> Result<Model, ModelError> {
-    let robot =
-        urdf_rs::read_from_string(xml).map_err(|e| explain_parse_error(xml, &e.to_string()))?;
+    let robot = quietly(|| urdf_rs::read_from_string(xml))
+        .ok_or_else(|| {
+            ModelError::Parse(
+                "the XML reader failed on this document (a namespaced attribute it cannot print, such as xmlns:xmlns)".into(),
+            )
+        })?
+        .map_err(|e| explain_parse_error(xml, &e.to_string()))?;
     build(&robot, options)
+}
+
+thread_local! {
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f`, turning a panic into `None` without printing it. urdf-rs re-prints the XML it
+/// parsed with RustyXML, which panics on some attributes instead of failing (found by
+/// `fuzz/`, input `<t xmlns:xmlns="5"/>`); bad input must give an error, never a panic.
+/// The panic hook is wrapped once, and stays silent only on this thread, only here.
+fn quietly<T>(f: impl FnOnce() -> T) -> Option<T> {
+    static WRAP: std::sync::Once = std::sync::Once::new();
+    WRAP.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(|q| q.get()) {
+                previous(info);
+            }
+        }));
+    });
+    QUIET.with(|q| q.set(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    QUIET.with(|q| q.set(false));
+    result.ok()
 }
 
 const KNOWN_TYPES: [&str; 7] = [
@@ -228,13 +257,20 @@ fn check_joint(
     if kind.is_some() {
         let a = Vector3::from(*j.axis.xyz);
         finite3(&element, "axis", &a)?;
-        let norm = a.norm();
-        if norm <= 1e-12 {
+        // The norm taken on the vector scaled to its largest entry cannot overflow.
+        let largest = a.amax();
+        let scaled = if largest > 0.0 { a / largest } else { a };
+        if largest * scaled.norm() <= 1e-12 {
             return Err(ModelError::ZeroAxis {
                 joint: j.name.clone(),
             });
         }
-        axis = if norm == 1.0 { a } else { a / norm };
+        let norm = a.norm();
+        axis = if norm == 1.0 {
+            a
+        } else {
+            scaled / scaled.norm()
+        };
     }
     let l = &j.limit;
     for (field, v) in [

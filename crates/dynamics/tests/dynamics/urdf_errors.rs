@@ -314,3 +314,41 @@ proptest! {
         let _ = Model::from_urdf_str(&s);
     }
 }
+
+// Found by the URDF fuzz target (`fuzz/`) and its review.
+
+#[test]
+fn an_xml_the_parser_cannot_print_is_an_error_not_a_panic() {
+    // urdf-rs re-prints the document with RustyXML, which panicked here.
+    let e = err(r#"<t xmlns:xmlns="5"/>"#);
+    assert!(matches!(e, ModelError::Parse(_)), "{e:?}");
+    assert!(e.to_string().contains("XML reader failed"), "{e}");
+    // And the loader still works afterwards, on this thread.
+    assert!(Model::from_urdf_str(&robot(INERTIAL, &revolute(""))).is_ok());
+}
+
+#[test]
+fn huge_axes_and_inertias_do_not_overflow_the_checks() {
+    // An axis of 1e200: its norm overflowed to ∞ and the stored axis became (0, 0, 0).
+    let body =
+        r#"<axis xyz="1e200 1e200 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/>"#;
+    let m = Model::from_urdf_str(&robot(INERTIAL, &joint(r#"type="revolute""#, body))).unwrap();
+    let a = m.joints()[0].axis;
+    assert!(
+        (a.norm() - 1.0).abs() < 1e-15 && (a.x - a.y).abs() < 1e-15,
+        "{a:?}"
+    );
+    // An inertia that is not positive semi-definite, at entries near f64::MAX: the
+    // eigenvalue check overflowed and let it through.
+    let inertial = r#"<inertial><mass value="1"/><inertia ixx="1.7e308" ixy="0" ixz="0" iyy="-1.7e308" iyz="0" izz="1.7e308"/></inertial>"#;
+    assert!(matches!(
+        err(&robot(inertial, &revolute(""))),
+        ModelError::InvalidInertia { .. }
+    ));
+    // A mass of 1e200 with its centre of mass at 1e200 m: m c² overflows the spatial inertia.
+    let inertial = r#"<inertial><origin xyz="0 1e200 0"/><mass value="1e200"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>"#;
+    assert!(matches!(
+        err(&robot(inertial, &revolute(""))),
+        ModelError::NotFinite { .. }
+    ));
+}
