@@ -1,0 +1,38 @@
+//! Fuzzes the experiment config parser, `Experiment::from_toml`, with arbitrary text.
+//!
+//! Input: the bytes as UTF-8; inputs that are not valid UTF-8 are skipped (the parser
+//! takes `&str`, and a crash file is then exactly the text that was parsed). The base
+//! directory does not exist, and `from_toml` only joins paths to it, so nothing is read
+//! or written. Asserts, besides never panicking:
+//! - an `Ok` experiment passes its own `validate()`, and its waypoint and URDF paths are
+//!   resolved against the base (absolute, as the base is);
+//! - every `Err` says something: a non-empty `field` or `message`.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use oaca_lab::config::{Experiment, TrajectoryConfig};
+use std::path::Path;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    match Experiment::from_toml(text, Path::new("/nonexistent-fuzz-base")) {
+        Ok(exp) => {
+            if let Err(e) = exp.validate() {
+                panic!("from_toml accepted what validate() rejects: {e}\n{exp:#?}");
+            }
+            let file = match &exp.trajectory {
+                TrajectoryConfig::Waypoints { file, .. } => file.as_ref(),
+                TrajectoryConfig::Circle { .. } => None,
+            };
+            for path in file.into_iter().chain(&exp.robot.urdf) {
+                assert!(path.is_absolute(), "path not resolved: {path:?}");
+            }
+        }
+        Err(e) => assert!(
+            !e.field.is_empty() || !e.message.is_empty(),
+            "empty error for {text:?}"
+        ),
+    }
+});
