@@ -84,31 +84,25 @@ impl GridStop {
 mod tests {
     use super::*;
 
-    /// The greedy stop, period by period: the definition `D` must equal.
-    fn greedy_distance(speed: f64, period: f64, bound: f64) -> f64 {
-        let (mut v, mut travelled) = (speed, 0.0);
-        while v > 0.0 {
-            let next = (v - bound * period).max(0.0);
-            travelled += 0.5 * (v + next) * period;
-            v = next;
-        }
-        travelled
-    }
-
     #[test]
-    fn distance_is_the_greedy_stop() {
+    fn distance_is_the_interpolant_of_the_continuous_stop_on_the_grid() {
+        // At the grid speeds n A h, D = v²/2A; half-way between, it exceeds it by A h²/8.
+        // (crates/verify checks D against the greedy stop, period by period.)
         let (h, a) = (1e-3, 40.0);
         let grid = GridStop::new(h, a);
-        for k in 0..400 {
-            let v = 0.0137 * k as f64;
-            let exact = greedy_distance(v, h, a);
+        for n in 1..200 {
+            let v = n as f64 * a * h;
+            let continuous = v * v / (2.0 * a);
             assert!(
-                (grid.distance(v) - exact).abs() <= 1e-12 * exact.max(1e-300),
-                "v={v}"
+                (grid.distance(v) - continuous).abs() <= 1e-12 * continuous,
+                "n={n}"
             );
-            assert!(grid.distance(v) >= v * v / (2.0 * a) * (1.0 - 1e-15));
+            let mid = v + 0.5 * a * h;
+            let gap = grid.distance(mid) - mid * mid / (2.0 * a);
+            assert!((gap - a * h * h / 8.0).abs() <= 1e-9 * continuous, "n={n}");
         }
         assert_eq!(GridStop::new(h, f64::INFINITY).distance(3.0), 1.5e-3);
+        assert_eq!(grid.distance(0.5 * a * h), 0.25 * a * h * h);
     }
 
     #[test]

@@ -209,13 +209,18 @@ impl Scales {
             (f64::INFINITY, 2.0 * len / (mu * h))
         };
         let side = sign(u);
+        self.case(stratum, bound, side * len, -side * speed)
+    }
+
+    /// A case with these scales' gain and period.
+    fn case(&self, stratum: Stratum, bound: f64, e: f64, de: f64) -> Case {
         Case {
             stratum,
-            alpha: self.alpha_period / h,
-            period: h,
+            alpha: self.alpha_period / self.period,
+            period: self.period,
             bound,
-            e: side * len,
-            de: -side * speed,
+            e,
+            de,
             tolerance: 0.0,
         }
     }
@@ -370,15 +375,7 @@ fn knife_edge(scales: &Scales, u: &mut impl Unit, ranges: &Ranges) -> Case {
         }
     }
     let side = sign(u);
-    Case {
-        stratum: Stratum::KnifeEdge,
-        alpha: scales.alpha_period / h,
-        period: h,
-        bound,
-        e: side * len,
-        de: -side * speed,
-        tolerance: 0.0,
-    }
+    scales.case(Stratum::KnifeEdge, bound, side * len, -side * speed)
 }
 
 /// Moving away (`e ė > 0`), at rest, or at zero with a rate.
@@ -397,13 +394,5 @@ fn moving_away(scales: &Scales, u: &mut impl Unit, ranges: &Ranges) -> Case {
         _ => (len, speed),
     };
     let side = sign(u);
-    Case {
-        stratum: Stratum::MovingAway,
-        alpha: scales.alpha_period / h,
-        period: h,
-        bound,
-        e: side * e,
-        de: side * de,
-        tolerance: 0.0,
-    }
+    scales.case(Stratum::MovingAway, bound, side * e, side * de)
 }
