@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- The two-link planar arm of Sciavicco & Siciliano with the paper's Table I
-     (docs/dynamics.md, NOTES §7). The arm turns about z; load it with gravity (0, -9.81, 0).
+     (docs/dynamics.md, docs/paper.md §7). The arm turns about z; load it with gravity (0, -9.81, 0).
      Motor 2 (m_m2 = 5 kg at the elbow, rotor inertia I_m2 = 0.01 kg m² about z) is a link
      welded to link 1. Rotor inertias reflected through the gears (k_r² I_m) are armature,
      set from code: the URDF has no element for them. Motor 1 sits on the fixed base and
