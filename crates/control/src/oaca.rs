@@ -208,9 +208,9 @@ impl Oaca {
             Some((lo, hi)) => {
                 let a = article.clamp(lo, hi);
                 // A move below rounding (an arrival's subnormal residue) is not a stop.
-                let h2 = self.period * self.period;
-                let noise = ROUNDING_MARGIN * (f64::EPSILON * a.abs().max(article.abs()))
-                    + rounding(0.0, 0.0, self.period) / h2;
+                let subnormal = f64::from_bits(1) / (self.period * self.period);
+                let noise =
+                    ROUNDING_MARGIN * (f64::EPSILON * a.abs().max(article.abs()) + subnormal);
                 let stopped = (a - article).abs() > noise;
                 (a, if stopped { Law::Stop } else { law })
             }

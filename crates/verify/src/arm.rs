@@ -219,6 +219,8 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
     let mut plant = Plant::new(robot.build());
     let (mut q, mut dq) = (case.q0.clone(), case.dq0.clone());
     let zeros = vec![0.0; n];
+    // The errors at the start of each substep.
+    let mut before = vec![0.0; n];
     let mut out = Output::new(n, n);
     let mut outcome = ArmOutcome {
         crossing: (0.0, 0.0),
@@ -264,7 +266,9 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
             break;
         }
         for _ in 0..SUBSTEPS {
-            let before: Vec<f64> = (0..n).map(|i| target[i] - q[i]).collect();
+            for i in 0..n {
+                before[i] = target[i] - q[i];
+            }
             plant.step(&mut q, &mut dq, &out.tau, dt);
             for i in 0..n {
                 tracks[i].piece(before[i], target[i] - q[i]);

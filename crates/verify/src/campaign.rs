@@ -144,61 +144,81 @@ fn stratum_of(index: u64) -> Stratum {
     Stratum::ALL[(index % Stratum::ALL.len() as u64) as usize]
 }
 
+/// One checked case or run: the tally it goes to, the case, its outcome and its length.
+type Checked = (usize, Case, Outcome, u64);
+
+/// `count` items in chunks of `per_chunk` on all cores, each chunk with its own generator
+/// of `stream`. `item` checks the `index`-th item and says which tally it goes to.
+fn tally_in_parallel(
+    seed: u64,
+    stream: u64,
+    (count, per_chunk): (u64, u64),
+    with_tolerance: bool,
+    progress: &(dyn Fn(u64) + Sync),
+    item: &(dyn Fn(u64, &mut Xoshiro256PlusPlus) -> Checked + Sync),
+) -> Vec<Tally> {
+    (0..count.div_ceil(per_chunk))
+        .into_par_iter()
+        .map(|chunk| {
+            let mut rng = generator(seed, stream, chunk);
+            let mut t = tallies(with_tolerance);
+            let start = chunk * per_chunk;
+            let end = (start + per_chunk).min(count);
+            for index in start..end {
+                let (slot, case, outcome, periods) = item(index, &mut rng);
+                t[slot].add(&case, &outcome, periods);
+            }
+            progress(end - start);
+            t
+        })
+        .reduce(|| tallies(with_tolerance), merge_all)
+}
+
 /// Runs the campaign. `progress` is called with the number of cases and runs finished
 /// since its last call (from any thread).
 pub fn run(campaign: Campaign, progress: &(dyn Fn(u64) + Sync)) -> Report {
     let start = std::time::Instant::now();
-    let case_chunks = campaign.cases.div_ceil(CASES_PER_CHUNK);
-    let cases = (0..case_chunks)
-        .into_par_iter()
-        .map(|chunk| {
-            let mut rng = generator(campaign.seed, 0, chunk);
-            let mut t = tallies(false);
-            let start = chunk * CASES_PER_CHUNK;
-            let end = (start + CASES_PER_CHUNK).min(campaign.cases);
-            for index in start..end {
-                let stratum = stratum_of(index);
-                let case = draw(stratum, &mut rng, &Ranges::CASES);
-                t[stratum as usize].add(&case, &one_period(&case), 1);
-            }
-            progress(end - start);
-            t
-        })
-        .reduce(|| tallies(false), merge_all);
+    let cases = tally_in_parallel(
+        campaign.seed,
+        0,
+        (campaign.cases, CASES_PER_CHUNK),
+        false,
+        progress,
+        &|index, rng| {
+            let stratum = stratum_of(index);
+            let case = draw(stratum, rng, &Ranges::CASES);
+            (stratum as usize, case, one_period(&case), 1)
+        },
+    );
     let cases_seconds = start.elapsed().as_secs_f64();
     let start = std::time::Instant::now();
-    let run_chunks = campaign.runs.div_ceil(RUNS_PER_CHUNK);
-    let runs = (0..run_chunks)
-        .into_par_iter()
-        .map(|chunk| {
-            let mut rng = generator(campaign.seed, 1, chunk);
-            let mut t = tallies(true);
-            let start = chunk * RUNS_PER_CHUNK;
-            let end = (start + RUNS_PER_CHUNK).min(campaign.runs);
-            for index in start..end {
-                let stratum = stratum_of(index / TOLERANCE_EVERY);
-                let mut case = draw(stratum, &mut rng, &Ranges::RUNS);
-                let with_box = index % TOLERANCE_EVERY == TOLERANCE_EVERY - 1;
-                if with_box {
-                    // A box of 1e-9 to 1e-2 of the initial error.
-                    let share = (1e-9f64.ln() + rng.unit() * (1e-2f64.ln() - 1e-9f64.ln())).exp();
-                    case.tolerance = share * case.e.abs().max(case.de.abs() * case.period);
-                }
-                let limits = RunLimits {
-                    max_periods: MAX_RUN_PERIODS,
-                };
-                let run = full_run(&case, limits);
-                let slot = if with_box {
-                    Stratum::ALL.len()
-                } else {
-                    stratum as usize
-                };
-                t[slot].add(&case, &run.outcome, run.periods);
+    let runs = tally_in_parallel(
+        campaign.seed,
+        1,
+        (campaign.runs, RUNS_PER_CHUNK),
+        true,
+        progress,
+        &|index, rng| {
+            let stratum = stratum_of(index / TOLERANCE_EVERY);
+            let mut case = draw(stratum, rng, &Ranges::RUNS);
+            let with_box = index % TOLERANCE_EVERY == TOLERANCE_EVERY - 1;
+            if with_box {
+                // A box of 1e-9 to 1e-2 of the initial error.
+                let share = (1e-9f64.ln() + rng.unit() * (1e-2f64.ln() - 1e-9f64.ln())).exp();
+                case.tolerance = share * case.e.abs().max(case.de.abs() * case.period);
             }
-            progress(end - start);
-            t
-        })
-        .reduce(|| tallies(true), merge_all);
+            let limits = RunLimits {
+                max_periods: MAX_RUN_PERIODS,
+            };
+            let run = full_run(&case, limits);
+            let slot = if with_box {
+                Stratum::ALL.len()
+            } else {
+                stratum as usize
+            };
+            (slot, case, run.outcome, run.periods)
+        },
+    );
     Report {
         campaign,
         cases,

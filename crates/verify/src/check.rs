@@ -53,6 +53,18 @@ pub struct Outcome {
     pub growth: f64,
 }
 
+impl Outcome {
+    /// The case's parameters were refused where the law is built.
+    fn refused() -> Self {
+        Self {
+            violation: Some(Violation::Command),
+            covered: false,
+            crossing: 0.0,
+            growth: 0.0,
+        }
+    }
+}
+
 fn law_for(case: &Case) -> Result<Oaca, ParamError> {
     Oaca::new(case.alpha, case.period)?.with_accel_bound(case.bound)
 }
@@ -66,12 +78,7 @@ fn deficit(e: f64, de: f64, case: &Case) -> f64 {
 /// One period of the stateless law from the case's state: the induction step.
 pub fn one_period(case: &Case) -> Outcome {
     let Ok(law) = law_for(case) else {
-        return Outcome {
-            violation: Some(Violation::Command),
-            covered: false,
-            crossing: 0.0,
-            growth: 0.0,
-        };
+        return Outcome::refused();
     };
     let (e, de, h, bound) = (case.e, case.de, case.period, case.bound);
     let command = law.update(e, de);
@@ -142,12 +149,7 @@ pub fn full_run(case: &Case, limits: RunLimits) -> RunOutcome {
     let law = law_for(case).and_then(|l| l.with_position_tolerance(case.tolerance));
     let Ok(law) = law else {
         return RunOutcome {
-            outcome: Outcome {
-                violation: Some(Violation::Command),
-                covered: false,
-                crossing: 0.0,
-                growth: 0.0,
-            },
+            outcome: Outcome::refused(),
             periods: 0,
         };
     };
