@@ -283,9 +283,9 @@ fn finite(a: f64) -> f64 {
 ///   unsaturated approach is a jump of the reference, and gets the law.
 /// - **A stop's last period.** A command that removes the whole rate (`ë ≈ −ė/h`) means to
 ///   arrive at rest. Whatever rate is left at the next sample (the plant's rounding,
-///   `O(ε |ė|)`, or a real plant's residual) is removed once, the same way. Seen afresh, a
-///   leftover rate at `e = 0` would look like a new departure, and PD would let it drift
-///   for about `1/α h` periods.
+///   `O(ε |ė|)`, or a real plant's residual) is removed the same way, for as long as each
+///   leftover is at most half the one before. Seen afresh, a leftover rate at `e = 0` would
+///   look like a new departure, and PD would let it drift for about `1/α h` periods.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OacaAxis {
     law: Oaca,
@@ -300,12 +300,20 @@ enum StopUnderWay {
     Approach(f64),
     /// A saturated approach, or a crossing being finished, from this side.
     Saturated(f64),
-    /// The last period removed the whole rate.
-    LastPeriod,
+    /// The last period, approaching from `side`, removed the whole rate `rate`.
+    LastPeriod {
+        side: f64,
+        rate: f64,
+    },
 }
 
 /// A command that leaves at most this share of the rate is a stop's last period.
 const LAST_PERIOD: f64 = 1e-9;
+
+/// What is left after a last period is removed again only while it is at most this share
+/// of the rate before: a plant off by a share of the command leaves less each time, and
+/// the removals end at rest, while a disturbance that keeps a rate ends them at once.
+const LEFTOVER: f64 = 0.5;
 
 impl OacaAxis {
     pub fn new(law: Oaca) -> Self {
@@ -325,16 +333,23 @@ impl OacaAxis {
         // At or past zero and still moving on, by more than rounding can tell from rest.
         let moving_on =
             |side: f64| side * e <= 0.0 && side * de < 0.0 && de.abs() * h > f64::EPSILON * e.abs();
+        // Carried past zero by less than a period's travel.
+        let crossed = |side: f64| moving_on(side) && e.abs() <= de.abs() * h;
         let finish = match self.stop {
             StopUnderWay::Saturated(side) => moving_on(side).then_some(Law::Saturated),
-            StopUnderWay::Approach(side) => {
-                (moving_on(side) && e.abs() <= de.abs() * h).then_some(Law::Saturated)
-            }
-            // What is left of the rate, if the stateless law would not saturate here (a jump
-            // after the last period is a new approach) and one period removes it.
-            StopUnderWay::LastPeriod => {
-                (brake != 0.0 && (de / h).abs() <= bound && self.law.covers(e, de))
-                    .then_some(Law::Stop)
+            StopUnderWay::Approach(side) => crossed(side).then_some(Law::Saturated),
+            // What is left of the rate, if it is a leftover (not a jump, which brings a rate of
+            // its own), the stateless law would not saturate here, and one period removes it.
+            StopUnderWay::LastPeriod { side, rate } => {
+                let leftover = brake != 0.0
+                    && de.abs() <= LEFTOVER * rate
+                    && (de / h).abs() <= bound
+                    && self.law.covers(e, de);
+                if leftover {
+                    Some(Law::Stop)
+                } else {
+                    crossed(side).then_some(Law::Saturated)
+                }
             }
             StopUnderWay::None => None,
         };
@@ -353,17 +368,20 @@ impl OacaAxis {
             && planned_rate.abs() <= LAST_PERIOD * de.abs()
             && (de / h).abs() <= bound;
         let side = match self.stop {
-            StopUnderWay::Saturated(side) | StopUnderWay::Approach(side) if finish.is_some() => {
+            StopUnderWay::Saturated(side)
+            | StopUnderWay::Approach(side)
+            | StopUnderWay::LastPeriod { side, .. }
+                if finish.is_some() =>
+            {
                 side
             }
             _ => e.signum(),
         };
-        self.stop = if finish == Some(Law::Stop) {
-            // One removal of what a last period left: on a real plant some rate is always
-            // left, and chaining removals would hold the rate and let the error drift.
-            StopUnderWay::None
-        } else if last {
-            StopUnderWay::LastPeriod
+        self.stop = if last {
+            StopUnderWay::LastPeriod {
+                side,
+                rate: de.abs(),
+            }
         } else if command.law == Law::Saturated {
             StopUnderWay::Saturated(side)
         } else if e * de < 0.0 {

@@ -306,3 +306,37 @@ fn a_long_stops_clamp_is_labelled_stop() {
     let c = law.update(5e9, -1e5);
     assert_eq!((c.error_acceleration, c.law), (1.0, Law::Stop));
 }
+
+// Found by the third adversarial review, on plants 0.1% short of the command.
+
+#[test]
+fn a_rate_jump_after_a_last_period_keeps_the_crossing_in_memory() {
+    // A last period (α = 10, no bound), then the reference brings the same approach again.
+    // Removing it as a leftover forgot the approach, and the plant's shortfall then crossed
+    // by 0.15 of the error at α h = 1e-2, 70 times what a fresh axis does.
+    let law = Oaca::new(10.0, 1e-3).unwrap();
+    let mut axis = OacaAxis::new(law);
+    axis.update(1.5e-3, -3.0);
+    let jumped = crossing_on(axis, (1.5e-3, -3.0), 1.0, 0.999, 3_000);
+    let fresh = crossing_on(OacaAxis::new(law), (1.5e-3, -3.0), 1.0, 0.999, 3_000);
+    assert!(jumped <= 1.01 * fresh + 1e-18, "{jumped:e} vs {fresh:e}");
+    // The shortfall of the last hard period is the least any axis can cross by: 2e-3 e0.
+    assert!(fresh <= 2.5e-3 * 1.5e-3, "{fresh:e}");
+}
+
+#[test]
+fn what_a_short_plant_leaves_is_removed_until_it_is_gone() {
+    // Each removal of a last period's leftover leaves 1e-3 of it on this plant. One removal
+    // only let the rest drift under PD for 1/α h periods: 1.6e-2 of the error at α h = 1e-4.
+    // Removed until it is gone, the crossing is the last hard period's shortfall, 2e-3 e0,
+    // whatever α is.
+    for alpha in [10.0, 0.1] {
+        let law = Oaca::new(alpha, 1e-3).unwrap();
+        let crossing = crossing_on(OacaAxis::new(law), (1.5e-3, -3.0), 1.0, 0.999, 300_000);
+        assert!(
+            crossing <= 2.5e-3 * 1.5e-3,
+            "α = {alpha}: {:e} of e0",
+            crossing / 1.5e-3
+        );
+    }
+}
