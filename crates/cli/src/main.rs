@@ -229,8 +229,30 @@ fn run_one(config: &Path, out: Option<PathBuf>) -> Result<(), String> {
         "growth_task": result.metrics.task.growth,
         "settling_time_joint": result.metrics.joint.settling_time,
         "settling_time_task": result.metrics.task.settling_time,
+        "time_within_joint": result.metrics.joint.time_within,
         "peak_torque": result.metrics.peak_torque,
         "rms_torque": result.metrics.rms_torque,
+        "peak_command": result.metrics.peak_command,
+        "limits": {
+            "torque": finite_or_null(&result.record.limits.torque),
+            "lower": finite_or_null(&result.record.limits.lower),
+            "upper": finite_or_null(&result.record.limits.upper),
+            "velocity": finite_or_null(&result.record.limits.velocity),
+        },
+        "command_over_limit": result.metrics.command_over_limit,
+        "verdict": if result.record.violations.is_empty() {
+            "within limits".to_string()
+        } else {
+            format!("{} limit violations", result.record.violations.len())
+        },
+        "violations": result.record.violations.iter().map(|v| serde_json::json!({
+            "joint": result.record.joint_names[v.joint],
+            "kind": v.kind.name(),
+            "start": v.start,
+            "end": v.end,
+            "amount": v.amount,
+        })).collect::<Vec<_>>(),
+        "reference_beyond": result.record.reference_beyond,
         "law_share": oaca_control::Law::ALL
             .iter()
             .map(|&l| (l.name().to_string(), result.metrics.share(l).into()))
@@ -253,6 +275,11 @@ fn run_one(config: &Path, out: Option<PathBuf>) -> Result<(), String> {
             csv.display()
         )),
     }
+}
+
+/// Limits for JSON: `null` where there is none.
+fn finite_or_null(values: &[f64]) -> Vec<Option<f64>> {
+    values.iter().map(|v| v.is_finite().then_some(*v)).collect()
 }
 
 fn dynamics(args: &DynamicsArgs) -> Result<(), String> {

@@ -78,6 +78,47 @@ impl GridStop {
         // w = q (r / (m + 1) + m / 2), written so that a tiny room does not underflow.
         Some(room / h / (m + 1.0) + 0.5 * q * m)
     }
+
+    /// The least held acceleration (positive brakes) that leaves the state `(e ≥ 0, ė)`
+    /// room for a stop at the next sample: `−(w + ė)/h` with `w` the
+    /// [`fastest arrival`](Self::fastest_arrival), or `None` outside the covered set.
+    ///
+    /// Rounding (see [`rounding`]) is kept out of both answers:
+    /// - the state counts as covered within that much of the set (`tolerant`);
+    /// - the value aims that much inside the set per period of stop still ahead, so that
+    ///   the plant's rounding along a long stop at the bound never drifts the axis out
+    ///   (`strict`). Where there is no room for it, it is arriving at rest, `−ė/h`.
+    pub(crate) fn least_braking(&self, e: f64, de: f64) -> Option<LeastBraking> {
+        let h = self.period;
+        // The next error is `room − w h/2` when the next rate is `−w`.
+        let room = e + 0.5 * de * h;
+        let slack = rounding(e, de, h);
+        let tolerant = self.fastest_arrival(room + slack)?;
+        let periods_left = 1.0 + de.abs() / self.quantum;
+        let strict = self.fastest_arrival(room - slack * periods_left);
+        let at = |w: f64| -(w + de) / h;
+        Some(LeastBraking {
+            tolerant: at(tolerant),
+            strict: at(strict.unwrap_or(0.0)),
+        })
+    }
+}
+
+/// What [`GridStop::least_braking`] returns: the least braking with rounding forgiven and
+/// with rounding kept in reserve (`tolerant ≤ strict`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct LeastBraking {
+    pub(crate) tolerant: f64,
+    pub(crate) strict: f64,
+}
+
+/// How many times the rounding of one period the grid limit keeps out of its decisions.
+pub const ROUNDING_MARGIN: f64 = 4.0;
+
+/// [`ROUNDING_MARGIN`] times the rounding of one period from `(e, ė)`, as a length:
+/// `ε (|e| + |ė| h)` plus the smallest subnormal.
+pub(crate) fn rounding(e: f64, de: f64, h: f64) -> f64 {
+    ROUNDING_MARGIN * (f64::EPSILON * (e.abs() + de.abs() * h) + f64::from_bits(1))
 }
 
 #[cfg(test)]

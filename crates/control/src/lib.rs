@@ -8,10 +8,13 @@
 //! panics on finite input. It is meant to run inside a real-time control loop.
 
 mod grid;
+mod limits;
 mod oaca;
 mod pd;
 mod pid;
 
-pub use oaca::{Law, Oaca, OacaAxis, OacaCommand, ParamError, MAX_ALPHA_PERIOD, ROUNDING_MARGIN};
+pub use grid::ROUNDING_MARGIN;
+pub use limits::{JointRange, Reach};
+pub use oaca::{Law, Oaca, OacaAxis, OacaCommand, ParamError, MAX_ALPHA_PERIOD, MAX_MARGIN};
 pub use pd::{critically_damped_error, in_overshoot_region, pd_error_acceleration};
 pub use pid::Pid;

@@ -24,15 +24,16 @@
 //! from outside it (`docs/paper.md` §5), so that step never fires and the grid interval
 //! takes its place: its ends are what a bisection would converge to, found in closed form.
 
-use crate::grid::GridStop;
+use crate::grid::{GridStop, ROUNDING_MARGIN};
+use crate::limits::Reach;
 use crate::pd::{in_overshoot_region, pd_error_acceleration};
 
 /// The largest `α h` accepted: the guarantee is proven and tested up to here.
 pub const MAX_ALPHA_PERIOD: f64 = 1.0;
 
-/// How many times the rounding of one period the grid interval keeps out of its decisions
-/// (see `Oaca::interval`).
-pub const ROUNDING_MARGIN: f64 = 4.0;
+/// The largest margin accepted: beyond it the inflated CEA no longer ends a stop in finite
+/// time (`docs/guarantee.md` §11).
+pub const MAX_MARGIN: f64 = 0.5;
 
 /// The law applied on one axis during one period.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -93,12 +94,29 @@ pub struct Oaca {
     period: f64,
     accel_bound: f64,
     position_tolerance: f64,
+    margin: f64,
+}
+
+/// The error accelerations one period may command, seen from the side where `e ≥ 0`
+/// (positive brakes an approach), and the braking bound its stops are planned with.
+#[derive(Clone, Copy, Debug)]
+struct Window {
+    /// `ë ≤ brake`.
+    brake: f64,
+    /// `ë ≥ −push`.
+    push: f64,
     grid: GridStop,
+}
+
+impl Window {
+    fn clamp(&self, a: f64) -> f64 {
+        a.max(-self.push).min(self.brake)
+    }
 }
 
 impl Oaca {
     /// Critically damped gain `alpha` (1/s) and control period `period` (s), with
-    /// `alpha · period ≤ 1`, no acceleration bound and no position tolerance.
+    /// `alpha · period ≤ 1`, no acceleration bound, no position tolerance and no margin.
     pub fn new(alpha: f64, period: f64) -> Result<Self, ParamError> {
         if !(alpha.is_finite() && alpha > 0.0) {
             return Err(ParamError {
@@ -123,7 +141,7 @@ impl Oaca {
             period,
             accel_bound: f64::INFINITY,
             position_tolerance: 0.0,
-            grid: GridStop::new(period, f64::INFINITY),
+            margin: 0.0,
         })
     }
 
@@ -136,7 +154,6 @@ impl Oaca {
             });
         }
         self.accel_bound = bound;
-        self.grid = GridStop::new(self.period, bound);
         Ok(self)
     }
 
@@ -150,6 +167,22 @@ impl Oaca {
             });
         }
         self.position_tolerance = tol;
+        Ok(self)
+    }
+
+    /// The share `m` of the braking bound held back for what the plan cannot see: a plant
+    /// that brakes by up to `m` less than commanded (model error), or a bound that falls
+    /// by up to `m` during the stop (torque limits at a changing state). Stops are planned
+    /// with `(1 − m)` of the bound and CEA asks `1/(1 − m)` of `ė²/2e`, so they begin
+    /// earlier and end short; the covered set is unchanged (`docs/guarantee.md` §11).
+    pub fn with_margin(mut self, margin: f64) -> Result<Self, ParamError> {
+        if !(0.0..=MAX_MARGIN).contains(&margin) {
+            return Err(ParamError {
+                name: "margin",
+                reason: "must be between 0 and 0.5",
+            });
+        }
+        self.margin = margin;
         Ok(self)
     }
 
@@ -169,44 +202,89 @@ impl Oaca {
         self.position_tolerance
     }
 
+    pub fn margin(&self) -> f64 {
+        self.margin
+    }
+
     /// `D(v)`: the least distance in which a held-acceleration stop from speed `v ≥ 0`
     /// comes to rest at a sample, within the bound.
     pub fn stop_distance(&self, speed: f64) -> f64 {
-        self.grid.distance(speed)
+        GridStop::new(self.period, self.accel_bound).distance(speed)
     }
 
     /// Whether the state is in the covered set `S`: moving away, at rest, or with room for
     /// a stop on the grid (`|e| ≥ D(|ė|)`). From `S` the law never crosses zero.
     pub fn covers(&self, e: f64, de: f64) -> bool {
-        let (e, de) = on_positive_side(e, de).1;
-        self.interval(e, de).is_some()
+        self.covers_within(e, de, Reach::UNBOUNDED)
+    }
+
+    /// [`covers`](Self::covers) with the braking bound also limited by `reach`.
+    pub fn covers_within(&self, e: f64, de: f64, reach: Reach) -> bool {
+        let (side, (e, de)) = on_positive_side(e, de);
+        let window = self.window(side, reach, 0.0);
+        self.interval(e, de, &window).is_some()
     }
 
     /// The error acceleration for the coming period, from the error `e` and its rate `de`.
     pub fn update(&self, e: f64, de: f64) -> OacaCommand {
+        self.update_within(e, de, Reach::UNBOUNDED)
+    }
+
+    /// [`update`](Self::update) when only the error accelerations in `reach` can be
+    /// commanded this period (from torque limits at the current state, say): the command
+    /// stays in `reach` and within the bound, and stops are planned with the braking end
+    /// of both, less the margin.
+    pub fn update_within(&self, e: f64, de: f64, reach: Reach) -> OacaCommand {
         let (side, (e, de)) = on_positive_side(e, de);
-        let (a, law) = self.decide(e, de);
+        let (a, law) = self.decide(e, de, side, reach);
         OacaCommand {
             error_acceleration: side * finite(a),
             law,
         }
     }
 
+    /// What one period may command, seen from `side`, with stops planned with `1 − held`
+    /// of the braking end.
+    fn window(&self, side: f64, reach: Reach, held: f64) -> Window {
+        let (lower, upper) = if side > 0.0 {
+            (reach.lower, reach.upper)
+        } else {
+            (-reach.upper, -reach.lower)
+        };
+        let brake = upper.min(self.accel_bound);
+        let push = (-lower).min(self.accel_bound);
+        Window {
+            brake,
+            push,
+            grid: GridStop::new(self.period, (1.0 - held) * brake.max(0.0)),
+        }
+    }
+
     /// Steps 1-3 of the module doc, for `e ≥ 0`. Inside the arrival box the article's law
     /// is PD even in the overshoot region, so noise-level errors do not switch to CEA; the
-    /// grid interval still applies, so the box changes nothing the guarantee states.
-    fn decide(&self, e: f64, de: f64) -> (f64, Law) {
+    /// grid interval still applies, so the box changes nothing the guarantee states. A
+    /// state without room for a stop planned with the margin is planned without it.
+    fn decide(&self, e: f64, de: f64, side: f64, reach: Reach) -> (f64, Law) {
         let tol = self.position_tolerance;
         let arrived = e <= tol && de.abs() <= self.alpha * tol;
+        let hedged = self.window(side, reach, self.margin);
         let (article, law) = if !arrived && in_overshoot_region(self.alpha, e, de) {
-            // ė²/2e, ordered so that huge states overflow to ±∞ rather than ∞/∞.
-            ((de / e) * (0.5 * de), Law::Cea)
+            // ė²/2e (asked with the margin), ordered so that huge states overflow to ±∞
+            // rather than ∞/∞.
+            ((de / e) * (0.5 * de) / (1.0 - self.margin), Law::Cea)
         } else {
-            (self.clipped_pd(e, de), Law::Pd)
+            (
+                hedged.clamp(pd_error_acceleration(self.alpha, e, de)),
+                Law::Pd,
+            )
         };
-        match self.interval(e, de) {
+        let interval = self.interval(e, de, &hedged).or_else(|| {
+            let full = self.window(side, reach, 0.0);
+            (self.margin > 0.0).then(|| self.interval(e, de, &full))?
+        });
+        match interval {
             Some((lo, hi)) => {
-                let a = article.clamp(lo, hi);
+                let a = article.max(lo).min(hi);
                 // A move below rounding (an arrival's subnormal residue) is not a stop.
                 let subnormal = f64::from_bits(1) / (self.period * self.period);
                 let noise =
@@ -214,42 +292,41 @@ impl Oaca {
                 let stopped = (a - article).abs() > noise;
                 (a, if stopped { Law::Stop } else { law })
             }
-            None => (self.braking(de), Law::Saturated),
+            None => (self.braking(de, &hedged), Law::Saturated),
         }
     }
 
     /// The held accelerations that keep the axis in `S` (for `e ≥ 0`), or `None` outside
-    /// `S`. Both ends are monotone conditions on the acceleration, so this is an interval.
-    ///
-    /// Rounding (see [`rounding`]) is kept out of both decisions:
-    /// - a state within that much of `S` counts as in it: the command is the same either
-    ///   way (the hardest braking), and it is not labelled `saturated`;
-    /// - the lower end aims that much inside `S` per period of stop still ahead, so that the
-    ///   plant's rounding along a long stop at the bound never drifts the axis out of `S`.
-    ///   Where there is no room for it, the lower end is the hardest braking allowed.
-    fn interval(&self, e: f64, de: f64) -> Option<(f64, f64)> {
-        let (h, bound) = (self.period, self.accel_bound);
-        let hi = if de <= 0.0 { self.braking(de) } else { bound };
-        // The next error is `room − w h/2` when the next rate is `−w`.
-        let room = e + 0.5 * de * h;
-        let slack = rounding(e, de, h);
-        let lower_end = |w: f64| (-(w + de) / h).max(-bound);
-        if lower_end(self.grid.fastest_arrival(room + slack)?) > hi {
+    /// `S`. Both ends are monotone conditions on the acceleration, so this is an interval:
+    /// `hi` does not turn an approach back, `lo` leaves room for the stop
+    /// ([`GridStop::least_braking`], which keeps rounding out of both decisions). Where
+    /// there is no room for the rounding reserve, the lower end is the hardest braking
+    /// allowed.
+    fn interval(&self, e: f64, de: f64, window: &Window) -> Option<(f64, f64)> {
+        let hi = if de <= 0.0 {
+            self.braking(de, window)
+        } else {
+            window.brake
+        };
+        let least = window.grid.least_braking(e, de)?;
+        if least.tolerant.max(-window.push) > hi {
             return None;
         }
-        let periods_left = 1.0 + de.abs() / (bound * h);
-        let w = self.grid.fastest_arrival(room - slack * periods_left);
-        Some((lower_end(w.unwrap_or(0.0)).min(hi), hi))
+        Some((least.strict.max(-window.push).min(hi), hi))
     }
 
     /// The hardest braking against the rate `de` that does not reverse it within the
-    /// period: `min(A, |ė|/h)`.
-    fn braking(&self, de: f64) -> f64 {
-        -(de / self.period).clamp(-self.accel_bound, self.accel_bound)
+    /// period, within the window: `min(A, |ė|/h)` for a symmetric bound `A`.
+    fn braking(&self, de: f64, window: &Window) -> f64 {
+        window.clamp(-de / self.period)
     }
 
-    fn clipped_pd(&self, e: f64, de: f64) -> f64 {
-        pd_error_acceleration(self.alpha, e, de).clamp(-self.accel_bound, self.accel_bound)
+    /// [`braking`](Self::braking) on the unflipped axis, within `reach` and the bound.
+    fn braking_within(&self, de: f64, reach: Reach) -> f64 {
+        let bound = self.accel_bound;
+        (-de / self.period)
+            .max(reach.lower.max(-bound))
+            .min(reach.upper.min(bound))
     }
 }
 
@@ -258,12 +335,6 @@ impl Oaca {
 fn on_positive_side(e: f64, de: f64) -> (f64, (f64, f64)) {
     let side = if e != 0.0 { e.signum() } else { de.signum() };
     (side, (side * e, side * de))
-}
-
-/// [`ROUNDING_MARGIN`] times the rounding of one period from `(e, ė)`, as a length:
-/// `ε (|e| + |ė| h)` plus the smallest subnormal.
-fn rounding(e: f64, de: f64, h: f64) -> f64 {
-    ROUNDING_MARGIN * (f64::EPSILON * (e.abs() + de.abs() * h) + f64::from_bits(1))
 }
 
 /// The command as a finite number: an acceleration beyond `f64::MAX` is held at it.
@@ -328,8 +399,17 @@ impl OacaAxis {
     }
 
     pub fn update(&mut self, e: f64, de: f64) -> OacaCommand {
-        let (h, bound) = (self.law.period, self.law.accel_bound);
-        let brake = finite(self.law.braking(de));
+        self.update_within(e, de, Reach::UNBOUNDED)
+    }
+
+    /// [`Oaca::update_within`], with the memory of the last period.
+    pub fn update_within(&mut self, e: f64, de: f64, reach: Reach) -> OacaCommand {
+        let h = self.law.period;
+        let unclamped = -de / h;
+        let brake = self.law.braking_within(de, reach);
+        // One period can remove the whole rate.
+        let removable = brake == unclamped;
+        let brake = finite(brake);
         // At or past zero and still moving on, by more than rounding can tell from rest.
         let moving_on =
             |side: f64| side * e <= 0.0 && side * de < 0.0 && de.abs() * h > f64::EPSILON * e.abs();
@@ -343,8 +423,8 @@ impl OacaAxis {
             StopUnderWay::LastPeriod { side, rate } => {
                 let leftover = brake != 0.0
                     && de.abs() <= LEFTOVER * rate
-                    && (de / h).abs() <= bound
-                    && self.law.covers(e, de);
+                    && removable
+                    && self.law.covers_within(e, de, reach);
                 if leftover {
                     Some(Law::Stop)
                 } else {
@@ -358,7 +438,7 @@ impl OacaAxis {
                 error_acceleration: brake,
                 law,
             },
-            None => self.law.update(e, de),
+            None => self.law.update_within(e, de, reach),
         };
         // The command removes the whole rate, to rounding (a stop that lands a hair short,
         // by the lower end's margin, plans a next rate of ~ε |ė|).
@@ -366,7 +446,7 @@ impl OacaAxis {
         let last = de != 0.0
             && command.law != Law::Pd
             && planned_rate.abs() <= LAST_PERIOD * de.abs()
-            && (de / h).abs() <= bound;
+            && removable;
         let side = match self.stop {
             StopUnderWay::Saturated(side)
             | StopUnderWay::Approach(side)

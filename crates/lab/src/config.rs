@@ -2,7 +2,8 @@
 //! `oaca paper`. Every field is checked before anything runs; errors name the field.
 
 use oaca_control::{Oaca, MAX_ALPHA_PERIOD};
-use serde::Deserialize;
+use serde::de::{DeserializeOwned, Error as _};
+use serde::{Deserialize, Deserializer};
 use std::path::{Path, PathBuf};
 
 /// A bad configuration value: the dotted path of the field and what is wrong with it.
@@ -41,6 +42,9 @@ pub struct Experiment {
     /// Differences of the simulated plant from the controller's model.
     #[serde(default)]
     pub plant: PlantConfig,
+    /// The robot's torque, position and velocity limits, for the plant and the controller.
+    #[serde(default)]
+    pub limits: LimitsConfig,
     pub controller: ControllerConfig,
     pub trajectory: TrajectoryConfig,
     #[serde(default)]
@@ -90,10 +94,48 @@ pub struct PlantConfig {
     pub payload: f64,
     /// Factor on every link and rotor mass and inertia of the plant.
     pub mass_scale: Option<f64>,
-    /// Per-joint torque bound (N·m); the controller's output is clipped to it.
-    pub torque_limit: Option<Vec<f64>>,
+    /// Replaced by `[limits] torque`: kept only to say so.
+    #[serde(default)]
+    pub torque_limit: Option<toml::Value>,
     /// Per-joint viscous damping (N·m·s/rad) the controller does not know about.
     pub damping: Option<Vec<f64>>,
+}
+
+/// Where a limit comes from: the URDF's `<limit>`, nowhere, or the values given.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LimitSource<T> {
+    Urdf,
+    None,
+    Values(T),
+}
+
+impl<'de, T: DeserializeOwned> Deserialize<'de> for LimitSource<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        match toml::Value::deserialize(d)? {
+            toml::Value::String(s) if s == "urdf" => Ok(Self::Urdf),
+            toml::Value::String(s) if s == "none" => Ok(Self::None),
+            v @ toml::Value::Array(_) => v
+                .try_into()
+                .map(Self::Values)
+                .map_err(|e: toml::de::Error| D::Error::custom(e.message())),
+            _ => Err(D::Error::custom(
+                "expected \"urdf\", \"none\" or a list of values",
+            )),
+        }
+    }
+}
+
+/// `[limits]`: each entry defaults to `"urdf"` for a URDF robot and `"none"` for the
+/// two-link arm (the paper's arm has no limits).
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsConfig {
+    /// N·m (or N) per joint, `|τ| ≤ τ_max`.
+    pub torque: Option<LimitSource<Vec<f64>>>,
+    /// `[[lower, upper], ...]` per joint.
+    pub position: Option<LimitSource<Vec<[f64; 2]>>>,
+    /// rad/s (or m/s) per joint, `|q̇| ≤ v_max`.
+    pub velocity: Option<LimitSource<Vec<f64>>>,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
@@ -159,6 +201,10 @@ pub struct ControllerConfig {
     /// axis counts as arrived and PD applies.
     #[serde(default = "default_tolerance")]
     pub position_tolerance: f64,
+    /// OACA only: the share of the braking bound held back for model error and for the
+    /// torque limits' change along a stop (0 to 0.5; docs/guarantee.md §11).
+    #[serde(default)]
+    pub margin: f64,
     /// Task space: damping λ of the pseudo-inverse `Jᵀ(J Jᵀ + λ² I)⁻¹` (default 0 for a
     /// square Jacobian, 1e-3 for a redundant arm).
     pub damping: Option<f64>,
@@ -319,9 +365,13 @@ impl Experiment {
         if let Some(s) = self.plant.mass_scale {
             positive("plant.mass_scale", s)?;
         }
-        for (i, &v) in self.plant.torque_limit.iter().flatten().enumerate() {
-            positive(&format!("plant.torque_limit[{i}]"), v)?;
+        if self.plant.torque_limit.is_some() {
+            return Err(ConfigError::new(
+                "plant.torque_limit",
+                "moved to [limits]: torque = [N m per joint], \"urdf\" or \"none\"",
+            ));
         }
+        self.validate_limits()?;
         for (i, &v) in self.plant.damping.iter().flatten().enumerate() {
             non_negative(&format!("plant.damping[{i}]"), v)?;
         }
@@ -380,6 +430,55 @@ impl Experiment {
         Ok(())
     }
 
+    fn validate_limits(&self) -> Result<(), ConfigError> {
+        let l = &self.limits;
+        let urdf = self.robot.urdf.is_some();
+        for (name, is_urdf) in [
+            ("limits.torque", matches!(l.torque, Some(LimitSource::Urdf))),
+            (
+                "limits.position",
+                matches!(l.position, Some(LimitSource::Urdf)),
+            ),
+            (
+                "limits.velocity",
+                matches!(l.velocity, Some(LimitSource::Urdf)),
+            ),
+        ] {
+            if is_urdf && !urdf {
+                return Err(ConfigError::new(
+                    name,
+                    "\"urdf\" needs a URDF robot: give a list or \"none\"",
+                ));
+            }
+        }
+        if let Some(LimitSource::Values(v)) = &l.torque {
+            for (i, &t) in v.iter().enumerate() {
+                positive(&format!("limits.torque[{i}]"), t)?;
+            }
+        }
+        if let Some(LimitSource::Values(v)) = &l.velocity {
+            for (i, &t) in v.iter().enumerate() {
+                if t.is_nan() || t <= 0.0 {
+                    return Err(ConfigError::new(
+                        format!("limits.velocity[{i}]"),
+                        format!("must be positive, got {t}"),
+                    ));
+                }
+            }
+        }
+        if let Some(LimitSource::Values(v)) = &l.position {
+            for (i, &[lo, hi]) in v.iter().enumerate() {
+                if lo.is_nan() || hi.is_nan() || lo >= hi {
+                    return Err(ConfigError::new(
+                        format!("limits.position[{i}]"),
+                        format!("needs lower < upper, got [{lo}, {hi}]"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn validate_controller(&self) -> Result<(), ConfigError> {
         let c = &self.controller;
         positive("controller.alpha", c.alpha)?;
@@ -416,6 +515,17 @@ impl Experiment {
             }
         }
         non_negative("controller.position_tolerance", c.position_tolerance)?;
+        if c.margin != 0.0 {
+            if c.kind != ControllerKind::Oaca {
+                return Err(ConfigError::new(
+                    "controller.margin",
+                    "applies to OACA only",
+                ));
+            }
+            if let Err(e) = Oaca::new(c.alpha, self.period).and_then(|o| o.with_margin(c.margin)) {
+                return Err(ConfigError::new(format!("controller.{}", e.name), e.reason));
+            }
+        }
         if let Some(d) = c.damping {
             non_negative("controller.damping", d)?;
             if c.space != SpaceConfig::Task {
@@ -498,12 +608,22 @@ impl Experiment {
                 format!("{values:.1e} recorded values ({columns} per sample) is more than the {MAX_VALUES:e} a run may hold in memory"),
             ));
         }
-        for (name, v) in [
-            ("plant.torque_limit", &self.plant.torque_limit),
-            ("plant.damping", &self.plant.damping),
+        if let Some(v) = &self.plant.damping {
+            per_axis("plant.damping", v, dof, false)?;
+        }
+        let l = &self.limits;
+        for (name, len) in [
+            ("limits.torque", list_len(&l.torque)),
+            ("limits.position", list_len(&l.position)),
+            ("limits.velocity", list_len(&l.velocity)),
         ] {
-            if let Some(v) = v {
-                per_axis(name, v, dof, false)?;
+            if let Some(n) = len {
+                if n != dof {
+                    return Err(ConfigError::new(
+                        name,
+                        format!("needs {dof} values, one per joint, got {n}"),
+                    ));
+                }
             }
         }
         if let Some(b) = &self.controller.accel_bound {
@@ -552,6 +672,13 @@ impl Experiment {
         } else {
             values.to_vec()
         }
+    }
+}
+
+fn list_len<T>(source: &Option<LimitSource<Vec<T>>>) -> Option<usize> {
+    match source {
+        Some(LimitSource::Values(v)) => Some(v.len()),
+        _ => None,
     }
 }
 
@@ -688,6 +815,41 @@ period = 10.0
             ("alpha = 10.0", "alpha = 10.0\ngain = 3", "controller"),
             ("alpha = 10.0", "alpha = \"ten\"", "controller.alpha"),
             ("duration = 1.0", "duration = 1.0\nsubsteps = 0", "substeps"),
+            (
+                "[controller]",
+                "[limits]\ntorque = \"urdf\"\n[controller]",
+                "limits.torque",
+            ),
+            (
+                "[controller]",
+                "[limits]\ntorque = [1, -2]\n[controller]",
+                "limits.torque[1]",
+            ),
+            (
+                "[controller]",
+                "[limits]\ntorque = 3\n[controller]",
+                "limits.torque",
+            ),
+            (
+                "[controller]",
+                "[limits]\nposition = [[1, 0]]\n[controller]",
+                "limits.position[0]",
+            ),
+            (
+                "[controller]",
+                "[limits]\nspeed = [1]\n[controller]",
+                "limits",
+            ),
+            (
+                "[controller]",
+                "[plant]\ntorque_limit = [1, 2]\n[controller]",
+                "plant.torque_limit",
+            ),
+            (
+                "alpha = 10.0",
+                "alpha = 10.0\nmargin = 0.7",
+                "controller.margin",
+            ),
         ];
         for (from, to, field) in cases {
             let text = GOOD.replace(from, to);

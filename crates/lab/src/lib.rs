@@ -1,5 +1,6 @@
 //! Experiments, metrics, configs, plots and reports.
 
+pub mod beyond;
 pub mod config;
 pub mod figures;
 pub mod metrics;

@@ -1,7 +1,7 @@
 //! Metrics of one run, computed from its record.
 
 use oaca_control::Law;
-use oaca_sim::Record;
+use oaca_sim::{Record, ViolationKind};
 
 /// Errors in one space (joint or task): one value per axis.
 #[derive(Clone, Debug, PartialEq)]
@@ -15,20 +15,38 @@ pub struct AxisMetrics {
     pub growth: Vec<f64>,
     /// Time after which `|e|` stays within 2% of its initial value (None: never).
     pub settling_time: Vec<Option<f64>>,
+    /// The longest any stretch of the reference took, from its start, to bring `|e|`
+    /// within [`WITHIN`] for the rest of the stretch (None: some stretch never did).
+    pub time_within: Vec<Option<f64>>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunMetrics {
     pub joint: AxisMetrics,
     pub task: AxisMetrics,
+    /// Of the torque applied.
     pub peak_torque: Vec<f64>,
     pub rms_torque: Vec<f64>,
+    /// Of the controller's command, before the plant clipped it.
+    pub peak_command: Vec<f64>,
+    /// The largest `|τ_cmd| / τ_max` over the joints with a torque limit (0 without one).
+    pub command_over_limit: f64,
+    /// The largest distance beyond a position limit (rad or m) and beyond a velocity
+    /// limit, as the plant saw them at every integration step.
+    pub position_violation: f64,
+    pub velocity_violation: f64,
+    /// The largest distance a joint-space reference went beyond a position limit before it
+    /// was clamped.
+    pub reference_beyond: f64,
     /// Share of axis-samples under each law, in the order of [`Law::ALL`].
     pub law_share: [f64; 4],
 }
 
 /// The settling band as a share of the initial error.
 pub const SETTLING_BAND: f64 = 0.02;
+
+/// The band of [`AxisMetrics::time_within`] (rad or m).
+pub const WITHIN: f64 = 1e-3;
 
 impl RunMetrics {
     pub fn of(record: &Record) -> Self {
@@ -44,6 +62,24 @@ impl RunMetrics {
             }
             rms_torque[j] = (rms_torque[j] / n).sqrt();
         }
+        let mut peak_command = vec![0.0; record.dof];
+        let mut command_over_limit = 0.0_f64;
+        for j in 0..record.dof {
+            for tau in Record::column(&record.tau_cmd, record.dof, j) {
+                peak_command[j] = f64::max(peak_command[j], tau.abs());
+            }
+            let limit = record.limits.torque[j];
+            if limit.is_finite() {
+                command_over_limit = command_over_limit.max(peak_command[j] / limit);
+            }
+        }
+        let worst = |kind: ViolationKind| {
+            record
+                .violations
+                .iter()
+                .filter(|v| v.kind == kind)
+                .fold(0.0_f64, |m, v| m.max(v.amount))
+        };
         let mut law_share = [0.0; 4];
         for law in &record.laws {
             law_share[*law as usize] += 1.0;
@@ -55,6 +91,14 @@ impl RunMetrics {
             task,
             peak_torque,
             rms_torque,
+            peak_command,
+            command_over_limit,
+            position_violation: worst(ViolationKind::Position),
+            velocity_violation: worst(ViolationKind::Velocity),
+            reference_beyond: record
+                .reference_beyond
+                .iter()
+                .fold(0.0_f64, |m, &b| m.max(b)),
             law_share,
         }
     }
@@ -70,6 +114,7 @@ fn axis_metrics(record: &Record, reference: &[f64], actual: &[f64], width: usize
         overshoot: Vec::new(),
         growth: Vec::new(),
         settling_time: Vec::new(),
+        time_within: Vec::new(),
     };
     for i in 0..width {
         let errors: Vec<f64> = Record::column(reference, width, i)
@@ -82,8 +127,27 @@ fn axis_metrics(record: &Record, reference: &[f64], actual: &[f64], width: usize
         m.growth
             .push(growth(&errors, &record.t, &record.discontinuities));
         m.settling_time.push(settling_time(&errors, &record.t));
+        m.time_within
+            .push(time_within(&errors, &record.t, &record.discontinuities));
     }
     m
+}
+
+/// The longest time, over the stretches of the reference, from a stretch's start until
+/// `|e|` stays within [`WITHIN`] to its end. A stretch that a jump cuts short before the
+/// error gets there does not count; `None` if the run ends outside the band.
+pub fn time_within(errors: &[f64], t: &[f64], jumps: &[f64]) -> Option<f64> {
+    let mut worst = 0.0_f64;
+    for range in stretches(t, jumps) {
+        let (start, stretch) = (range.start, &errors[range.clone()]);
+        match stretch.iter().rposition(|e| e.is_nan() || e.abs() > WITHIN) {
+            None => {}
+            Some(k) if start + k + 1 < range.end => worst = worst.max(t[start + k + 1] - t[start]),
+            Some(_) if range.end == errors.len() => return None,
+            Some(_) => {}
+        }
+    }
+    Some(worst)
 }
 
 /// Eq. 5: `Σ |desired - realised| / N`.

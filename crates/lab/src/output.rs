@@ -27,7 +27,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     }
 }
 
-/// Column names of a run CSV: `t, q1.., dq1.., q1_ref.., x, y[, z], x_ref.., tau1.., law1..`.
+/// Column names of a run CSV: `t, q1.., dq1.., q1_ref.., x, y[, z], x_ref.., tau1..,
+/// tau_cmd1.., law1..`: `tau` is the torque applied, `tau_cmd` the controller's command
+/// before the plant clipped it to the torque limits.
 pub fn run_csv_header(record: &Record) -> Vec<String> {
     let task = ["x", "y", "z"];
     let n = record.dof;
@@ -38,6 +40,7 @@ pub fn run_csv_header(record: &Record) -> Vec<String> {
     h.extend(task[..record.task_dim].iter().map(|s| s.to_string()));
     h.extend(task[..record.task_dim].iter().map(|s| format!("{s}_ref")));
     h.extend((1..=n).map(|i| format!("tau{i}")));
+    h.extend((1..=n).map(|i| format!("tau_cmd{i}")));
     h.extend((1..=record.axes()).map(|i| format!("law{i}")));
     h
 }
@@ -45,7 +48,7 @@ pub fn run_csv_header(record: &Record) -> Vec<String> {
 /// The run as CSV text. The `law` columns name the law each axis held (`Law::name`).
 pub fn run_csv(record: &Record) -> Vec<u8> {
     let mut out =
-        Vec::with_capacity(record.len() * 24 * (4 * record.dof + 2 * record.task_dim + 3));
+        Vec::with_capacity(record.len() * 24 * (5 * record.dof + 2 * record.task_dim + 3));
     out.extend_from_slice(run_csv_header(record).join(",").as_bytes());
     out.push(b'\n');
     let mut buf = ryu::Buffer::new();
@@ -71,6 +74,7 @@ pub fn run_csv(record: &Record) -> Vec<u8> {
             (&record.x, m),
             (&record.x_ref, m),
             (&record.tau, n),
+            (&record.tau_cmd, n),
         ] {
             for &v in &values[k * w..(k + 1) * w] {
                 put(&mut out, v);

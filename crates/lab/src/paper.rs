@@ -1,6 +1,7 @@
 //! `oaca paper`: every experiment of the article, its Table III and Figs. 4-11, and a
 //! report that holds our numbers against the paper's claims.
 
+use crate::beyond;
 use crate::config::{ConfigError, ControllerKind, Experiment};
 use crate::figures;
 use crate::output::{run_csv, write_atomic};
@@ -48,7 +49,6 @@ enum Group {
     Fig10,
     Fig11,
     Region,
-    Beyond,
 }
 
 /// What `oaca paper` produced, for the caller to print.
@@ -123,40 +123,8 @@ fn experiments() -> Result<Vec<(Group, Experiment)>, ConfigError> {
             }
         }
     }
-    // Beyond the paper: the Fig. 10 reference with what the paper leaves as future work.
-    type Change = fn(&mut Experiment);
-    let cases: [(&str, Change); 4] = [
-        ("payload20", |e| e.plant.payload = 20.0),
-        ("mass1.2", |e| e.plant.mass_scale = Some(1.2)),
-        ("torque-limit", |e| {
-            e.plant.torque_limit = Some(TORQUE_LIMIT.to_vec())
-        }),
-        ("torque-limit-bounded", |e| {
-            e.plant.torque_limit = Some(TORQUE_LIMIT.to_vec());
-            e.controller.accel_bound = Some(vec![ACCEL_BOUND]);
-        }),
-    ];
-    for (name, apply) in cases {
-        let mut e = fig10.clone();
-        e.name = format!("beyond-{name}");
-        let kinds: &[ControllerKind] = if name.ends_with("bounded") {
-            &[ControllerKind::Oaca]
-        } else {
-            &[ControllerKind::Oaca, ControllerKind::Pd]
-        };
-        for &kind in kinds {
-            let mut run = with_kind(&e, kind);
-            apply(&mut run);
-            all.push((Group::Beyond, run));
-        }
-    }
     Ok(all)
 }
-
-/// Torque bounds (N m) for the limited runs: about a third of the peaks Fig. 10 asks for.
-pub const TORQUE_LIMIT: [f64; 2] = [15000.0, 6000.0];
-/// OACA's error-acceleration bound (rad/s²) that keeps those torques in reach.
-pub const ACCEL_BOUND: f64 = 40.0;
 
 fn run_file(run: &RunOutput) -> String {
     format!(
@@ -184,16 +152,32 @@ pub fn run_paper(out: &Path, log: &mut dyn FnMut(&str)) -> Result<PaperSummary, 
         .map(|(g, e)| run(e).map(|r| (*g, r)))
         .collect();
     let results = results?;
-    let steps: usize = results.iter().map(|(_, r)| r.record.len()).sum();
+    // Beyond the paper: PD's peak command on each arm sets the torque-limited cases.
+    let calibration: Result<Vec<RunOutput>, ConfigError> =
+        beyond::calibration()?.par_iter().map(run).collect();
+    let peaks: Vec<Vec<f64>> = calibration?
+        .into_iter()
+        .map(|r| r.metrics.peak_command)
+        .collect();
+    let planned = beyond::plan(&peaks)?;
+    let beyond_runs: Result<Vec<RunOutput>, ConfigError> =
+        planned.par_iter().map(|p| run(&p.experiment)).collect();
+    let beyond_runs = beyond_runs?;
+    let steps: usize = results
+        .iter()
+        .map(|(_, r)| r.record.len())
+        .chain(beyond_runs.iter().map(|r| r.record.len()))
+        .sum();
     lap("simulate", &mut timings, log);
     log(&format!(
         "             {} runs, {} control periods",
-        results.len(),
+        results.len() + beyond_runs.len(),
         steps
     ));
 
     let runs_dir = out.join("runs");
-    results.par_iter().try_for_each(|(_, r)| {
+    let all_runs: Vec<&RunOutput> = results.iter().map(|(_, r)| r).chain(&beyond_runs).collect();
+    all_runs.par_iter().try_for_each(|r| {
         let path = runs_dir.join(run_file(r));
         write_atomic(&path, &run_csv(&r.record)).map_err(io(&path))
     })?;
@@ -213,7 +197,7 @@ pub fn run_paper(out: &Path, log: &mut dyn FnMut(&str)) -> Result<PaperSummary, 
     })?;
     lap("figures", &mut timings, log);
 
-    let doc = report(&results, &timings);
+    let doc = report(&results, &planned, &beyond_runs, &timings);
     let md = out.join("report.md");
     write_atomic(&md, doc.markdown().as_bytes()).map_err(io(&md))?;
     let html_path = out.join("report.html");
@@ -221,9 +205,9 @@ pub fn run_paper(out: &Path, log: &mut dyn FnMut(&str)) -> Result<PaperSummary, 
     write_atomic(&html_path, html.as_bytes()).map_err(io(&html_path))?;
     lap("report", &mut timings, log);
 
-    let failures = results
+    let failures = all_runs
         .iter()
-        .filter_map(|(_, r)| r.failure.as_ref().map(|f| format!("{}: {f}", run_file(r))))
+        .filter_map(|r| r.failure.as_ref().map(|f| format!("{}: {f}", run_file(r))))
         .collect();
     Ok(PaperSummary {
         out: out.to_path_buf(),
@@ -403,13 +387,19 @@ fn pct(v: f64) -> String {
     format!("{:.1}%", 100.0 * v)
 }
 
-fn report(results: &[(Group, RunOutput)], timings: &[(&str, f64)]) -> Document {
+fn report(
+    results: &[(Group, RunOutput)],
+    planned: &[beyond::Planned],
+    beyond_runs: &[RunOutput],
+    timings: &[(&str, f64)],
+) -> Document {
     let laws = shares_heading();
     let mut d = Document::new("OACA on the two-link arm: the paper, reproduced");
     let total: f64 = timings.iter().map(|t| t.1).sum();
     d.p(format!(
-        "Produced by `oaca paper`: {} simulated runs of the Sciavicco-Siciliano two-link arm (docs/paper.md §7, textbook model), control period h = 1 ms with the torque held between samples, RK4 with 4 substeps. Wall time {:.2} s ({}).",
+        "Produced by `oaca paper`: {} simulated runs of the Sciavicco-Siciliano two-link arm (docs/paper.md §7, textbook model), control period h = 1 ms with the torque held between samples, RK4 with 4 substeps, and {} runs beyond the paper on the two-link arm, the UR5 and the Panda. Wall time {:.2} s ({}).",
         results.len(),
+        beyond_runs.len(),
         total,
         timings.iter().map(|(n, s)| format!("{n} {s:.3} s")).collect::<Vec<_>>().join(", ")
     ));
@@ -464,7 +454,7 @@ fn report(results: &[(Group, RunOutput)], timings: &[(&str, f64)]) -> Document {
         d.figure(stem, caption);
     }
 
-    beyond(&mut d, results);
+    beyond::report(&mut d, planned, beyond_runs);
     choices(&mut d);
 
     d.h(1, "Every run");
@@ -706,72 +696,6 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
     ));
 }
 
-fn beyond(d: &mut Document, results: &[(Group, RunOutput)]) {
-    let laws = shares_heading();
-    d.h(
-        1,
-        "Beyond the paper: payload, model error and torque limits",
-    );
-    d.p(format!(
-        "The paper leaves payload, model uncertainty and torque limits to future work. These runs repeat Fig. 10 (α = 40, the step reference with two reversals) with a plant that differs from the controller's model: a 20 kg point mass at the tip, every mass and inertia 20% heavier, and torque bounds of {} / {} N m (about a third of the peaks the reference asks for); the last run also gives OACA an error-acceleration bound of {ACCEL_BOUND} rad/s².",
-        TORQUE_LIMIT[0], TORQUE_LIMIT[1]
-    ));
-    let rows = group(results, Group::Beyond)
-        .iter()
-        .map(|r| {
-            let m = &r.metrics;
-            vec![
-                r.experiment.name.trim_start_matches("beyond-").to_string(),
-                r.experiment.controller.kind.name().to_string(),
-                pair(&m.joint.overshoot),
-                pair(&m.joint.growth),
-                pair(&m.joint.mae),
-                pair(&m.peak_torque),
-                shares(m),
-                stopped(r),
-            ]
-        })
-        .collect();
-    d.table(
-        &[
-            "case",
-            "controller",
-            "overshoot θ1/θ2 (rad)",
-            "growth θ1/θ2 (rad)",
-            "MAE θ1/θ2 (rad)",
-            "peak τ1/τ2 (N m)",
-            laws.as_str(),
-            "stopped",
-        ],
-        rows,
-    );
-    let find = |case: &str, kind: ControllerKind| {
-        group(results, Group::Beyond).into_iter().find(|r| {
-            r.experiment.name == format!("beyond-{case}") && r.experiment.controller.kind == kind
-        })
-    };
-    let worst = |r: &RunOutput| {
-        r.metrics
-            .joint
-            .overshoot
-            .iter()
-            .fold(0.0_f64, |a, &b| a.max(b))
-    };
-    let peak = |r: &RunOutput| r.metrics.peak_torque.iter().fold(0.0_f64, |a, &b| a.max(b));
-    if let (Some(po), Some(pp), Some(mo), Some(mp)) = (
-        find("payload20", ControllerKind::Oaca),
-        find("payload20", ControllerKind::Pd),
-        find("mass1.2", ControllerKind::Oaca),
-        find("mass1.2", ControllerKind::Pd),
-    ) {
-        d.p(format!(
-            "OACA's guarantee assumes the model. With a plant it does not know, the error no longer follows the commanded acceleration and crossings return, but smaller than PD's: {} against {} rad with the payload, {} against {} rad with the heavier arm. Without a bound CEA can also ask for very large accelerations when the mismatch leaves a small error with a large rate: the heavier arm's peak torque is {} N m under OACA against {} N m under PD. Torque clipping alone keeps OACA's overshoot at {} rad here; with the acceleration bound the plan stays within what the actuators deliver, at the price of a slower approach (see the MAE).",
-            f(worst(po)), f(worst(pp)), f(worst(mo)), f(worst(mp)), f(peak(mo)), f(peak(mp)),
-            find("torque-limit", ControllerKind::Oaca).map(|r| f(worst(r))).unwrap_or_default(),
-        ));
-    }
-}
-
 fn choices(d: &mut Document) {
     d.h(1, "Choices made where the paper is silent");
     d.list(vec![
@@ -780,7 +704,7 @@ fn choices(d: &mut Document) {
         "**Desired path** (Fig. 4 is not given): a circle of radius 0.5 m around (1.0, 0.5) m, one lap in 10 s, starting at (1.5, 0.5). It is C∞, with exact feedforward velocity and acceleration; joint references come from analytic inverse kinematics (elbow down), q̇ = J⁻¹ẋ, q̈ = J⁻¹(ẍ - J̇q̇).".into(),
         "**Time**: 10 s runs for Table III and Fig. 11, 4 s for Fig. 10, 2 s from inside the region; control period h = 1 ms (α h ≤ 0.4, within OACA's α h ≤ 1, docs/guarantee.md §8), torque held between samples, RK4 with 4 substeps.".into(),
         "**Torque computation**: computed torque, evaluated at the state predicted for mid-period so the held torque produces the commanded acceleration to O(h²).".into(),
-        "**OACA switching**: a candidate acceleration is safe if the held-acceleration parabola keeps the sign of e over the whole period, the next state is outside the region, and the next state can still stop within the bound (with a 1% reserve). The safe set is a half-line: a PD that accelerates towards zero is halved (up to 64 times, the paper's ë_in → ë_out), a PD that brakes too little is raised by doubling, and then 32 averages keep the safe end. If no safe value exists within the bound the axis brakes with CEA; if CEA needs more than the bound it brakes at the bound and reports `saturated`. At e = 0 PD applies; a graze past zero within one period's travel counts as arrival.".into(),
+        "**OACA on the sample grid**: the article's law (CEA in the overshoot region, PD elsewhere) is clamped each period into the held accelerations that keep a stop on the sample grid feasible without turning back (`stop`); where none exists within the bound the axis brakes as hard as allowed and reports `saturated` (docs/guarantee.md). For α h ≤ 1 a held PD never enters the region from outside, so the article's halving never fires; the interval's ends are what it would converge to.".into(),
         "**Fig. 10 reference**: joint-space steps with two reversals (examples/fig10_discontinuous.toml), initial error (0.5, -0.5) rad.".into(),
         "**Fig. 11**: α = 10 on the Table III setting; the PID is independent-joint with gravity compensation, triple pole at -α/2 through the diagonal inertia at the reference's start posture, conditional-integration anti-windup.".into(),
         "**Metrics**: MAE per eq. 5 over all samples; overshoot (the largest excursion past zero) and growth (the largest rise of |e| after the error first heads for zero) per stretch between reference jumps, at the samples; settling to 2% of the initial error.".into(),

@@ -1,7 +1,8 @@
 //! Builds the robot, plant, controller and reference of an [`Experiment`] and runs it.
 
 use crate::config::{
-    ConfigError, ControllerKind, Experiment, InterpolationConfig, SpaceConfig, TrajectoryConfig,
+    ConfigError, ControllerKind, Experiment, InterpolationConfig, LimitSource, SpaceConfig,
+    TrajectoryConfig,
 };
 use crate::metrics::RunMetrics;
 use nalgebra::Vector3;
@@ -10,8 +11,8 @@ use oaca_dynamics::{Inertia, Model, UrdfRobot};
 use oaca_robot::{Elbow, Robot, TwoLinkArm, TwoLinkParams};
 use oaca_sim::trajectory::{Ellipse, Interpolation, TwoLinkJointPath, Waypoints};
 use oaca_sim::{
-    simulate, ComputedTorque, Controller, ErrorLaw, IndependentJoint, Plant, Posture, Record,
-    SimError, SimOptions, Space, Trajectory,
+    simulate, ComputedTorque, Controller, ErrorLaw, IndependentJoint, Limits, Plant, Posture,
+    Record, SimError, SimOptions, Space, Trajectory,
 };
 use std::path::Path;
 use std::time::Instant;
@@ -87,6 +88,62 @@ impl Arm {
         }
     }
 
+    /// The limits `[limits]` names, URDF values filled in.
+    fn limits(&self, exp: &Experiment, dof: usize) -> Result<Limits, ConfigError> {
+        let l = &exp.limits;
+        let urdf: &[oaca_dynamics::Joint] = match self {
+            Arm::TwoLink(_) => &[],
+            Arm::Urdf(r) => r.model().joints(),
+        };
+        // Unset entries take the URDF's values; the two-link arm has none.
+        let by_default = !urdf.is_empty();
+        let mut out = Limits::none(dof);
+        let from_urdf = |field: &str, pick: &dyn Fn(&oaca_dynamics::JointLimits) -> f64| {
+            urdf.iter()
+                .map(|j| {
+                    let v = pick(&j.limits);
+                    if v.is_finite() && v > 0.0 {
+                        Ok(v)
+                    } else {
+                        Err(ConfigError::new(
+                            field,
+                            format!("joint {} has no usable <limit> in the URDF ({v}): give a list or \"none\"", j.name),
+                        ))
+                    }
+                })
+                .collect::<Result<Vec<f64>, _>>()
+        };
+        match &l.torque {
+            Some(LimitSource::Values(v)) => out.torque.clone_from(v),
+            Some(LimitSource::Urdf) => out.torque = from_urdf("limits.torque", &|l| l.effort)?,
+            None if by_default => out.torque = from_urdf("limits.torque", &|l| l.effort)?,
+            _ => {}
+        }
+        match &l.velocity {
+            Some(LimitSource::Values(v)) => out.velocity.clone_from(v),
+            Some(LimitSource::Urdf) => {
+                out.velocity = from_urdf("limits.velocity", &|l| l.velocity)?
+            }
+            None if by_default => out.velocity = from_urdf("limits.velocity", &|l| l.velocity)?,
+            _ => {}
+        }
+        let urdf_position =
+            matches!(l.position, Some(LimitSource::Urdf)) || (l.position.is_none() && by_default);
+        if let Some(LimitSource::Values(v)) = &l.position {
+            for (i, [lo, hi]) in v.iter().enumerate() {
+                (out.lower[i], out.upper[i]) = (*lo, *hi);
+            }
+        } else if urdf_position {
+            for (i, j) in urdf.iter().enumerate() {
+                // A continuous joint has none (infinite); an empty range counts as none.
+                if j.limits.lower < j.limits.upper {
+                    (out.lower[i], out.upper[i]) = (j.limits.lower, j.limits.upper);
+                }
+            }
+        }
+        Ok(out)
+    }
+
     fn two_link(&self) -> Option<TwoLinkArm> {
         match self {
             Arm::TwoLink(p) => Some(TwoLinkArm::new(*p)),
@@ -151,9 +208,10 @@ pub fn run(exp: &Experiment) -> Result<RunOutput, ConfigError> {
         SpaceConfig::Joint => Space::Joint,
         SpaceConfig::Task => Space::Task,
     };
+    let limits = arm.limits(exp, model.dof())?;
     let reference = reference(exp, &arm, model.as_ref(), space)?;
     let (q0, dq0) = initial_state(exp, &arm, space, reference.as_ref())?;
-    let mut controller = controller(exp, arm.model(), space, reference.as_ref(), &q0)?;
+    let mut controller = controller(exp, arm.model(), space, reference.as_ref(), &q0, &limits)?;
     let mut plant = Plant::new(arm.plant(exp)?);
     if let Some(d) = &exp.plant.damping {
         plant.damping.copy_from_slice(d);
@@ -162,7 +220,7 @@ pub fn run(exp: &Experiment) -> Result<RunOutput, ConfigError> {
         period: exp.period,
         substeps: exp.substeps,
         duration: exp.duration,
-        torque_limit: exp.plant.torque_limit.clone(),
+        limits: Some(limits),
     };
     let start = Instant::now();
     let (mut record, failure) = simulate(
@@ -350,6 +408,7 @@ fn controller(
     space: Space,
     reference: &dyn Trajectory,
     q0: &[f64],
+    limits: &Limits,
 ) -> Result<Box<dyn Controller>, ConfigError> {
     let c = &exp.controller;
     let name = c.kind.name();
@@ -368,6 +427,7 @@ fn controller(
                         Oaca::new(c.alpha, exp.period)
                             .and_then(|o| o.with_accel_bound(b))
                             .and_then(|o| o.with_position_tolerance(c.position_tolerance))
+                            .and_then(|o| o.with_margin(c.margin))
                     })
                     .collect();
                 ErrorLaw::oaca(
@@ -379,6 +439,12 @@ fn controller(
             let mut ct = ComputedTorque::new(name, model, space, law)
                 .map_err(bad)?
                 .with_period(exp.period);
+            // OACA keeps the limits itself; PD, like an industrial drive, is only clipped.
+            if c.kind == ControllerKind::Oaca && (limits.has_torque() || limits.has_motion()) {
+                ct = ct
+                    .with_limits(limits, c.margin)
+                    .map_err(|m| ConfigError::new("limits", m))?;
+            }
             if space == Space::Task {
                 let redundant = dof > task_dim;
                 ct = ct.with_damping(c.damping.unwrap_or(if redundant {
@@ -402,13 +468,16 @@ fn controller(
             // Tuned at the reference posture at t = 0.
             let (mut q, mut v, mut a) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
             reference.sample(0.0, &mut q, &mut v, &mut a);
-            let limit = exp
-                .plant
-                .torque_limit
-                .clone()
-                .unwrap_or(vec![f64::INFINITY; dof]);
             let integral = c.kind == ControllerKind::IjPid;
-            let ij = IndependentJoint::new(name, model, c.alpha, exp.period, integral, &q, &limit);
+            let ij = IndependentJoint::new(
+                name,
+                model,
+                c.alpha,
+                exp.period,
+                integral,
+                &q,
+                &limits.torque,
+            );
             if let Some((i, _)) = ij
                 .gains()
                 .iter()
@@ -429,4 +498,32 @@ fn fill_joint_reference(record: &mut Record, arm: &TwoLinkArm) {
         let q = arm.inverse_kinematics(x, y, ELBOW).unwrap_or([f64::NAN; 2]);
         record.q_ref[2 * k..2 * k + 2].copy_from_slice(&q);
     }
+}
+
+/// Per joint, the largest gravity torque `|g(q)|` over the postures of a joint-space
+/// waypoint reference (N·m): below it no controller holds the arm there.
+pub fn posture_gravity(exp: &Experiment) -> Result<Vec<f64>, ConfigError> {
+    let arm = Arm::load(exp)?;
+    let mut model = arm.model();
+    let n = model.dof();
+    let TrajectoryConfig::Waypoints {
+        points: Some(points),
+        space: SpaceConfig::Joint,
+        ..
+    } = &exp.trajectory
+    else {
+        return Err(ConfigError::new(
+            "trajectory",
+            "needs inline joint-space waypoints",
+        ));
+    };
+    let mut worst = vec![0.0_f64; n];
+    let mut g = vec![0.0; n];
+    for row in points {
+        model.gravity(&row[1..], &mut g);
+        for (w, gi) in worst.iter_mut().zip(&g) {
+            *w = w.max(gi.abs());
+        }
+    }
+    Ok(worst)
 }

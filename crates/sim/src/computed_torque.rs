@@ -6,8 +6,9 @@
 //! a square Jacobian and `λ = 0`. A redundant arm adds a null-space posture term.
 
 use crate::controller::{check_finite, ControlError, Controller, Output, Reference, Space};
+use crate::limits::{Limits, TorqueBox};
 use nalgebra::{DMatrix, Matrix3, Vector3};
-use oaca_control::{pd_error_acceleration, Law, Oaca, OacaAxis};
+use oaca_control::{pd_error_acceleration, JointRange, Law, Oaca, OacaAxis, Reach};
 use oaca_robot::Robot;
 
 /// The per-axis law that picks the error acceleration.
@@ -25,10 +26,11 @@ impl ErrorLaw {
         ErrorLaw::Oaca(axes.into_iter().map(OacaAxis::new).collect())
     }
 
-    fn error_acceleration(&mut self, axis: usize, e: f64, de: f64) -> (f64, Law) {
+    /// The law's error acceleration; OACA keeps it within `reach`, PD ignores it.
+    fn error_acceleration(&mut self, axis: usize, e: f64, de: f64, reach: Reach) -> (f64, Law) {
         match self {
             ErrorLaw::Oaca(axes) => {
-                let c = axes[axis].update(e, de);
+                let c = axes[axis].update_within(e, de, reach);
                 (c.error_acceleration, c.law)
             }
             ErrorLaw::Pd { alpha } => (pd_error_acceleration(*alpha, e, de), Law::Pd),
@@ -42,6 +44,30 @@ pub struct Posture {
     pub q: Vec<f64>,
     pub kp: f64,
     pub kd: f64,
+}
+
+/// How far inside its position limits (rad or m) and what share inside its velocity limit
+/// OACA aims a joint: the held torque does not give exactly the planned acceleration while
+/// the dynamics change within the period (the arm's floor, `docs/guarantee.md` §10).
+pub const POSITION_RESERVE: f64 = 1e-5;
+pub const VELOCITY_RESERVE: f64 = 1e-4;
+
+/// The limits a controller keeps itself, with their scratch space (see
+/// [`ComputedTorque::with_limits`]).
+#[derive(Clone, Debug)]
+struct Keeper {
+    /// Finite torque limits, or `None`.
+    torque: Option<Vec<f64>>,
+    ranges: Vec<JointRange>,
+    b: DMatrix<f64>,
+    free: Vec<f64>,
+    zero: Vec<f64>,
+    q_ahead: Vec<f64>,
+    /// What each joint's law asks for this period (the box's shape).
+    need: Vec<f64>,
+    torque_box: TorqueBox,
+    /// The joint accelerations this period may command, per joint.
+    reach: Vec<Reach>,
 }
 
 /// Computed torque on the controller's own model of the robot (which may differ from
@@ -69,6 +95,7 @@ pub struct ComputedTorque<R: Robot> {
     period: f64,
     q_mid: Vec<f64>,
     dq_mid: Vec<f64>,
+    keeper: Option<Keeper>,
 }
 
 impl<R: Robot> ComputedTorque<R> {
@@ -121,7 +148,55 @@ impl<R: Robot> ComputedTorque<R> {
             period: 0.0,
             q_mid: vec![0.0; dof],
             dq_mid: vec![0.0; dof],
+            keeper: None,
         })
+    }
+
+    /// Keep the robot's limits in the controller (OACA's way, `docs/guarantee.md` §11):
+    /// - the torque command never exceeds the torque limits: each period the joint
+    ///   accelerations are kept in a box whose torques are within them ([`TorqueBox`],
+    ///   on the model at the state predicted for mid-period), and the torque is clipped
+    ///   to them for what the prediction leaves out;
+    /// - each joint stays able to stop before its position limits within its velocity
+    ///   limit ([`JointRange::viable`]), braking with what the box allows less `margin`.
+    ///
+    /// In joint space OACA plans its stops inside these bounds, so the no-overshoot
+    /// guarantee holds with them. In task space the joint accelerations are clamped to
+    /// them after the task law, which keeps the limits but not the task's guarantee.
+    /// Needs [`with_period`](Self::with_period) first. Torque limits must be all finite
+    /// or all infinite.
+    pub fn with_limits(mut self, limits: &Limits, margin: f64) -> Result<Self, String> {
+        let dof = self.qdd.len();
+        limits.check(dof)?;
+        let torque = match limits.torque.iter().filter(|t| t.is_finite()).count() {
+            0 => None,
+            n if n == dof => Some(limits.torque.clone()),
+            _ => return Err("torque limits must be given for every joint or for none".into()),
+        };
+        let ranges = (0..dof)
+            .map(|i| {
+                JointRange::new(
+                    limits.lower[i] + POSITION_RESERVE,
+                    limits.upper[i] - POSITION_RESERVE,
+                    limits.velocity[i] * (1.0 - VELOCITY_RESERVE),
+                    self.period,
+                    margin,
+                )
+                .map_err(|e| format!("joint {i}: {e}"))
+            })
+            .collect::<Result<_, _>>()?;
+        self.keeper = Some(Keeper {
+            torque,
+            ranges,
+            b: DMatrix::zeros(dof, dof),
+            free: vec![0.0; dof],
+            zero: vec![0.0; dof],
+            q_ahead: vec![0.0; dof],
+            need: vec![0.0; dof],
+            torque_box: TorqueBox::new(dof, self.period),
+            reach: vec![Reach::UNBOUNDED; dof],
+        });
+        Ok(self)
     }
 
     /// The control period `h` over which the torque will be held. With it the model is
@@ -180,18 +255,66 @@ impl<R: Robot> ComputedTorque<R> {
         acc: &[f64],
         laws: &mut [Law],
     ) -> Result<(), ControlError> {
+        let reach = |axis: usize| match (&self.keeper, self.space) {
+            (Some(k), Space::Joint) => k.reach[axis].mirrored(acc[axis]),
+            _ => Reach::UNBOUNDED,
+        };
         for axis in 0..self.e.len() {
+            let within = reach(axis);
             let (dde, law) = self
                 .law
-                .error_acceleration(axis, self.e[axis], self.de[axis]);
+                .error_acceleration(axis, self.e[axis], self.de[axis], within);
             laws[axis] = law;
             self.axis_acc[axis] = acc[axis] - dde;
         }
         match self.space {
             Space::Joint => self.qdd.copy_from_slice(&self.axis_acc),
-            Space::Task => self.task_space_qdd(q, dq)?,
+            Space::Task => {
+                self.task_space_qdd(q, dq)?;
+                if let Some(k) = &self.keeper {
+                    for (qdd, reach) in self.qdd.iter_mut().zip(&k.reach) {
+                        *qdd = reach.clamp(*qdd);
+                    }
+                }
+            }
         }
         Ok(())
+    }
+
+    /// The joint accelerations this period may command: the torque box, narrowed to what
+    /// keeps each joint viable. The box is shaped by what the law asks for: in joint space
+    /// the stateless law's command on each axis, in task space the last joint
+    /// accelerations.
+    fn reach(&mut self, q: &[f64], dq: &[f64], acc: &[f64]) {
+        let Some(k) = &mut self.keeper else {
+            return;
+        };
+        match (&self.law, self.space) {
+            (ErrorLaw::Oaca(axes), Space::Joint) => {
+                for (i, axis) in axes.iter().enumerate() {
+                    let c = axis.law().update(self.e[i], self.de[i]);
+                    k.need[i] = acc[i] - c.error_acceleration;
+                }
+            }
+            _ => k.need.copy_from_slice(&self.qdd),
+        }
+        match &k.torque {
+            Some(torque) => {
+                // The model as the torque will be computed: at mid-period.
+                for i in 0..q.len() {
+                    k.q_ahead[i] = q[i] + 0.5 * self.period * dq[i];
+                }
+                self.model.mass_matrix(&k.q_ahead, &mut k.b);
+                self.model
+                    .forward_dynamics(&k.q_ahead, dq, &k.zero, &mut k.free);
+                k.torque_box
+                    .compute(&k.b, &k.free, &k.need, dq, torque, &mut k.reach);
+            }
+            None => k.reach.fill(Reach::UNBOUNDED),
+        }
+        for i in 0..q.len() {
+            k.reach[i] = k.ranges[i].viable(q[i], dq[i], k.reach[i]);
+        }
     }
 
     /// `q̈* = J⁺ (ẍ* - J̇ q̇)`, plus the posture term, with `J` at `q` (set by `errors`).
@@ -227,6 +350,11 @@ impl<R: Robot> ComputedTorque<R> {
         }
         self.model
             .inverse_dynamics(&self.q_mid, &self.dq_mid, &self.qdd, tau);
+        if let Some(torque) = self.keeper.as_ref().and_then(|k| k.torque.as_ref()) {
+            for (tau, limit) in tau.iter_mut().zip(torque) {
+                *tau = tau.clamp(-limit, *limit);
+            }
+        }
     }
 }
 
@@ -287,6 +415,7 @@ impl<R: Robot> Controller for ComputedTorque<R> {
         check_finite(q, "joint position")?;
         check_finite(dq, "joint velocity")?;
         self.errors(q, dq, reference.pos, reference.vel);
+        self.reach(q, dq, reference.acc);
         self.accelerations(q, dq, reference.acc, &mut out.laws)?;
         self.held_torque(q, dq, &mut out.tau);
         check_finite(&out.tau, "computed torque")

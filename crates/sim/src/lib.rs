@@ -7,11 +7,12 @@
 //! * [`IndependentJoint`] is the industrial baseline: per-joint PD or PID with gravity
 //!   compensation, tuned from α through a nominal diagonal inertia.
 //! * [`simulate`] holds each torque for one control period and integrates the plant with
-//!   RK4 substeps, recording every sample.
+//!   RK4 substeps, recording every sample; the plant keeps the robot's [`Limits`].
 
 mod computed_torque;
 mod controller;
 mod independent;
+mod limits;
 mod record;
 mod simulator;
 pub mod trajectory;
@@ -19,6 +20,7 @@ pub mod trajectory;
 pub use computed_torque::{ComputedTorque, ErrorLaw, Posture};
 pub use controller::{ControlError, Controller, Output, Reference, Space};
 pub use independent::IndependentJoint;
+pub use limits::{Limits, TorqueBox, Violation, ViolationKind};
 pub use record::Record;
 pub use simulator::{simulate, Plant, SimError, SimOptions};
 pub use trajectory::Trajectory;

@@ -1,6 +1,7 @@
 //! Every sample of a run, stored flat (row-major) for cache-friendly metrics and CSV.
 
 use crate::controller::Space;
+use crate::limits::{Limits, Violation};
 use oaca_control::Law;
 
 /// The samples of one run. Row `k` is the state at `t[k]`, the reference there, and the
@@ -20,11 +21,21 @@ pub struct Record {
     pub q_ref: Vec<f64>,
     pub x: Vec<f64>,
     pub x_ref: Vec<f64>,
+    /// The torque applied: the command clipped to the torque limits.
     pub tau: Vec<f64>,
+    /// The controller's command, before the plant clips it.
+    pub tau_cmd: Vec<f64>,
     /// One law per axis of the controller's space.
     pub laws: Vec<Law>,
     /// Times at which the reference jumps.
     pub discontinuities: Vec<f64>,
+    /// The limits the run had.
+    pub limits: Limits,
+    /// Every stretch a joint spent beyond a position or velocity limit.
+    pub violations: Vec<Violation>,
+    /// Per joint, how far a joint-space reference went beyond the position limits before
+    /// it was clamped to them (0: never).
+    pub reference_beyond: Vec<f64>,
 }
 
 impl Record {
@@ -34,6 +45,7 @@ impl Record {
         space: Space,
         period: f64,
         samples: usize,
+        limits: Limits,
     ) -> Self {
         let dof = joint_names.len();
         let axes = match space {
@@ -53,8 +65,12 @@ impl Record {
             x: Vec::with_capacity(samples * task_dim),
             x_ref: Vec::with_capacity(samples * task_dim),
             tau: Vec::with_capacity(samples * dof),
+            tau_cmd: Vec::with_capacity(samples * dof),
             laws: Vec::with_capacity(samples * axes),
             discontinuities: Vec::new(),
+            limits,
+            violations: Vec::new(),
+            reference_beyond: vec![0.0; dof],
         }
     }
 
@@ -90,6 +106,7 @@ impl Record {
             (&mut self.x, self.task_dim),
             (&mut self.x_ref, self.task_dim),
             (&mut self.tau, self.dof),
+            (&mut self.tau_cmd, self.dof),
         ] {
             v.truncate(samples * w);
         }

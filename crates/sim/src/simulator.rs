@@ -2,6 +2,7 @@
 //! the period (zero-order hold), and the plant is integrated with RK4 substeps.
 
 use crate::controller::{Controller, Output, Reference, Space};
+use crate::limits::{Limits, Watch};
 use crate::record::Record;
 use crate::trajectory::Trajectory;
 use oaca_robot::Robot;
@@ -89,8 +90,9 @@ pub struct SimOptions {
     pub substeps: usize,
     /// Simulated time (s); the run has `round(duration / h) + 1` samples.
     pub duration: f64,
-    /// Per-joint torque bound applied to the controller's output, if any.
-    pub torque_limit: Option<Vec<f64>>,
+    /// The robot's limits: the plant clips the torque to them, records every position or
+    /// velocity violation, and a joint-space reference is clamped to the position limits.
+    pub limits: Option<Limits>,
 }
 
 /// A run that stopped early, and why. The record up to that point is kept.
@@ -132,14 +134,8 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
     if q0.len() != dof || dq0.len() != dof {
         return Err(format!("the initial state needs {dof} joint values"));
     }
-    if let Some(limit) = &opts.torque_limit {
-        if limit.len() != dof {
-            return Err(format!(
-                "the torque limit needs {dof} values, got {}",
-                limit.len()
-            ));
-        }
-    }
+    let limits = opts.limits.clone().unwrap_or_else(|| Limits::none(dof));
+    limits.check(dof)?;
     if !(opts.period > 0.0
         && opts.duration >= 0.0
         && opts.duration.is_finite()
@@ -160,7 +156,10 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
         space,
         opts.period,
         samples,
+        limits,
     );
+    let limits = &opts.limits;
+    let mut watch = Watch::new(dof);
     record.discontinuities = reference.discontinuities().to_vec();
 
     let (mut q, mut dq) = (q0.to_vec(), dq0.to_vec());
@@ -175,6 +174,9 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
         reference.sample(t, &mut pos, &mut vel, &mut acc);
         // The feedforward held over the period is the reference's at mid-period.
         reference.sample(t + 0.5 * opts.period, &mut pos_mid, &mut vel_mid, &mut acc);
+        if let (Some(limits), Space::Joint) = (limits, space) {
+            clamp_reference(limits, &mut pos, &mut vel, &mut acc, &pos_mid, &mut record);
+        }
         let robot = &mut plant.robot;
         robot.tool_position(&q, &mut x);
         record.t.push(t);
@@ -204,10 +206,12 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
             &mut out,
         ) {
             record.truncate_to(k);
+            record.violations = watch.done;
             return Ok((record, Some(failure(e.to_string()))));
         }
-        if let Some(limit) = &opts.torque_limit {
-            for (tau, l) in out.tau.iter_mut().zip(limit) {
+        record.tau_cmd.extend_from_slice(&out.tau);
+        if let Some(limits) = limits {
+            for (tau, l) in out.tau.iter_mut().zip(&limits.torque) {
                 *tau = tau.clamp(-l, *l);
             }
         }
@@ -216,14 +220,19 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
         if k + 1 == samples {
             break;
         }
-        for _ in 0..opts.substeps {
+        for s in 0..opts.substeps {
             plant.step(&mut q, &mut dq, &out.tau, dt);
+            if let Some(limits) = limits {
+                watch.observe(t + (s + 1) as f64 * dt, &q, &dq, limits);
+            }
         }
+
         if let Some(i) = (0..dof).find(|&i| !(q[i].abs() < DIVERGED && dq[i].abs() < DIVERGED)) {
             let reason = format!(
                 "the simulation diverged: joint {} reached q = {:e}, q̇ = {:e}",
                 record.joint_names[i], q[i], dq[i]
             );
+            record.violations = watch.done;
             return Ok((
                 record,
                 Some(SimError {
@@ -233,5 +242,30 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
             ));
         }
     }
+    record.violations = watch.done;
     Ok((record, None))
+}
+
+/// Clamps a joint-space reference to the position limits, at rest where it is clamped, and
+/// notes how far beyond them it went. `pos_mid` is the mid-period sample `acc` came from.
+fn clamp_reference(
+    limits: &Limits,
+    pos: &mut [f64],
+    vel: &mut [f64],
+    acc: &mut [f64],
+    pos_mid: &[f64],
+    record: &mut Record,
+) {
+    for i in 0..pos.len() {
+        let (lower, upper) = (limits.lower[i], limits.upper[i]);
+        let beyond = (lower - pos[i]).max(pos[i] - upper);
+        if beyond > 0.0 {
+            pos[i] = pos[i].clamp(lower, upper);
+            vel[i] = 0.0;
+            record.reference_beyond[i] = record.reference_beyond[i].max(beyond);
+        }
+        if beyond > 0.0 || !(lower..=upper).contains(&pos_mid[i]) {
+            acc[i] = 0.0;
+        }
+    }
 }

@@ -11,7 +11,7 @@ fn options(period: f64, duration: f64) -> SimOptions {
         period,
         substeps: 4,
         duration,
-        torque_limit: None,
+        limits: None,
     }
 }
 

@@ -1,0 +1,346 @@
+//! A robot's limits, shared by the plant and the controllers: torque, joint position and
+//! joint velocity, one value per joint, infinite where there is none.
+
+use nalgebra::DMatrix;
+use oaca_control::Reach;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Limits {
+    /// `|τ_i| ≤ torque[i]` (N·m or N).
+    pub torque: Vec<f64>,
+    /// `lower[i] ≤ q_i ≤ upper[i]`.
+    pub lower: Vec<f64>,
+    pub upper: Vec<f64>,
+    /// `|q̇_i| ≤ velocity[i]`.
+    pub velocity: Vec<f64>,
+}
+
+impl Limits {
+    /// No limit at all, for `dof` joints.
+    pub fn none(dof: usize) -> Self {
+        Self {
+            torque: vec![f64::INFINITY; dof],
+            lower: vec![f64::NEG_INFINITY; dof],
+            upper: vec![f64::INFINITY; dof],
+            velocity: vec![f64::INFINITY; dof],
+        }
+    }
+
+    pub fn dof(&self) -> usize {
+        self.torque.len()
+    }
+
+    pub fn has_torque(&self) -> bool {
+        self.torque.iter().any(|t| t.is_finite())
+    }
+
+    pub fn has_motion(&self) -> bool {
+        self.lower.iter().any(|l| l.is_finite())
+            || self.upper.iter().any(|u| u.is_finite())
+            || self.velocity.iter().any(|v| v.is_finite())
+    }
+
+    /// The first inconsistent value, as `(what, joint)`.
+    pub fn check(&self, dof: usize) -> Result<(), String> {
+        for (name, v) in [
+            ("torque", &self.torque),
+            ("lower", &self.lower),
+            ("upper", &self.upper),
+            ("velocity", &self.velocity),
+        ] {
+            if v.len() != dof {
+                return Err(format!("{name} limits need {dof} values, got {}", v.len()));
+            }
+        }
+        for i in 0..dof {
+            if !(self.torque[i] > 0.0 && self.velocity[i] > 0.0) {
+                return Err(format!(
+                    "joint {i}: torque and velocity limits must be positive"
+                ));
+            }
+            if self.lower[i].is_nan() || self.upper[i].is_nan() || self.lower[i] >= self.upper[i] {
+                return Err(format!(
+                    "joint {i}: the lower limit must be below the upper"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The share of each torque limit the box's centre may use; the rest is the box's.
+pub const CENTRE_SHARE: f64 = 0.75;
+
+/// The share of the symmetric box every joint keeps whatever the others need.
+pub const FLOOR_SHARE: f64 = 0.5;
+
+/// A box of joint accelerations whose torque `τ = B q̈ + n` stays within `±τ_max`, shaped
+/// by what each joint needs this period, with its scratch space:
+///
+/// 1. **Centre.** Holding still, `m = 0`, whose torque is the bias `τ_m = n` (with
+///    `c = −B⁻¹ n` the free acceleration, `τ_m = B (m − c)`). Where that exceeds
+///    [`CENTRE_SHARE`] of a limit (an arm its limits cannot hold there), `m` moves
+///    towards `c` until it does not.
+/// 2. **Floor.** A symmetric box: with the row slack `σ_i = τ_i − |τ_m,i|`, joint `j` alone
+///    could move by `w_j = min_i σ_i / |b_ij|`, and every joint keeps [`FLOOR_SHARE`] of
+///    the largest common share of it that fits every row. A joint's stop can always count
+///    on this much.
+/// 3. **Need.** What the rows have left above and below goes to the joints whose `need`
+///    (the acceleration their law asks for) lies beyond the floor, on the side it lies,
+///    all scaled by one factor `≤ 1` so that every row fits.
+///
+/// For any `q̈` in it, each row's torque is `τ_m,i` plus its worst corner, and steps 2-3
+/// keep that within `±τ_i`. The box depends on the state and on the need, and is not
+/// symmetric. A box that shares every joint's whole authority evenly is about a third of
+/// it on a six-joint arm, too little to fight an unknown payload (`docs/guarantee.md`
+/// §11). The torque limits must be finite and positive.
+#[derive(Clone, Debug)]
+pub struct TorqueBox {
+    /// The control period: a joint slower than one period of its floor is at rest.
+    period: f64,
+    /// Per row: slack, and what is left above and below after the floor. Per joint: the
+    /// floor's half-width, and the need beyond it above and below.
+    slack: Vec<f64>,
+    up: Vec<f64>,
+    down: Vec<f64>,
+    floor: Vec<f64>,
+    beyond_up: Vec<f64>,
+    beyond_down: Vec<f64>,
+}
+
+impl TorqueBox {
+    pub fn new(dof: usize, period: f64) -> Self {
+        let z = || vec![0.0; dof];
+        Self {
+            period,
+            slack: z(),
+            up: z(),
+            down: z(),
+            floor: z(),
+            beyond_up: z(),
+            beyond_down: z(),
+        }
+    }
+
+    pub fn compute(
+        &mut self,
+        b: &DMatrix<f64>,
+        free: &[f64],
+        need: &[f64],
+        velocity: &[f64],
+        torque: &[f64],
+        out: &mut [Reach],
+    ) {
+        let n = free.len();
+        let centre_torque = |i: usize| -> f64 { -(0..n).map(|j| b[(i, j)] * free[j]).sum::<f64>() };
+        let mut shrink = 1.0_f64;
+        for i in 0..n {
+            let t = centre_torque(i).abs();
+            if t > CENTRE_SHARE * torque[i] {
+                shrink = shrink.min(CENTRE_SHARE * torque[i] / t);
+            }
+        }
+        let mid = |j: usize| (1.0 - shrink) * free[j];
+        for i in 0..n {
+            let t = shrink * centre_torque(i);
+            self.slack[i] = torque[i] - t.abs();
+            (self.up[i], self.down[i]) = (torque[i] - t, torque[i] + t);
+        }
+        // Zero entries of B are skipped: a joint that loads no row is free.
+        let entries = |i: usize| (0..n).filter(move |&j| b[(i, j)] != 0.0);
+        for j in 0..n {
+            self.floor[j] = (0..n)
+                .filter(|&i| b[(i, j)] != 0.0)
+                .map(|i| self.slack[i] / b[(i, j)].abs())
+                .fold(f64::INFINITY, f64::min);
+        }
+        let mut share = 1.0_f64;
+        for i in 0..n {
+            let load: f64 = entries(i).map(|j| b[(i, j)].abs() * self.floor[j]).sum();
+            if load > 0.0 {
+                share = share.min(self.slack[i] / load);
+            }
+        }
+        for j in 0..n {
+            self.floor[j] *= FLOOR_SHARE * share;
+            // Beyond the floor only to brake, or from rest: a joint never speeds up with
+            // more than it can count on to stop.
+            let rest = self.floor[j] * self.period;
+            let (may_rise, may_fall) = (velocity[j] <= rest, velocity[j] >= -rest);
+            self.beyond_up[j] = if may_rise {
+                (need[j] - mid(j) - self.floor[j]).max(0.0)
+            } else {
+                0.0
+            };
+            self.beyond_down[j] = if may_fall {
+                (mid(j) - need[j] - self.floor[j]).max(0.0)
+            } else {
+                0.0
+            };
+        }
+        // Raising joint j loads row i upwards when b_ij > 0, downwards when b_ij < 0.
+        let mut scale = 1.0_f64;
+        for i in 0..n {
+            let used: f64 = entries(i).map(|j| b[(i, j)].abs() * self.floor[j]).sum();
+            let (mut load_up, mut load_down) = (0.0, 0.0);
+            for j in entries(i) {
+                let bij = b[(i, j)];
+                let (raise, lower) = (self.beyond_up[j], self.beyond_down[j]);
+                let (u, d) = if bij > 0.0 {
+                    (raise, lower)
+                } else {
+                    (lower, raise)
+                };
+                load_up += bij.abs() * u;
+                load_down += bij.abs() * d;
+            }
+            if load_up > 0.0 {
+                scale = scale.min((self.up[i] - used).max(0.0) / load_up);
+            }
+            if load_down > 0.0 {
+                scale = scale.min((self.down[i] - used).max(0.0) / load_down);
+            }
+        }
+        for j in 0..n {
+            out[j] = Reach {
+                lower: mid(j) - self.floor[j] - scale * self.beyond_down[j],
+                upper: mid(j) + self.floor[j] + scale * self.beyond_up[j],
+            };
+        }
+    }
+}
+
+/// One stretch of time a joint spent beyond a limit, as the plant saw it at every
+/// integration step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Violation {
+    pub joint: usize,
+    pub kind: ViolationKind,
+    /// First and last integration step beyond the limit (s).
+    pub start: f64,
+    pub end: f64,
+    /// Largest distance beyond it (rad or m, rad/s or m/s).
+    pub amount: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ViolationKind {
+    Position,
+    Velocity,
+}
+
+impl ViolationKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ViolationKind::Position => "position",
+            ViolationKind::Velocity => "velocity",
+        }
+    }
+}
+
+/// Tracks the stretches beyond each limit. Allocates only when a violation begins.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Watch {
+    /// Per joint and kind, the index in `done` of the stretch still open.
+    open: Vec<[Option<usize>; 2]>,
+    pub(crate) done: Vec<Violation>,
+}
+
+impl Watch {
+    pub(crate) fn new(dof: usize) -> Self {
+        Self {
+            open: vec![[None; 2]; dof],
+            done: Vec::new(),
+        }
+    }
+
+    pub(crate) fn observe(&mut self, t: f64, q: &[f64], dq: &[f64], limits: &Limits) {
+        for i in 0..q.len() {
+            let position = (limits.lower[i] - q[i]).max(q[i] - limits.upper[i]);
+            let velocity = dq[i].abs() - limits.velocity[i];
+            for (k, (kind, beyond)) in [
+                (ViolationKind::Position, position),
+                (ViolationKind::Velocity, velocity),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                match (self.open[i][k], beyond > 0.0) {
+                    (Some(v), true) => {
+                        let v = &mut self.done[v];
+                        v.end = t;
+                        v.amount = v.amount.max(beyond);
+                    }
+                    (Some(_), false) => self.open[i][k] = None,
+                    (None, true) => {
+                        self.open[i][k] = Some(self.done.len());
+                        self.done.push(Violation {
+                            joint: i,
+                            kind,
+                            start: t,
+                            end: t,
+                            amount: beyond,
+                        });
+                    }
+                    (None, false) => {}
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_corner_of_the_box_is_within_the_limits() {
+        let b = DMatrix::from_row_slice(3, 3, &[2.0, 0.5, -0.3, 0.5, 1.0, 0.2, -0.3, 0.2, 0.5]);
+        let n = [3.0, -1.0, 0.5];
+        let free: Vec<f64> = (b.clone().lu().solve(&nalgebra::DVector::from_row_slice(&n)))
+            .unwrap()
+            .iter()
+            .map(|v| -v)
+            .collect();
+        let torque = [10.0, 4.0, 2.0];
+        let mut out = [Reach::UNBOUNDED; 3];
+        TorqueBox::new(3, 1e-3).compute(&b, &free, &[0.0; 3], &[0.0; 3], &torque, &mut out);
+        let mut tightest = 0.0_f64;
+        for corner in 0..8 {
+            let qdd: Vec<f64> = (0..3)
+                .map(|j| {
+                    if corner >> j & 1 == 1 {
+                        out[j].upper
+                    } else {
+                        out[j].lower
+                    }
+                })
+                .collect();
+            for i in 0..3 {
+                let tau: f64 = (0..3).map(|j| b[(i, j)] * qdd[j]).sum::<f64>() + n[i];
+                assert!(tau.abs() <= torque[i] * (1.0 + 1e-12), "{corner} {i} {tau}");
+                tightest = tightest.max(tau.abs() / torque[i]);
+            }
+        }
+        // The box is as large as this shape allows: one row's limit is reached.
+        assert!(tightest > 1.0 - 1e-12, "{tightest}");
+    }
+
+    #[test]
+    fn the_watch_keeps_one_stretch_per_excursion() {
+        let limits = Limits {
+            torque: vec![1.0],
+            lower: vec![-1.0],
+            upper: vec![1.0],
+            velocity: vec![2.0],
+        };
+        let mut w = Watch::new(1);
+        for (k, q) in [0.0, 1.1, 1.3, 0.9, 1.05, 0.0].iter().enumerate() {
+            w.observe(k as f64, &[*q], &[0.0], &limits);
+        }
+        assert_eq!(w.done.len(), 2);
+        assert_eq!((w.done[0].start, w.done[0].end), (1.0, 2.0));
+        assert!((w.done[0].amount - 0.3).abs() < 1e-12);
+        assert!((w.done[1].amount - 0.05).abs() < 1e-12);
+    }
+}
