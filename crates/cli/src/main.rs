@@ -412,7 +412,8 @@ fn verify_axis(campaign: Campaign) -> Result<(), String> {
         return Err("--cases and --runs are both 0: nothing to check".into());
     }
     let start = std::time::Instant::now();
-    let bar = indicatif::ProgressBar::new(campaign.cases + campaign.runs);
+    // The runs come twice: alone, and with a joint range and a speed limit.
+    let bar = indicatif::ProgressBar::new(campaign.cases + 2 * campaign.runs);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cases and runs, {eta} left")
             .expect("a valid template"),
@@ -421,8 +422,9 @@ fn verify_axis(campaign: Campaign) -> Result<(), String> {
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
     println!(
-        "oaca verify axis: {} cases and {} runs, seed {}, {} threads, {seconds:.1} s",
+        "oaca verify axis: {} cases, {} runs and {} runs with joint limits, seed {}, {} threads, {seconds:.1} s",
         campaign.cases,
+        campaign.runs,
         campaign.runs,
         campaign.seed,
         rayon::current_num_threads(),

@@ -157,13 +157,13 @@ fn a_good_run_writes_its_files() {
     let header = csv.lines().next().unwrap();
     assert_eq!(
         header,
-        "t,q1,q2,dq1,dq2,q1_ref,q2_ref,x,y,x_ref,y_ref,tau1,tau2,law1,law2"
+        "t,q1,q2,dq1,dq2,q1_ref,q2_ref,x,y,x_ref,y_ref,tau1,tau2,tau_cmd1,tau_cmd2,law1,law2"
     );
     assert_eq!(csv.lines().count(), 1 + 501);
     let laws = ["pd", "cea", "stop", "saturated"];
     for line in csv.lines().skip(1) {
         let fields: Vec<_> = line.split(',').collect();
-        assert!(fields[13..].iter().all(|l| laws.contains(l)), "{line}");
+        assert!(fields[15..].iter().all(|l| laws.contains(l)), "{line}");
     }
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap(),
@@ -670,6 +670,9 @@ fn verify_axis_reports_every_stratum_and_no_violation() {
         "extreme-magnitudes",
         "uncovered",
         "with-tolerance",
+        "limit-behind",
+        "limit-at-target",
+        "speed-limit",
     ] {
         assert!(
             text.contains(&format!("  {stratum} ")),

@@ -7,24 +7,38 @@ use crate::report::Document;
 use crate::run::{posture_gravity, RunOutput};
 use std::path::Path;
 
-/// The reference of each robot: steps with a jump just ahead of the arm (Fig. 10 for the
-/// two-link arm), and the payload it is asked to carry unknowingly (kg).
-pub const ROBOTS: [(&str, &str, f64); 3] = [
-    (
-        "two-link",
-        include_str!("../../../examples/fig10_discontinuous.toml"),
-        20.0,
-    ),
-    (
-        "ur5",
-        include_str!("../../../examples/ur5_joint_steps.toml"),
-        5.0,
-    ),
-    (
-        "panda",
-        include_str!("../../../examples/panda_joint_steps.toml"),
-        3.0,
-    ),
+/// One arm of the study.
+pub struct Arm {
+    pub name: &'static str,
+    /// Its config: steps with a jump just ahead of the arm (Fig. 10 for the two-link arm).
+    pub config: &'static str,
+    /// The URDF the config names, carried by the program so that it runs from anywhere.
+    pub urdf: Option<&'static str>,
+    /// The payload it carries without knowing (kg).
+    pub payload: f64,
+}
+
+pub const ROBOTS: [Arm; 3] = [
+    Arm {
+        name: "two-link",
+        config: include_str!("../../../examples/fig10_discontinuous.toml"),
+        urdf: None,
+        payload: 20.0,
+    },
+    Arm {
+        name: "ur5",
+        config: include_str!("../../../examples/ur5_joint_steps.toml"),
+        urdf: Some(include_str!(
+            "../../../crates/dynamics/tests/urdf/ur5_robot.urdf"
+        )),
+        payload: 5.0,
+    },
+    Arm {
+        name: "panda",
+        config: include_str!("../../../examples/panda_joint_steps.toml"),
+        urdf: Some(include_str!("../../../crates/dynamics/tests/urdf/panda.urdf")),
+        payload: 3.0,
+    },
 ];
 
 pub const KINDS: [ControllerKind; 3] = [
@@ -88,17 +102,19 @@ pub struct Planned {
     pub experiment: Experiment,
 }
 
-fn base(text: &str) -> Result<Experiment, ConfigError> {
-    Experiment::from_toml(text, Path::new("examples"))
+fn base(arm: &Arm) -> Result<Experiment, ConfigError> {
+    let mut e = Experiment::from_toml(arm.config, Path::new("examples"))?;
+    e.robot.urdf_text = arm.urdf;
+    Ok(e)
 }
 
 /// The runs that give PD's peak commanded torque, one per robot.
 pub fn calibration() -> Result<Vec<Experiment>, ConfigError> {
     ROBOTS
         .iter()
-        .map(|(name, text, _)| {
-            let mut e = base(text)?;
-            e.name = format!("beyond-{name}-calibration");
+        .map(|arm| {
+            let mut e = base(arm)?;
+            e.name = format!("beyond-{}-calibration", arm.name);
             e.controller.kind = ControllerKind::Pd;
             Ok(e)
         })
@@ -108,8 +124,8 @@ pub fn calibration() -> Result<Vec<Experiment>, ConfigError> {
 /// Every run, from PD's peak commanded torque per robot (from [`calibration`]).
 pub fn plan(pd_peaks: &[Vec<f64>]) -> Result<Vec<Planned>, ConfigError> {
     let mut all = Vec::new();
-    for ((robot, text, payload), peak) in ROBOTS.iter().zip(pd_peaks) {
-        let exp = base(text)?;
+    for (arm, peak) in ROBOTS.iter().zip(pd_peaks) {
+        let (robot, exp) = (arm.name, base(arm)?);
         let gravity = posture_gravity(&exp)?;
         let mut cases = vec![Case::Nominal];
         cases.extend(TORQUE_SHARES.iter().map(|&s| Case::Torque(s)));
@@ -130,7 +146,7 @@ pub fn plan(pd_peaks: &[Vec<f64>]) -> Result<Vec<Planned>, ConfigError> {
                     e.limits.torque = Some(LimitSource::Values(limit));
                 }
                 Case::BeyondLimits => e.limits.position = Some(beyond_limits(&e)),
-                Case::Payload => e.plant.payload = *payload,
+                Case::Payload => e.plant.payload = arm.payload,
                 Case::Mass(s) => e.plant.mass_scale = Some(s),
             }
             for kind in KINDS {
@@ -325,7 +341,7 @@ pub fn report(d: &mut Document, planned: &[Planned], results: &[RunOutput]) {
             .map(|(g, met, seen)| vec![g, if met { "yes" } else { "**no**" }.into(), seen])
             .collect(),
     );
-    for (robot, _, _) in ROBOTS {
+    for robot in ROBOTS.map(|a| a.name) {
         d.h(2, robot);
         let rows = runs
             .iter()

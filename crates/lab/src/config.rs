@@ -69,6 +69,10 @@ pub struct RobotConfig {
     pub model: Option<RobotModel>,
     /// A URDF file (relative to the config file).
     pub urdf: Option<PathBuf>,
+    /// The URDF's text, when the program carries it (`oaca paper` runs from anywhere):
+    /// read instead of the file `urdf` names.
+    #[serde(skip)]
+    pub urdf_text: Option<&'static str>,
     /// URDF only: the link that carries the tool point (default: the last link).
     pub tool: Option<String>,
     /// URDF only: the tool point in that link's frame (m).

@@ -55,7 +55,11 @@ impl Arm {
                 let bad = |e: oaca_dynamics::ModelError| {
                     ConfigError::new("robot.urdf", format!("{}: {e}", path.display()))
                 };
-                let mut model = Model::from_urdf_file(path).map_err(bad)?;
+                let mut model = match r.urdf_text {
+                    Some(text) => Model::from_urdf_str(text),
+                    None => Model::from_urdf_file(path),
+                }
+                .map_err(bad)?;
                 model
                     .set_gravity(
                         r.gravity

@@ -66,8 +66,10 @@ struct Keeper {
     /// What each joint's law asks for this period (the box's shape).
     need: Vec<f64>,
     torque_box: TorqueBox,
-    /// The joint accelerations this period may command, per joint.
+    /// Per joint, the accelerations the torque box allows this period (what OACA plans
+    /// its stops with), and those of them that keep the joint viable (what is commanded).
     reach: Vec<Reach>,
+    viable: Vec<Reach>,
 }
 
 /// Computed torque on the controller's own model of the robot (which may differ from
@@ -160,9 +162,11 @@ impl<R: Robot> ComputedTorque<R> {
     /// - each joint stays able to stop before its position limits within its velocity
     ///   limit ([`JointRange::viable`]), braking with what the box allows less `margin`.
     ///
-    /// In joint space OACA plans its stops inside these bounds, so the no-overshoot
-    /// guarantee holds with them. In task space the joint accelerations are clamped to
-    /// them after the task law, which keeps the limits but not the task's guarantee.
+    /// In joint space OACA plans its stops with the box, and its command is then clamped
+    /// to the viable accelerations; from a state both can keep, the clamp stays within
+    /// the accelerations that keep the target's guarantee (`docs/guarantee.md` §11). In
+    /// task space the joint accelerations are clamped after the task law, which keeps the
+    /// limits but not the task's guarantee.
     /// Needs [`with_period`](Self::with_period) first. Torque limits must be all finite
     /// or all infinite.
     pub fn with_limits(mut self, limits: &Limits, margin: f64) -> Result<Self, String> {
@@ -195,6 +199,7 @@ impl<R: Robot> ComputedTorque<R> {
             need: vec![0.0; dof],
             torque_box: TorqueBox::new(dof, self.period),
             reach: vec![Reach::UNBOUNDED; dof],
+            viable: vec![Reach::UNBOUNDED; dof],
         });
         Ok(self)
     }
@@ -269,20 +274,18 @@ impl<R: Robot> ComputedTorque<R> {
         }
         match self.space {
             Space::Joint => self.qdd.copy_from_slice(&self.axis_acc),
-            Space::Task => {
-                self.task_space_qdd(q, dq)?;
-                if let Some(k) = &self.keeper {
-                    for (qdd, reach) in self.qdd.iter_mut().zip(&k.reach) {
-                        *qdd = reach.clamp(*qdd);
-                    }
-                }
+            Space::Task => self.task_space_qdd(q, dq)?,
+        }
+        if let Some(k) = &self.keeper {
+            for (qdd, viable) in self.qdd.iter_mut().zip(&k.viable) {
+                *qdd = viable.clamp(*qdd);
             }
         }
         Ok(())
     }
 
-    /// The joint accelerations this period may command: the torque box, narrowed to what
-    /// keeps each joint viable. The box is shaped by what the law asks for: in joint space
+    /// The joint accelerations this period may command: the torque box, and within it
+    /// what keeps each joint viable. The box is shaped by what the law asks for: in joint space
     /// the stateless law's command on each axis, in task space the last joint
     /// accelerations.
     fn reach(&mut self, q: &[f64], dq: &[f64], acc: &[f64]) {
@@ -313,7 +316,7 @@ impl<R: Robot> ComputedTorque<R> {
             None => k.reach.fill(Reach::UNBOUNDED),
         }
         for i in 0..q.len() {
-            k.reach[i] = k.ranges[i].viable(q[i], dq[i], k.reach[i]);
+            k.viable[i] = k.ranges[i].viable(q[i], dq[i], k.reach[i]);
         }
     }
 

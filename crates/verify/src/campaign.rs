@@ -2,6 +2,7 @@
 //! seed whatever the number of threads.
 
 use crate::check::{full_run, one_period, Outcome, RunLimits, Violation};
+use crate::limits::{draw_limited, limited_run, Edge};
 use crate::strata::{draw, Case, Ranges, Stratum, Unit};
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -100,8 +101,11 @@ pub struct Report {
     pub campaign: Campaign,
     pub cases: Vec<Tally>,
     pub runs: Vec<Tally>,
-    /// Wall time of the cases and of the runs (s).
-    pub seconds: (f64, f64),
+    /// Full runs with a joint range and a speed limit besides the target, as many as
+    /// `runs`; the starts neither can keep are not counted.
+    pub limited: Vec<Tally>,
+    /// Wall time of the cases, of the runs and of the limited runs (s).
+    pub seconds: (f64, f64, f64),
 }
 
 impl Report {
@@ -109,6 +113,7 @@ impl Report {
         self.cases
             .iter()
             .chain(&self.runs)
+            .chain(&self.limited)
             .map(|t| t.violations)
             .sum()
     }
@@ -116,12 +121,8 @@ impl Report {
 
 const TOLERANCE_LABEL: &str = "with-tolerance";
 
-fn tallies(with_tolerance: bool) -> Vec<Tally> {
-    let mut v: Vec<Tally> = Stratum::ALL.iter().map(|s| Tally::new(s.name())).collect();
-    if with_tolerance {
-        v.push(Tally::new(TOLERANCE_LABEL));
-    }
-    v
+fn tallies(labels: &[&'static str]) -> Vec<Tally> {
+    labels.iter().map(|&l| Tally::new(l)).collect()
 }
 
 fn merge_all(mut a: Vec<Tally>, b: Vec<Tally>) -> Vec<Tally> {
@@ -144,16 +145,18 @@ fn stratum_of(index: u64) -> Stratum {
     Stratum::ALL[(index % Stratum::ALL.len() as u64) as usize]
 }
 
-/// One checked case or run: the tally it goes to, the case, its outcome and its length.
-type Checked = (usize, Case, Outcome, u64);
+/// One checked case or run: the tally it goes to, the case, its outcome and its length;
+/// `None` for a start outside what is checked.
+type Checked = Option<(usize, Case, Outcome, u64)>;
 
 /// `count` items in chunks of `per_chunk` on all cores, each chunk with its own generator
-/// of `stream`. `item` checks the `index`-th item and says which tally it goes to.
+/// of `stream`. `item` checks the `index`-th item and says which tally (of `labels`) it
+/// goes to.
 fn tally_in_parallel(
     seed: u64,
     stream: u64,
     (count, per_chunk): (u64, u64),
-    with_tolerance: bool,
+    labels: &[&'static str],
     progress: &(dyn Fn(u64) + Sync),
     item: &(dyn Fn(u64, &mut Xoshiro256PlusPlus) -> Checked + Sync),
 ) -> Vec<Tally> {
@@ -161,42 +164,46 @@ fn tally_in_parallel(
         .into_par_iter()
         .map(|chunk| {
             let mut rng = generator(seed, stream, chunk);
-            let mut t = tallies(with_tolerance);
+            let mut t = tallies(labels);
             let start = chunk * per_chunk;
             let end = (start + per_chunk).min(count);
             for index in start..end {
-                let (slot, case, outcome, periods) = item(index, &mut rng);
-                t[slot].add(&case, &outcome, periods);
+                if let Some((slot, case, outcome, periods)) = item(index, &mut rng) {
+                    t[slot].add(&case, &outcome, periods);
+                }
             }
             progress(end - start);
             t
         })
-        .reduce(|| tallies(with_tolerance), merge_all)
+        .reduce(|| tallies(labels), merge_all)
 }
 
 /// Runs the campaign. `progress` is called with the number of cases and runs finished
 /// since its last call (from any thread).
 pub fn run(campaign: Campaign, progress: &(dyn Fn(u64) + Sync)) -> Report {
+    let strata: Vec<&'static str> = Stratum::ALL.iter().map(|s| s.name()).collect();
     let start = std::time::Instant::now();
     let cases = tally_in_parallel(
         campaign.seed,
         0,
         (campaign.cases, CASES_PER_CHUNK),
-        false,
+        &strata,
         progress,
         &|index, rng| {
             let stratum = stratum_of(index);
             let case = draw(stratum, rng, &Ranges::CASES);
-            (stratum as usize, case, one_period(&case), 1)
+            Some((stratum as usize, case, one_period(&case), 1))
         },
     );
     let cases_seconds = start.elapsed().as_secs_f64();
     let start = std::time::Instant::now();
+    let mut with_box = strata.clone();
+    with_box.push(TOLERANCE_LABEL);
     let runs = tally_in_parallel(
         campaign.seed,
         1,
         (campaign.runs, RUNS_PER_CHUNK),
-        true,
+        &with_box,
         progress,
         &|index, rng| {
             let stratum = stratum_of(index / TOLERANCE_EVERY);
@@ -216,14 +223,31 @@ pub fn run(campaign: Campaign, progress: &(dyn Fn(u64) + Sync)) -> Report {
             } else {
                 stratum as usize
             };
-            (slot, case, run.outcome, run.periods)
+            Some((slot, case, run.outcome, run.periods))
+        },
+    );
+    let runs_seconds = start.elapsed().as_secs_f64();
+    let start = std::time::Instant::now();
+    let edges: Vec<&'static str> = Edge::ALL.iter().map(|e| e.name()).collect();
+    let limited = tally_in_parallel(
+        campaign.seed,
+        2,
+        (campaign.runs, RUNS_PER_CHUNK),
+        &edges,
+        progress,
+        &|index, rng| {
+            let edge = Edge::ALL[(index % Edge::ALL.len() as u64) as usize];
+            let case = draw_limited(edge, rng);
+            let (outcome, periods) = limited_run(&case, MAX_RUN_PERIODS)?;
+            Some((edge as usize, case.case, outcome, periods))
         },
     );
     Report {
         campaign,
         cases,
         runs,
-        seconds: (cases_seconds, start.elapsed().as_secs_f64()),
+        limited,
+        seconds: (cases_seconds, runs_seconds, start.elapsed().as_secs_f64()),
     }
 }
 
@@ -263,7 +287,7 @@ impl fmt::Display for Report {
             }
             Ok(())
         };
-        let (cases, runs) = self.seconds;
+        let (cases, runs, limited) = self.seconds;
         table(
             f,
             &format!(
@@ -278,6 +302,12 @@ impl fmt::Display for Report {
                 f,
                 &format!("full runs, relative to s (the largest |e| before the approach starts): {runs:.1} s"),
                 &self.runs,
+                true,
+            )?;
+            table(
+                f,
+                &format!("full runs with a joint range and a speed limit (crossing: of the target or the range, relative to s): {limited:.1} s"),
+                &self.limited,
                 true,
             )?;
         }

@@ -23,6 +23,8 @@ pub enum Violation {
     NotLeastCrossing,
     /// A full run had not converged by its cap.
     NotConverged,
+    /// A joint left its position range, or exceeded its speed limit at a sample.
+    Limit,
 }
 
 impl Violation {
@@ -35,6 +37,7 @@ impl Violation {
             Violation::Saturated => "saturated-from-S",
             Violation::NotLeastCrossing => "not-least-crossing",
             Violation::NotConverged => "not-converged",
+            Violation::Limit => "limit",
         }
     }
 }
