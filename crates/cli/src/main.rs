@@ -97,6 +97,15 @@ enum VerifyCommand {
     /// The law on a full arm with the exact model: starts inside the region and target
     /// jumps ahead of the moving arm, checked per joint and stretch at every RK4 substep.
     Arm(VerifyArmArgs),
+    /// What OACA's margin buys: one axis whose plant brakes short of the command, the
+    /// worst crossing for each margin, shortfall and α h, against δ = 2 ρ A h².
+    Margin {
+        /// Starts per row.
+        #[arg(long, default_value_t = 200)]
+        starts: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
 }
 
 #[derive(clap::Args)]
@@ -172,6 +181,7 @@ fn main() -> ExitCode {
             verify_axis(Campaign { cases, runs, seed })
         }
         Command::Verify(VerifyCommand::Arm(args)) => verify_arm(&args),
+        Command::Verify(VerifyCommand::Margin { starts, seed }) => verify_margin(starts, seed),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -404,6 +414,38 @@ fn axis(args: &AxisArgs) -> Result<(), String> {
         // A reader that stops early (`| head`) is not an error.
         Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(format!("writing: {e}")),
         _ => Ok(()),
+    }
+}
+
+fn verify_margin(starts: usize, seed: u64) -> Result<(), String> {
+    if starts == 0 {
+        return Err("--starts must be at least 1".into());
+    }
+    let rows = oaca_verify::margin::study(starts, seed);
+    println!("oaca verify margin: {starts} starts per row, seed {seed}; a plant that realises (1 - rho) of the command");
+    println!("  worst crossing / e0 over all starts and over those the margin can plan, and delta / e0 = 2 rho A h^2 / e0 where the margin covers rho");
+    println!(
+        "  {:>7} {:>6} {:>6} {:>12} {:>12} {:>12}",
+        "alpha h", "margin", "rho", "all", "planned", "delta"
+    );
+    for r in &rows {
+        println!(
+            "  {:>7} {:>6} {:>6} {:>12.3e} {:>12.3e} {:>12}{}",
+            r.alpha_period,
+            r.margin,
+            r.shortfall,
+            r.worst,
+            r.worst_planned,
+            r.allowed.map(|a| format!("{a:.3e}")).unwrap_or("-".into()),
+            if r.within() { "" } else { "  OVER" }
+        );
+    }
+    let over = rows.iter().filter(|r| !r.within()).count();
+    if over == 0 {
+        println!("every row the margin covers is within delta");
+        Ok(())
+    } else {
+        Err(format!("{over} rows over delta"))
     }
 }
 

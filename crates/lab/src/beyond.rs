@@ -36,7 +36,9 @@ pub const ROBOTS: [Arm; 3] = [
     Arm {
         name: "panda",
         config: include_str!("../../../examples/panda_joint_steps.toml"),
-        urdf: Some(include_str!("../../../crates/dynamics/tests/urdf/panda.urdf")),
+        urdf: Some(include_str!(
+            "../../../crates/dynamics/tests/urdf/panda.urdf"
+        )),
         payload: 3.0,
     },
 ];

@@ -28,11 +28,27 @@ fn the_ur5_keeps_every_limit_at_a_quarter_of_pds_torque() {
         let m = &r.metrics;
         let name = p.case.name();
         assert!(r.failure.is_none(), "{name}: {:?}", r.failure);
-        assert!(r.record.violations.is_empty(), "{name}: {:?}", r.record.violations);
-        assert!(m.command_over_limit <= 1.0, "{name}: {}", m.command_over_limit);
+        assert!(
+            r.record.violations.is_empty(),
+            "{name}: {:?}",
+            r.record.violations
+        );
+        assert!(
+            m.command_over_limit <= 1.0,
+            "{name}: {}",
+            m.command_over_limit
+        );
         // Every stop here is feasible within the torque box: no crossing beyond the floor.
-        assert!(worst(&m.joint.overshoot) <= FLOOR, "{name}: {:?}", m.joint.overshoot);
-        assert!(worst(&m.joint.growth) <= FLOOR, "{name}: {:?}", m.joint.growth);
+        assert!(
+            worst(&m.joint.overshoot) <= FLOOR,
+            "{name}: {:?}",
+            m.joint.overshoot
+        );
+        assert!(
+            worst(&m.joint.growth) <= FLOOR,
+            "{name}: {:?}",
+            m.joint.growth
+        );
     }
 }
 
@@ -87,7 +103,10 @@ fn limits_come_from_the_urdf_unless_given() {
     let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     let exp = Experiment::from_toml(&text, &base).unwrap();
     let r = run(&exp).unwrap();
-    assert_eq!(r.record.limits.torque, [150.0, 150.0, 150.0, 28.0, 28.0, 28.0]);
+    assert_eq!(
+        r.record.limits.torque,
+        [150.0, 150.0, 150.0, 28.0, 28.0, 28.0]
+    );
     assert_eq!(r.record.limits.velocity, [3.15, 3.15, 3.15, 3.2, 3.2, 3.2]);
     assert!((r.record.limits.upper[2] - std::f64::consts::PI).abs() < 1e-9);
     let mut none = exp.clone();

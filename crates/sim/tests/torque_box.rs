@@ -76,10 +76,24 @@ fn a_need_within_reach_is_granted_and_a_joint_at_rest_may_start() {
     let torque = [100.0, 100.0];
     let mut out = [Reach::UNBOUNDED; 2];
     let mut boxed = TorqueBox::new(2, 1e-3);
-    boxed.compute(&b, &[0.0, 0.0], &[80.0, 80.0], &[0.0, 1.0], &torque, &mut out);
+    boxed.compute(
+        &b,
+        &[0.0, 0.0],
+        &[80.0, 80.0],
+        &[0.0, 1.0],
+        &torque,
+        &mut out,
+    );
     assert!(out[0].upper >= 80.0 - 1e-9, "{out:?}");
     let floor = out[0].lower.abs();
     assert!((out[1].upper - floor).abs() < 1e-9, "{out:?}");
-    boxed.compute(&b, &[0.0, 0.0], &[80.0, -80.0], &[0.0, 1.0], &torque, &mut out);
+    boxed.compute(
+        &b,
+        &[0.0, 0.0],
+        &[80.0, -80.0],
+        &[0.0, 1.0],
+        &torque,
+        &mut out,
+    );
     assert!(out[1].lower <= -80.0 + 1e-9, "{out:?}");
 }

@@ -14,6 +14,7 @@ pub mod axis;
 pub mod campaign;
 pub mod check;
 pub mod limits;
+pub mod margin;
 pub mod spec;
 pub mod strata;
 mod track;

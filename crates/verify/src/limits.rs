@@ -78,7 +78,11 @@ pub fn draw_limited(edge: Edge, u: &mut impl Unit) -> LimitedCase {
     let mut case = draw(stratum, u, &Ranges::RUNS);
     if edge == Edge::Behind && (case.e == 0.0 || case.e * case.de <= 0.0) {
         // At rest or at zero: away from the target, up to 10 |e| per period.
-        let e = if case.e == 0.0 { case.de.abs().max(1.0) * case.period } else { case.e };
+        let e = if case.e == 0.0 {
+            case.de.abs().max(1.0) * case.period
+        } else {
+            case.e
+        };
         case.e = e;
         // Within 10³ periods of braking at the bound, as the strata's runs are.
         let rate = (e.abs() * log_uniform(u, 1e-3, 10.0) / case.period)
@@ -86,11 +90,7 @@ pub fn draw_limited(edge: Edge, u: &mut impl Unit) -> LimitedCase {
         case.de = e.signum() * rate;
     }
     let (q, dq) = (-case.e, -case.de);
-    let margin = if u.unit() < 0.5 {
-        0.0
-    } else {
-        0.5 * u.unit()
-    };
+    let margin = if u.unit() < 0.5 { 0.0 } else { 0.5 * u.unit() };
     let span = q.abs() + dq.abs() * case.period;
     let mut velocity = f64::INFINITY;
     let (lower, upper) = match edge {
@@ -161,7 +161,9 @@ pub fn limited_run(c: &LimitedCase, max_periods: u64) -> Option<(Outcome, u64)> 
     let mut periods = 0;
     while periods < max_periods && !track.converged(e, de, h) {
         let joint = range.viable(-e, -de, reach);
-        let a = joint.mirrored(0.0).clamp(axis.update(e, de).error_acceleration);
+        let a = joint
+            .mirrored(0.0)
+            .clamp(axis.update(e, de).error_acceleration);
         command_ok &= a.is_finite() && a.abs() <= bound;
         // The joint's extremes inside the period: the ends and the turning point.
         let (q, dq, qdd) = (-e, -de, -a);
