@@ -335,6 +335,26 @@ pub fn report(d: &mut Document, planned: &[Planned], results: &[RunOutput]) {
         TORQUE_SHARES.iter().map(|s| format!("{:.0}%", 100.0 * s)).collect::<Vec<_>>().join(" and "),
         MASS_SCALES.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(" and "),
     ));
+    let find = |robot: &str, case: &Case, kind: ControllerKind| {
+        runs.iter()
+            .find(|(p, r)| {
+                p.robot == robot && p.case == *case && r.experiment.controller.kind == kind
+            })
+            .map(|(_, r)| &r.metrics)
+    };
+    if let (Some(o), Some(p)) = (
+        find("ur5", &Case::Nominal, ControllerKind::Oaca),
+        find("ur5", &Case::Nominal, ControllerKind::Pd),
+    ) {
+        let mean = |m: &crate::metrics::RunMetrics| {
+            m.joint.mae.iter().sum::<f64>() / m.joint.mae.len() as f64
+        };
+        d.p(format!(
+            "**What the UR5's own limits change.** On its joint steps PD asks for {} N m on the shoulder pan joint, {:.1}× its 150 N m limit, and the plant clips it. Clipped, PD overshoots by {} rad and exceeds a speed limit by {} rad/s. OACA stays within every limit (largest |τ_cmd|/τ_max {}), with no crossing beyond {} rad. The price is time: its mean MAE is {} rad against PD's {} rad.",
+            f(p.peak_command[0]), p.command_over_limit, f(worst(&p.joint.overshoot)), f(p.velocity_violation),
+            f(o.command_over_limit), f(worst(&o.joint.overshoot)), f(mean(o)), f(mean(p)),
+        ));
+    }
     d.h(2, "Goals");
     d.table(
         &["goal", "met", "seen"],

@@ -52,6 +52,7 @@ fn the_ur5_keeps_every_limit_at_a_quarter_of_pds_torque() {
     }
 }
 
+/// A ramp of 1 rad/s on θ1 to 1.3 rad, beyond its upper limit of 0.8 rad.
 const STEP_BEYOND: &str = r#"
 name = "beyond-upper"
 duration = 3.0
@@ -64,8 +65,8 @@ velocity = [2.0, 2.0]
 [trajectory]
 kind = "waypoints"
 space = "joint"
-interpolation = "hold"
-points = [[0.0, 0.3, 1.0], [0.5, 1.1, 1.0]]
+interpolation = "linear"
+points = [[0.0, 0.3, 1.0], [1.0, 1.3, 1.0], [3.0, 1.3, 1.0]]
 "#;
 
 #[test]
@@ -79,9 +80,9 @@ fn a_reference_beyond_the_upper_limit_stops_the_joint_at_the_limit() {
     // At rest on the limit, to the reserve OACA keeps from it.
     let last = *q1.last().unwrap();
     assert!((0.8 - last).abs() <= 2e-5, "{last}");
-    assert!((r.metrics.reference_beyond - 0.3).abs() < 1e-12);
-    // PD, only clipped, follows the clamped reference past the limit: a verdict, not an
-    // error.
+    assert!((r.metrics.reference_beyond - 0.5).abs() < 1e-9);
+    // PD, only clipped, tracks the ramp and runs past the limit where the clamped
+    // reference stops short: a verdict, not an error.
     let mut pd = exp.clone();
     pd.controller.kind = ControllerKind::Pd;
     let r = run(&pd).unwrap();

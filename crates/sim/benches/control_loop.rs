@@ -7,7 +7,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use oaca_control::{Law, Oaca, OacaAxis};
 use oaca_dynamics::UrdfRobot;
 use oaca_robot::TwoLinkArm;
-use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Output, Plant, Reference, Space};
+use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Limits, Output, Plant, Reference, Space};
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
@@ -120,6 +120,31 @@ fn benches(c: &mut Criterion) {
     g.bench_function("oaca joint update", |b| {
         b.iter(|| {
             ctl.update(black_box(&q), black_box(&dq), &reference, &mut out)
+                .unwrap()
+        })
+    });
+    // With the URDF's limits: the torque box (mass matrix and free acceleration at
+    // mid-period), each joint's viable accelerations, and the margin.
+    let limits = Limits {
+        torque: vec![150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
+        lower: vec![-6.28; 6],
+        upper: vec![6.28; 6],
+        velocity: vec![3.15, 3.15, 3.15, 3.2, 3.2, 3.2],
+    };
+    let mut limited = ComputedTorque::new(
+        "oaca",
+        ur5(),
+        Space::Joint,
+        ErrorLaw::oaca([law.with_margin(0.2).unwrap(); 6]),
+    )
+    .unwrap()
+    .with_period(h)
+    .with_limits(&limits, 0.2)
+    .unwrap();
+    g.bench_function("oaca joint update, URDF limits", |b| {
+        b.iter(|| {
+            limited
+                .update(black_box(&q), black_box(&dq), &reference, &mut out)
                 .unwrap()
         })
     });

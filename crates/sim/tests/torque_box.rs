@@ -7,8 +7,8 @@ use oaca_control::Reach;
 use oaca_sim::TorqueBox;
 use proptest::prelude::*;
 
-/// A symmetric positive definite `B = L Lᵀ + ε I` from `n(n+1)/2` entries of `L`, with
-/// rows scaled over six decades.
+/// A symmetric positive definite `B = L Lᵀ + 1e-9 tr(L Lᵀ) I` from `n(n+1)/2` entries of
+/// `L`, with rows scaled over six decades: coupled, and as near singular as 1e-9 allows.
 fn mass_matrix(n: usize, entries: &[f64], spread: &[f64]) -> DMatrix<f64> {
     let mut l = DMatrix::zeros(n, n);
     let mut k = 0;
@@ -22,7 +22,9 @@ fn mass_matrix(n: usize, entries: &[f64], spread: &[f64]) -> DMatrix<f64> {
             l[(i, j)] *= scale;
         }
     }
-    &l * l.transpose() + DMatrix::identity(n, n) * 1e-9
+    let llt = &l * l.transpose();
+    let ridge = 1e-9 * llt.trace().max(f64::MIN_POSITIVE);
+    llt + DMatrix::identity(n, n) * ridge
 }
 
 proptest! {
@@ -43,8 +45,8 @@ proptest! {
         // Biases from 0 to twice the limit, either sign: a box must hold the arm's weight,
         // or, where the limits cannot, move its centre.
         let bias: Vec<f64> = (0..n).map(|i| bias_share[i] * torque[i]).collect();
-        let Some(lu) = b.clone().cholesky() else { return Ok(()) };
-        let free: Vec<f64> = lu.solve(&DVector::from_column_slice(&bias)).iter().map(|v| -v).collect();
+        let chol = b.clone().cholesky().expect("positive definite by construction");
+        let free: Vec<f64> = chol.solve(&DVector::from_column_slice(&bias)).iter().map(|v| -v).collect();
         let mut out = vec![Reach::UNBOUNDED; n];
         TorqueBox::new(n, 1e-3).compute(&b, &free, &need[..n], &velocity[..n], torque, &mut out);
         for r in &out {

@@ -1,0 +1,85 @@
+//! The control loop does not allocate: OACA's update on the UR5, without and with its
+//! limits, in joint and task space, under a counting global allocator (per thread).
+
+use oaca_control::Oaca;
+use oaca_dynamics::UrdfRobot;
+use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Limits, Output, Plant, Reference, Space};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
+
+#[test]
+fn oaca_with_its_limits_does_not_allocate() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../dynamics/tests/urdf/ur5_robot.urdf"
+    );
+    let ur5 = || UrdfRobot::from_urdf_file(urdf).unwrap();
+    let h = 1e-3;
+    let law = Oaca::new(30.0, h).unwrap().with_margin(0.2).unwrap();
+    let limits = Limits {
+        torque: vec![150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
+        lower: vec![-6.28; 6],
+        upper: vec![6.28; 6],
+        velocity: vec![3.15, 3.15, 3.15, 3.2, 3.2, 3.2],
+    };
+    let q = [0.3, -1.2, 1.4, -1.6, -1.5, 0.2];
+    let dq = [0.5, -0.4, 0.8, 0.3, -0.6, 1.0];
+    let pos = [0.35, -1.15, 1.38, -1.58, -1.52, 0.25];
+    let zero = [0.0; 6];
+    let joint = Reference {
+        pos: &pos,
+        vel: &zero,
+        acc: &zero,
+    };
+    let (x, v3, a3) = ([0.4, 0.1, 0.5], [0.0; 3], [0.0; 3]);
+    let task = Reference {
+        pos: &x,
+        vel: &v3,
+        acc: &a3,
+    };
+    let mut plant = Plant::new(ur5());
+    for (space, axes, reference, with_limits) in [
+        (Space::Joint, 6, &joint, false),
+        (Space::Joint, 6, &joint, true),
+        (Space::Task, 3, &task, true),
+    ] {
+        let mut ctl = ComputedTorque::new("oaca", ur5(), space, ErrorLaw::oaca(vec![law; axes]))
+            .unwrap()
+            .with_period(h);
+        if with_limits {
+            ctl = ctl.with_limits(&limits, 0.2).unwrap();
+        }
+        let mut out = Output::new(6, axes);
+        let (mut q, mut dq) = (q, dq);
+        let before = allocations();
+        for _ in 0..3 {
+            ctl.update(&q, &dq, reference, &mut out).unwrap();
+            plant.step(&mut q, &mut dq, &out.tau, h);
+        }
+        assert_eq!(allocations() - before, 0, "{space:?}, limits {with_limits}");
+    }
+}
