@@ -1,18 +1,21 @@
 //! Fuzzes `Oaca` and `OacaAxis` for every finite input.
 //!
-//! Input: `alpha, period, bound, tolerance` then up to 16 states `(e, de)`, each from 8
-//! bytes. A value is either the raw `f64` bit pattern (every finite value, subnormals,
+//! Input: `alpha, period, bound, tolerance, margin, reach lower, reach upper` then up to 16
+//! states `(e, de)`, each from 8 bytes. A value is either the raw `f64` bit pattern (every finite value, subnormals,
 //! NaN, ±inf) or, when its first byte is odd, `±(1 + m) 10^k` with `k` from −320 to 310:
 //! magnitudes the law must survive are reached in a few mutations, not by luck. Asserts:
 //! - each constructor step (`new`, `with_accel_bound`, `with_position_tolerance`)
 //!   succeeds exactly when its parameters are valid;
 //! - for every finite state, the stateless `Oaca::update` and the stateful
 //!   `OacaAxis::update` (fed the states in order) return a finite error acceleration
-//!   with `|a| <= bound`, and never panic. Non-finite states are skipped.
+//!   with `|a| <= bound`, and never panic. Non-finite states are skipped;
+//! - with a margin and a finite reach `lower <= upper` (from torque limits, say),
+//!   `update_within` stays within both the reach and the bound, and a joint range around
+//!   the state gives `JointRange::viable` intervals that are ordered and inside the reach.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use oaca_control::{Oaca, OacaAxis, MAX_ALPHA_PERIOD};
+use oaca_control::{JointRange, Oaca, OacaAxis, Reach, MAX_ALPHA_PERIOD, MAX_MARGIN};
 
 const MAX_STATES: usize = 16;
 
@@ -22,6 +25,10 @@ fuzz_target!(|data: &[u8]| {
         .map(|b| value(b.try_into().unwrap()));
     let (Some(alpha), Some(period), Some(bound), Some(tol)) =
         (words.next(), words.next(), words.next(), words.next())
+    else {
+        return;
+    };
+    let (Some(margin), Some(lower), Some(upper)) = (words.next(), words.next(), words.next())
     else {
         return;
     };
@@ -45,6 +52,35 @@ fuzz_target!(|data: &[u8]| {
     let Ok(law) = law else { return };
 
     let states: Vec<f64> = words.take(2 * MAX_STATES).collect();
+    let hedged = law.with_margin(margin);
+    assert_eq!(hedged.is_ok(), (0.0..=MAX_MARGIN).contains(&margin), "with_margin({margin:e})");
+    let reach = (lower.is_finite() && upper.is_finite() && lower <= upper)
+        .then_some(Reach { lower, upper });
+    if let (Ok(hedged), Some(reach)) = (hedged, reach) {
+        let mut within = OacaAxis::new(hedged);
+        for state in states.chunks_exact(2) {
+            let (e, de) = (state[0], state[1]);
+            if !(e.is_finite() && de.is_finite()) {
+                continue;
+            }
+            let a = within.update_within(e, de, reach).error_acceleration;
+            let (lo, hi) = (reach.lower.max(-bound), reach.upper.min(bound));
+            assert!(
+                a.is_finite() && (lo > hi || (lo..=hi).contains(&a)),
+                "update_within -> {a:?} at ({e:?}, {de:?}), reach {reach:?}, bound {bound:?}"
+            );
+            // A joint at q = −e inside a range around it and the target.
+            let (q, dq) = (-e, -de);
+            let span = q.abs() + 1.0;
+            if let Ok(range) = JointRange::new(-span, span, dq.abs() + 1.0, period, margin) {
+                let v = range.viable(q, dq, reach);
+                assert!(
+                    v.lower <= v.upper && v.lower >= reach.lower && v.upper <= reach.upper,
+                    "viable -> {v:?} at ({q:?}, {dq:?}), reach {reach:?}"
+                );
+            }
+        }
+    }
     let mut axis = OacaAxis::new(law);
     for (i, state) in states.chunks_exact(2).enumerate() {
         let (e, de) = (state[0], state[1]);

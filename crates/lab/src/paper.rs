@@ -494,7 +494,7 @@ fn report(
         ],
         rows,
     );
-    d.p("Overshoot is the largest excursion past zero error, against the sign the error had at the start of each stretch of the reference (stretches are split at reference jumps). Settling is the time after which |e| stays within 2% of its value at t = 0. Each run's samples are in `runs/`, with columns `t,q1,q2,dq1,dq2,q1_ref,q2_ref,x,y,x_ref,y_ref,tau1,tau2,law1,law2` (law: the law each axis held over the period that starts at the sample).");
+    d.p("Overshoot is the largest excursion past zero error, against the sign the error had at the start of each stretch of the reference (stretches are split at reference jumps). Settling is the time after which |e| stays within 2% of its value at t = 0. Each run's samples are in `runs/`, with columns `t,q1,q2,dq1,dq2,q1_ref,q2_ref,x,y,x_ref,y_ref,tau1,tau2,tau_cmd1,tau_cmd2,law1,law2` (tau: the torque applied, tau_cmd: the controller's command before the plant clipped it; law: the law each axis held over the period that starts at the sample).");
     d
 }
 

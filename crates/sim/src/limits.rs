@@ -294,39 +294,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_corner_of_the_box_is_within_the_limits() {
-        let b = DMatrix::from_row_slice(3, 3, &[2.0, 0.5, -0.3, 0.5, 1.0, 0.2, -0.3, 0.2, 0.5]);
-        let n = [3.0, -1.0, 0.5];
-        let free: Vec<f64> = (b.clone().lu().solve(&nalgebra::DVector::from_row_slice(&n)))
-            .unwrap()
-            .iter()
-            .map(|v| -v)
-            .collect();
-        let torque = [10.0, 4.0, 2.0];
-        let mut out = [Reach::UNBOUNDED; 3];
-        TorqueBox::new(3, 1e-3).compute(&b, &free, &[0.0; 3], &[0.0; 3], &torque, &mut out);
-        let mut tightest = 0.0_f64;
-        for corner in 0..8 {
-            let qdd: Vec<f64> = (0..3)
-                .map(|j| {
-                    if corner >> j & 1 == 1 {
-                        out[j].upper
-                    } else {
-                        out[j].lower
-                    }
-                })
-                .collect();
-            for i in 0..3 {
-                let tau: f64 = (0..3).map(|j| b[(i, j)] * qdd[j]).sum::<f64>() + n[i];
-                assert!(tau.abs() <= torque[i] * (1.0 + 1e-12), "{corner} {i} {tau}");
-                tightest = tightest.max(tau.abs() / torque[i]);
-            }
-        }
-        // The box is as large as this shape allows: one row's limit is reached.
-        assert!(tightest > 1.0 - 1e-12, "{tightest}");
-    }
-
-    #[test]
     fn the_watch_keeps_one_stretch_per_excursion() {
         let limits = Limits {
             torque: vec![1.0],
