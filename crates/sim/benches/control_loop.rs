@@ -127,8 +127,8 @@ fn benches(c: &mut Criterion) {
     // mid-period), each joint's viable accelerations, and the margin.
     let limits = Limits {
         torque: vec![150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
-        lower: vec![-6.28; 6],
-        upper: vec![6.28; 6],
+        lower: vec![-std::f64::consts::TAU; 6],
+        upper: vec![std::f64::consts::TAU; 6],
         velocity: vec![3.15, 3.15, 3.15, 3.2, 3.2, 3.2],
     };
     let mut limited = ComputedTorque::new(

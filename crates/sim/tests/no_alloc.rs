@@ -42,8 +42,8 @@ fn oaca_with_its_limits_does_not_allocate() {
     let law = Oaca::new(30.0, h).unwrap().with_margin(0.2).unwrap();
     let limits = Limits {
         torque: vec![150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
-        lower: vec![-6.28; 6],
-        upper: vec![6.28; 6],
+        lower: vec![-std::f64::consts::TAU; 6],
+        upper: vec![std::f64::consts::TAU; 6],
         velocity: vec![3.15, 3.15, 3.15, 3.2, 3.2, 3.2],
     };
     let q = [0.3, -1.2, 1.4, -1.6, -1.5, 0.2];
