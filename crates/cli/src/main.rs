@@ -424,19 +424,23 @@ fn verify_margin(starts: usize, seed: u64) -> Result<(), String> {
     let rows = oaca_verify::margin::study(starts, seed);
     println!("oaca verify margin: {starts} starts per row, seed {seed}; a plant that realises (1 - rho) of the command");
     println!("  worst crossing / e0 over all starts and over those the margin can plan, and delta / e0 = 2 rho A h^2 / e0 where the margin covers rho");
+    println!("  last column: over starts of any bound and rate the margin can plan, the worst crossing / delta");
     println!(
-        "  {:>7} {:>6} {:>6} {:>12} {:>12} {:>12}",
-        "alpha h", "margin", "rho", "all", "planned", "delta"
+        "  {:>7} {:>6} {:>6} {:>12} {:>12} {:>12} {:>10}",
+        "alpha h", "margin", "rho", "all", "planned", "delta", "any / delta"
     );
     for r in &rows {
         println!(
-            "  {:>7} {:>6} {:>6} {:>12.3e} {:>12.3e} {:>12}{}",
+            "  {:>7} {:>6} {:>6} {:>12.3e} {:>12.3e} {:>12} {:>10}{}",
             r.alpha_period,
             r.margin,
             r.shortfall,
             r.worst,
             r.worst_planned,
             r.allowed.map(|a| format!("{a:.3e}")).unwrap_or("-".into()),
+            r.worst_share_any
+                .map(|s| format!("{s:.3}"))
+                .unwrap_or("-".into()),
             if r.within() { "" } else { "  OVER" }
         );
     }

@@ -173,8 +173,9 @@ impl Oaca {
     /// The share `m` of the braking bound held back for what the plan cannot see: a plant
     /// that brakes by up to `m` less than commanded (model error), or a bound that falls
     /// by up to `m` during the stop (torque limits at a changing state). Stops are planned
-    /// with `(1 − m)` of the bound and CEA asks `1/(1 − m)` of `ė²/2e`, so they begin
-    /// earlier and end short; the covered set is unchanged (`docs/guarantee.md` §11).
+    /// with `(1 − m)` of the bound, and CEA and the least braking that keeps room ask
+    /// `1/(1 − m)` of what the plan needs, so stops begin earlier and end short; the
+    /// covered set is unchanged (`docs/guarantee.md` §11).
     pub fn with_margin(mut self, margin: f64) -> Result<Self, ParamError> {
         if !(0.0..=MAX_MARGIN).contains(&margin) {
             return Err(ParamError {
@@ -278,7 +279,17 @@ impl Oaca {
                 Law::Pd,
             )
         };
-        let interval = self.interval(e, de, &hedged).or_else(|| {
+        // A plant short by up to the margin realises only `(1 − m)` of the least braking
+        // the hedged plan needs, so the margin asks for `1/(1 − m)` of it, as of CEA.
+        let hedge = |(lo, hi): (f64, f64)| {
+            let lo = if lo > 0.0 {
+                (lo / (1.0 - self.margin)).min(hi)
+            } else {
+                lo
+            };
+            (lo, hi)
+        };
+        let interval = self.interval(e, de, &hedged).map(hedge).or_else(|| {
             let full = self.window(side, reach, 0.0);
             (self.margin > 0.0).then(|| self.interval(e, de, &full))?
         });

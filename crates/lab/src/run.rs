@@ -215,6 +215,7 @@ pub fn run(exp: &Experiment) -> Result<RunOutput, ConfigError> {
     let limits = arm.limits(exp, model.dof())?;
     let reference = reference(exp, &arm, model.as_ref(), space)?;
     let (q0, dq0) = initial_state(exp, &arm, space, reference.as_ref())?;
+    check_start(&limits, &q0, &dq0, model.joint_names())?;
     let mut controller = controller(exp, arm.model(), space, reference.as_ref(), &q0, &limits)?;
     let mut plant = Plant::new(arm.plant(exp)?);
     if let Some(d) = &exp.plant.damping {
@@ -248,6 +249,36 @@ pub fn run(exp: &Experiment) -> Result<RunOutput, ConfigError> {
         failure,
         seconds,
     })
+}
+
+/// A run must start within its limits, or none of them means anything.
+fn check_start(
+    limits: &Limits,
+    q0: &[f64],
+    dq0: &[f64],
+    names: &[String],
+) -> Result<(), ConfigError> {
+    for i in 0..q0.len() {
+        if !(limits.lower[i]..=limits.upper[i]).contains(&q0[i]) {
+            return Err(ConfigError::new(
+                "initial",
+                format!(
+                    "joint {} starts at {}, outside its position limits [{}, {}] (limits.position)",
+                    names[i], q0[i], limits.lower[i], limits.upper[i]
+                ),
+            ));
+        }
+        if dq0[i].abs() > limits.velocity[i] {
+            return Err(ConfigError::new(
+                "initial",
+                format!(
+                    "joint {} starts at {} /s, beyond its velocity limit {} (limits.velocity); a reference that starts moving starts the arm at its rate",
+                    names[i], dq0[i], limits.velocity[i]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The reference in the controller's space.
@@ -447,7 +478,7 @@ fn controller(
             if c.kind == ControllerKind::Oaca && (limits.has_torque() || limits.has_motion()) {
                 ct = ct
                     .with_limits(limits, c.margin)
-                    .map_err(|m| ConfigError::new("limits", m))?;
+                    .map_err(|m| ConfigError::new("limits.position", m))?;
             }
             if space == Space::Task {
                 let redundant = dof > task_dim;

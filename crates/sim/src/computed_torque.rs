@@ -6,7 +6,7 @@
 //! a square Jacobian and `λ = 0`. A redundant arm adds a null-space posture term.
 
 use crate::controller::{check_finite, ControlError, Controller, Output, Reference, Space};
-use crate::limits::{Limits, TorqueBox};
+use crate::limits::{box_centre, Dynamics, Limits, TorqueBox};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use oaca_control::{pd_error_acceleration, JointRange, Law, Oaca, OacaAxis, Reach};
 use oaca_robot::Robot;
@@ -60,8 +60,10 @@ struct Keeper {
     torque: Option<Vec<f64>>,
     ranges: Vec<JointRange>,
     b: DMatrix<f64>,
+    bias: Vec<f64>,
     free: Vec<f64>,
     zero: Vec<f64>,
+    centre: Vec<f64>,
     q_ahead: Vec<f64>,
     /// What each joint's law asks for this period (the box's shape).
     need: Vec<f64>,
@@ -177,6 +179,16 @@ impl<R: Robot> ComputedTorque<R> {
             n if n == dof => Some(limits.torque.clone()),
             _ => return Err("torque limits must be given for every joint or for none".into()),
         };
+        if let Some(i) =
+            (0..dof).find(|&i| limits.upper[i] - limits.lower[i] <= 2.0 * POSITION_RESERVE)
+        {
+            return Err(format!(
+                "joint {i}: the position range [{}, {}] is narrower than the {:e} OACA keeps inside it",
+                limits.lower[i],
+                limits.upper[i],
+                2.0 * POSITION_RESERVE
+            ));
+        }
         let ranges = (0..dof)
             .map(|i| {
                 JointRange::new(
@@ -193,8 +205,10 @@ impl<R: Robot> ComputedTorque<R> {
             torque,
             ranges,
             b: DMatrix::zeros(dof, dof),
+            bias: vec![0.0; dof],
             free: vec![0.0; dof],
             zero: vec![0.0; dof],
+            centre: vec![0.0; dof],
             q_ahead: vec![0.0; dof],
             need: vec![0.0; dof],
             torque_box: TorqueBox::new(dof, self.period),
@@ -303,15 +317,24 @@ impl<R: Robot> ComputedTorque<R> {
         }
         match &k.torque {
             Some(torque) => {
-                // The model as the torque will be computed: at mid-period.
+                // The model near where the torque will be computed, at mid-period. (With
+                // the rates the law asks for, predicted from a need the box then cuts, the
+                // prediction was worse where the limits bind hardest.)
                 for i in 0..q.len() {
                     k.q_ahead[i] = q[i] + 0.5 * self.period * dq[i];
                 }
                 self.model.mass_matrix(&k.q_ahead, &mut k.b);
+                self.model.bias(&k.q_ahead, dq, &mut k.bias);
                 self.model
                     .forward_dynamics(&k.q_ahead, dq, &k.zero, &mut k.free);
-                k.torque_box
-                    .compute(&k.b, &k.free, &k.need, dq, torque, &mut k.reach);
+                box_centre(&k.bias, &k.free, torque, &mut k.centre);
+                let arm = Dynamics {
+                    mass: &k.b,
+                    bias: &k.bias,
+                    centre: &k.centre,
+                    velocity: dq,
+                };
+                k.torque_box.compute(&arm, &k.need, torque, &mut k.reach);
             }
             None => k.reach.fill(Reach::UNBOUNDED),
         }

@@ -18,9 +18,10 @@ mod simulator;
 pub mod trajectory;
 
 pub use computed_torque::{ComputedTorque, ErrorLaw, Posture};
+pub use computed_torque::{POSITION_RESERVE, VELOCITY_RESERVE};
 pub use controller::{ControlError, Controller, Output, Reference, Space};
 pub use independent::IndependentJoint;
-pub use limits::{Limits, TorqueBox, Violation, ViolationKind};
+pub use limits::{box_centre, Dynamics, Limits, TorqueBox, Violation, ViolationKind, CENTRE_SHARE};
 pub use record::Record;
 pub use simulator::{simulate, Plant, SimError, SimOptions};
 pub use trajectory::Trajectory;

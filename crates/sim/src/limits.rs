@@ -71,35 +71,66 @@ impl Limits {
 /// The share of each torque limit the box's centre may use; the rest is the box's.
 pub const CENTRE_SHARE: f64 = 0.75;
 
+/// The box's centre: holding still, `m = 0`, whose torque is the bias `n`; where some bias
+/// exceeds [`CENTRE_SHARE`] of its limit, `m = (1 − s) c` towards the free acceleration
+/// `c = −B⁻¹ n` (zero torque), with the one `s < 1` that brings the largest back to that
+/// share. One factor for every joint: clamping only the rows beyond it left the others
+/// without room to brake and measured far worse (`docs/guarantee.md` §11).
+pub fn box_centre(bias: &[f64], free: &[f64], torque: &[f64], out: &mut [f64]) {
+    let shrink = (0..bias.len())
+        .map(|i| CENTRE_SHARE * torque[i] / bias[i].abs())
+        .fold(1.0_f64, f64::min);
+    for (m, c) in out.iter_mut().zip(free) {
+        *m = (1.0 - shrink) * c;
+    }
+}
+
 /// The share of the symmetric box every joint keeps whatever the others need.
 pub const FLOOR_SHARE: f64 = 0.5;
+
+/// The arm's dynamics at the state the torque box is for: `τ = B q̈ + n`.
+#[derive(Clone, Copy, Debug)]
+pub struct Dynamics<'a> {
+    /// `B`, symmetric positive definite.
+    pub mass: &'a DMatrix<f64>,
+    /// `n`, the bias torque (Coriolis, centrifugal and gravity).
+    pub bias: &'a [f64],
+    /// The box's centre `m` ([`box_centre`]).
+    pub centre: &'a [f64],
+    /// The joint velocities.
+    pub velocity: &'a [f64],
+}
 
 /// A box of joint accelerations whose torque `τ = B q̈ + n` stays within `±τ_max`, shaped
 /// by what each joint needs this period, with its scratch space:
 ///
-/// 1. **Centre.** Holding still, `m = 0`, whose torque is the bias `τ_m = n` (with
-///    `c = −B⁻¹ n` the free acceleration, `τ_m = B (m − c)`). Where that exceeds
-///    [`CENTRE_SHARE`] of a limit (an arm its limits cannot hold there), `m` moves
-///    towards `c` until it does not.
+/// 1. **Centre.** Holding still, `m = 0`, whose torque is the bias `n`, or towards the free
+///    acceleration where the limits cannot hold the arm there ([`box_centre`]). Its torque
+///    `τ_m = B m + n` is computed here from `B` and `n`, not taken from the solve that gave
+///    `m`, so a near-singular `B` cannot hide torque.
 /// 2. **Floor.** A symmetric box: with the row slack `σ_i = τ_i − |τ_m,i|`, joint `j` alone
 ///    could move by `w_j = min_i σ_i / |b_ij|`, and every joint keeps [`FLOOR_SHARE`] of
 ///    the largest common share of it that fits every row. A joint's stop can always count
 ///    on this much.
 /// 3. **Need.** What the rows have left above and below goes to the joints whose `need`
 ///    (the acceleration their law asks for) lies beyond the floor, on the side it lies,
-///    all scaled by one factor `≤ 1` so that every row fits.
+///    all scaled by one factor `≤ 1` so that every row fits. A joint may go beyond the floor
+///    only to brake, or from rest: it never speeds up with more than it can count on to
+///    stop.
 ///
 /// For any `q̈` in it, each row's torque is `τ_m,i` plus its worst corner, and steps 2-3
 /// keep that within `±τ_i`. The box depends on the state and on the need, and is not
 /// symmetric. A box that shares every joint's whole authority evenly is about a third of
 /// it on a six-joint arm, too little to fight an unknown payload (`docs/guarantee.md`
-/// §11). The torque limits must be finite and positive.
+/// §11). The torque limits must be finite and positive; every output is finite (a joint
+/// whose inertia is below `1/f64::MAX` of its slack counts as having that much).
 #[derive(Clone, Debug)]
 pub struct TorqueBox {
     /// The control period: a joint slower than one period of its floor is at rest.
     period: f64,
-    /// Per row: slack, and what is left above and below after the floor. Per joint: the
-    /// floor's half-width, and the need beyond it above and below.
+    /// Per row: the centre's torque, the slack, and what is left above and below after the
+    /// floor. Per joint: the floor's half-width, and the need beyond it above and below.
+    centre_torque: Vec<f64>,
     slack: Vec<f64>,
     up: Vec<f64>,
     down: Vec<f64>,
@@ -113,6 +144,7 @@ impl TorqueBox {
         let z = || vec![0.0; dof];
         Self {
             period,
+            centre_torque: z(),
             slack: z(),
             up: z(),
             down: z(),
@@ -122,37 +154,22 @@ impl TorqueBox {
         }
     }
 
-    pub fn compute(
-        &mut self,
-        b: &DMatrix<f64>,
-        free: &[f64],
-        need: &[f64],
-        velocity: &[f64],
-        torque: &[f64],
-        out: &mut [Reach],
-    ) {
-        let n = free.len();
-        let centre_torque = |i: usize| -> f64 { -(0..n).map(|j| b[(i, j)] * free[j]).sum::<f64>() };
-        let mut shrink = 1.0_f64;
+    pub fn compute(&mut self, arm: &Dynamics, need: &[f64], torque: &[f64], out: &mut [Reach]) {
+        let (b, n) = (arm.mass, arm.bias.len());
         for i in 0..n {
-            let t = centre_torque(i).abs();
-            if t > CENTRE_SHARE * torque[i] {
-                shrink = shrink.min(CENTRE_SHARE * torque[i] / t);
-            }
+            let t = (0..n).map(|j| b[(i, j)] * arm.centre[j]).sum::<f64>() + arm.bias[i];
+            self.centre_torque[i] = t;
+            self.slack[i] = (torque[i] - t.abs()).max(0.0);
+            (self.up[i], self.down[i]) = ((torque[i] - t).max(0.0), (torque[i] + t).max(0.0));
         }
-        let mid = |j: usize| (1.0 - shrink) * free[j];
-        for i in 0..n {
-            let t = shrink * centre_torque(i);
-            self.slack[i] = torque[i] - t.abs();
-            (self.up[i], self.down[i]) = (torque[i] - t, torque[i] + t);
-        }
-        // Zero entries of B are skipped: a joint that loads no row is free.
+        // Zero entries of B are skipped: a joint that loads no row is free. Shares are kept
+        // finite so that no product below is ∞ · 0.
         let entries = |i: usize| (0..n).filter(move |&j| b[(i, j)] != 0.0);
         for j in 0..n {
             self.floor[j] = (0..n)
                 .filter(|&i| b[(i, j)] != 0.0)
                 .map(|i| self.slack[i] / b[(i, j)].abs())
-                .fold(f64::INFINITY, f64::min);
+                .fold(f64::MAX, f64::min);
         }
         let mut share = 1.0_f64;
         for i in 0..n {
@@ -163,17 +180,16 @@ impl TorqueBox {
         }
         for j in 0..n {
             self.floor[j] *= FLOOR_SHARE * share;
-            // Beyond the floor only to brake, or from rest: a joint never speeds up with
-            // more than it can count on to stop.
             let rest = self.floor[j] * self.period;
-            let (may_rise, may_fall) = (velocity[j] <= rest, velocity[j] >= -rest);
+            let (may_rise, may_fall) = (arm.velocity[j] <= rest, arm.velocity[j] >= -rest);
+            let asked = need[j].clamp(-f64::MAX, f64::MAX) - arm.centre[j];
             self.beyond_up[j] = if may_rise {
-                (need[j] - mid(j) - self.floor[j]).max(0.0)
+                (asked - self.floor[j]).clamp(0.0, f64::MAX)
             } else {
                 0.0
             };
             self.beyond_down[j] = if may_fall {
-                (mid(j) - need[j] - self.floor[j]).max(0.0)
+                (-asked - self.floor[j]).clamp(0.0, f64::MAX)
             } else {
                 0.0
             };
@@ -202,9 +218,16 @@ impl TorqueBox {
             }
         }
         for j in 0..n {
+            let mid = arm.centre[j];
+            // `scale` is 0 where a load overflowed: then nothing beyond the floor is given.
+            let (up, down) = if scale > 0.0 {
+                (scale * self.beyond_up[j], scale * self.beyond_down[j])
+            } else {
+                (0.0, 0.0)
+            };
             out[j] = Reach {
-                lower: mid(j) - self.floor[j] - scale * self.beyond_down[j],
-                upper: mid(j) + self.floor[j] + scale * self.beyond_up[j],
+                lower: mid - self.floor[j] - down,
+                upper: mid + self.floor[j] + up,
             };
         }
     }

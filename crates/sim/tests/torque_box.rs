@@ -4,7 +4,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use oaca_control::Reach;
-use oaca_sim::TorqueBox;
+use oaca_sim::{box_centre, Dynamics, TorqueBox};
 use proptest::prelude::*;
 
 /// A symmetric positive definite `B = L Lᵀ + 1e-9 tr(L Lᵀ) I` from `n(n+1)/2` entries of
@@ -45,12 +45,20 @@ proptest! {
         // Biases from 0 to twice the limit, either sign: a box must hold the arm's weight,
         // or, where the limits cannot, move its centre.
         let bias: Vec<f64> = (0..n).map(|i| bias_share[i] * torque[i]).collect();
+        // The centre as the controller finds it, from the free acceleration B c = −n, solved.
         let chol = b.clone().cholesky().expect("positive definite by construction");
         let free: Vec<f64> = chol.solve(&DVector::from_column_slice(&bias)).iter().map(|v| -v).collect();
+        let mut centre = vec![0.0; n];
+        box_centre(&bias, &free, torque, &mut centre);
+        let arm = Dynamics { mass: &b, bias: &bias, centre: &centre, velocity: &velocity[..n] };
         let mut out = vec![Reach::UNBOUNDED; n];
-        TorqueBox::new(n, 1e-3).compute(&b, &free, &need[..n], &velocity[..n], torque, &mut out);
+        TorqueBox::new(n, 1e-3).compute(&arm, &need[..n], torque, &mut out);
         for r in &out {
             prop_assert!(r.lower <= r.upper && r.lower.is_finite() && r.upper.is_finite(), "{out:?}");
+        }
+        // Nothing is left unchecked: the box holds its centre.
+        for j in 0..n {
+            prop_assert!(out[j].lower <= centre[j] && centre[j] <= out[j].upper);
         }
         for corner in 0..(1usize << n) {
             for i in 0..n {
@@ -71,31 +79,97 @@ proptest! {
 }
 
 #[test]
+fn extreme_magnitudes_give_finite_boxes_within_the_limits() {
+    // Inertias far below the slack (shares that overflow), a near-singular B with a bias
+    // beyond the limits, and an infinite need.
+    let cases: [(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>); 4] = [
+        (vec![1e-300], vec![0.0], vec![1e10], vec![0.0]),
+        (
+            vec![1e-160, 0.0, 0.0, 1e-160],
+            vec![0.0; 2],
+            vec![1e160; 2],
+            vec![0.0; 2],
+        ),
+        (
+            vec![1.0, 0.5, 0.5, 1.0],
+            vec![0.0; 2],
+            vec![10.0; 2],
+            vec![f64::INFINITY, 0.0],
+        ),
+        (
+            vec![1.0, 1.0 - 1e-15, 1.0 - 1e-15, 1.0],
+            vec![15.0, -15.0],
+            vec![10.0; 2],
+            vec![0.0; 2],
+        ),
+    ];
+    for (entries, bias, torque, need) in cases {
+        let n = bias.len();
+        let b = DMatrix::from_row_slice(n, n, &entries);
+        let free: Vec<f64> = b
+            .clone()
+            .lu()
+            .solve(&DVector::from_column_slice(&bias))
+            .unwrap()
+            .iter()
+            .map(|v| -v)
+            .collect();
+        let mut centre = vec![0.0; n];
+        box_centre(&bias, &free, &torque, &mut centre);
+        let arm = Dynamics {
+            mass: &b,
+            bias: &bias,
+            centre: &centre,
+            velocity: &vec![0.0; n],
+        };
+        let mut out = vec![Reach::UNBOUNDED; n];
+        TorqueBox::new(n, 1e-3).compute(&arm, &need, &torque, &mut out);
+        for (j, r) in out.iter().enumerate() {
+            assert!(
+                r.lower.is_finite() && r.upper.is_finite() && r.lower <= r.upper,
+                "{j}: {out:?}"
+            );
+        }
+        for corner in 0..(1usize << n) {
+            for i in 0..n {
+                let tau: f64 = (0..n)
+                    .map(|j| {
+                        b[(i, j)]
+                            * if corner >> j & 1 == 1 {
+                                out[j].upper
+                            } else {
+                                out[j].lower
+                            }
+                    })
+                    .sum::<f64>()
+                    + bias[i];
+                assert!(
+                    tau.abs() <= torque[i] * (1.0 + 1e-6),
+                    "{entries:?}: corner {corner} row {i}: {tau}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn a_need_within_reach_is_granted_and_a_joint_at_rest_may_start() {
-    // Two weakly coupled joints with room to spare: joint 0 asks for 5 rad/s², beyond the
+    // Two weakly coupled joints with room to spare: joint 0 asks for 80 rad/s², beyond the
     // floor, from rest; joint 1 moving up may brake (down) beyond the floor but not speed up.
     let b = DMatrix::from_row_slice(2, 2, &[1.0, 0.1, 0.1, 1.0]);
     let torque = [100.0, 100.0];
     let mut out = [Reach::UNBOUNDED; 2];
     let mut boxed = TorqueBox::new(2, 1e-3);
-    boxed.compute(
-        &b,
-        &[0.0, 0.0],
-        &[80.0, 80.0],
-        &[0.0, 1.0],
-        &torque,
-        &mut out,
-    );
+    let arm = Dynamics {
+        mass: &b,
+        bias: &[0.0, 0.0],
+        centre: &[0.0, 0.0],
+        velocity: &[0.0, 1.0],
+    };
+    boxed.compute(&arm, &[80.0, 80.0], &torque, &mut out);
     assert!(out[0].upper >= 80.0 - 1e-9, "{out:?}");
     let floor = out[0].lower.abs();
     assert!((out[1].upper - floor).abs() < 1e-9, "{out:?}");
-    boxed.compute(
-        &b,
-        &[0.0, 0.0],
-        &[80.0, -80.0],
-        &[0.0, 1.0],
-        &torque,
-        &mut out,
-    );
+    boxed.compute(&arm, &[80.0, -80.0], &torque, &mut out);
     assert!(out[1].lower <= -80.0 + 1e-9, "{out:?}");
 }

@@ -29,11 +29,15 @@ pub struct MarginRow {
     pub worst_planned: f64,
     /// `δ / e0 = 2 ρ A h² / e0` where the margin covers the shortfall (`ρ ≤ m`).
     pub allowed: Option<f64>,
+    /// Over starts of any bound and rate, approaching or moving away, that the margin can
+    /// plan: the worst crossing as a share of their `δ` (where `ρ ≤ m`).
+    pub worst_share_any: Option<f64>,
 }
 
 impl MarginRow {
     pub fn within(&self) -> bool {
         self.allowed.is_none_or(|a| self.worst_planned <= a)
+            && self.worst_share_any.is_none_or(|s| s <= 1.0)
     }
 }
 
@@ -70,28 +74,74 @@ pub fn worst_crossing(
     let (mut worst, mut worst_planned) = (0.0_f64, 0.0_f64);
     for _ in 0..starts {
         let k = 1.0 + 3.0 * u.unit();
-        let (mut e, mut de) = (e0, -k * alpha * e0 / 2.0);
-        let planned = hedged.covers(e, de);
-        let mut run_worst = 0.0_f64;
-        let mut axis = OacaAxis::new(law);
+        let de0 = -k * alpha * e0 / 2.0;
+        let planned = hedged.covers(e0, de0);
         // Long enough for the slowest approach to settle: 40 time constants.
         let periods = (40.0 / alpha_period) as usize + 200;
-        for _ in 0..periods {
-            let a = (1.0 - shortfall) * axis.update(e, de).error_acceleration;
-            let t = -de / a;
-            if a != 0.0 && t > 0.0 && t < h {
-                run_worst = run_worst.max(-(e + de * t + 0.5 * a * t * t));
-            }
-            e += de * h + 0.5 * a * h * h;
-            de += a * h;
-            run_worst = run_worst.max(-e);
-        }
+        let run_worst = crossing(law, shortfall, (e0, de0), periods);
         worst = worst.max(run_worst);
         if planned {
             worst_planned = worst_planned.max(run_worst);
         }
     }
     (worst / e0, worst_planned / e0)
+}
+
+/// The crossing of one run from `(e0, de0)` under the bound `bound`, until it has come to
+/// rest.
+fn crossing(law: Oaca, shortfall: f64, (e0, de0): (f64, f64), periods: usize) -> f64 {
+    let h = law.period();
+    let (mut e, mut de) = (e0, de0);
+    let mut axis = OacaAxis::new(law);
+    let mut worst = 0.0_f64;
+    for _ in 0..periods {
+        let a = (1.0 - shortfall) * axis.update(e, de).error_acceleration;
+        let t = -de / a;
+        if a != 0.0 && t > 0.0 && t < h {
+            worst = worst.max(-(e + de * t + 0.5 * a * t * t));
+        }
+        e += de * h + 0.5 * a * h * h;
+        de += a * h;
+        worst = worst.max(-e);
+    }
+    worst
+}
+
+/// The worst crossing as a share of `δ = 2 ρ A h²` over `starts` starts that the margin
+/// can plan, with the bound `A` log-uniform over six decades around `α² e0 / 8` and the
+/// rate over six decades either way: stops led by PD at the least braking, not only by CEA.
+pub fn worst_share_any(
+    margin: f64,
+    shortfall: f64,
+    alpha_period: f64,
+    starts: usize,
+    u: &mut impl Unit,
+) -> f64 {
+    let h = 1e-3;
+    let alpha = alpha_period / h;
+    let mut worst = 0.0_f64;
+    for _ in 0..starts {
+        let bound = alpha * alpha / 8.0 * 10f64.powf(-3.0 + 6.0 * u.unit());
+        let rate =
+            10f64.powf(-3.0 + 6.0 * u.unit()) * alpha * if u.unit() < 0.5 { -1.0 } else { 1.0 };
+        let hedged = Oaca::new(alpha, h)
+            .and_then(|l| l.with_accel_bound((1.0 - margin) * bound))
+            .expect("valid parameters");
+        if !hedged.covers(1.0, rate) {
+            continue;
+        }
+        let law = Oaca::new(alpha, h)
+            .and_then(|l| l.with_accel_bound(bound))
+            .and_then(|l| l.with_margin(margin))
+            .expect("valid parameters");
+        // Long enough to brake the rate at the bound and then settle.
+        let periods =
+            ((rate.abs() / (bound * h)) as usize * 3 + (40.0 / alpha_period) as usize + 200)
+                .min(400_000);
+        let delta = 2.0 * shortfall * bound * h * h;
+        worst = worst.max(crossing(law, shortfall, (1.0, rate), periods) / delta);
+    }
+    worst
 }
 
 /// The whole study, `starts` starts per row, reproducible from `seed`.
@@ -112,6 +162,8 @@ pub fn study(starts: usize, seed: u64) -> Vec<MarginRow> {
                     worst,
                     worst_planned,
                     allowed: (shortfall <= margin).then_some(2.0 * shortfall * bound_h2),
+                    worst_share_any: (shortfall <= margin && shortfall > 0.0)
+                        .then(|| worst_share_any(margin, shortfall, alpha_period, starts, u)),
                 });
             }
         }
