@@ -78,11 +78,14 @@ proptest! {
     }
 }
 
+/// `B` row by row, the bias, the torque limits and the need.
+type Extreme = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
 #[test]
 fn extreme_magnitudes_give_finite_boxes_within_the_limits() {
     // Inertias far below the slack (shares that overflow), a near-singular B with a bias
     // beyond the limits, and an infinite need.
-    let cases: [(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>); 4] = [
+    let cases: [Extreme; 4] = [
         (vec![1e-300], vec![0.0], vec![1e10], vec![0.0]),
         (
             vec![1e-160, 0.0, 0.0, 1e-160],
