@@ -7,7 +7,7 @@
 //! periods. The grid limit `D` of module `grid` answers both.
 
 use crate::grid::GridStop;
-use crate::oaca::ParamError;
+use crate::oaca::{check_margin, check_period, ParamError};
 
 /// The accelerations one period may command, `lower ≤ a ≤ upper`: from torque limits at
 /// the current state, say. Not necessarily around zero.
@@ -70,18 +70,8 @@ impl JointRange {
                 reason: "must be positive (or infinite)",
             });
         }
-        if !(period.is_finite() && period > 0.0) {
-            return Err(ParamError {
-                name: "period",
-                reason: "must be finite and positive",
-            });
-        }
-        if !(0.0..=crate::MAX_MARGIN).contains(&margin) {
-            return Err(ParamError {
-                name: "margin",
-                reason: "must be between 0 and 0.5",
-            });
-        }
+        check_period(period)?;
+        check_margin(margin)?;
         Ok(Self {
             lower,
             upper,

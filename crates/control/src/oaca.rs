@@ -124,12 +124,7 @@ impl Oaca {
                 reason: "must be finite and positive",
             });
         }
-        if !(period.is_finite() && period > 0.0) {
-            return Err(ParamError {
-                name: "period",
-                reason: "must be finite and positive",
-            });
-        }
+        check_period(period)?;
         if alpha * period > MAX_ALPHA_PERIOD {
             return Err(ParamError {
                 name: "alpha",
@@ -177,12 +172,7 @@ impl Oaca {
     /// `1/(1 − m)` of what the plan needs, so stops begin earlier and end short; the
     /// covered set is unchanged (`docs/guarantee.md` §11).
     pub fn with_margin(mut self, margin: f64) -> Result<Self, ParamError> {
-        if !(0.0..=MAX_MARGIN).contains(&margin) {
-            return Err(ParamError {
-                name: "margin",
-                reason: "must be between 0 and 0.5",
-            });
-        }
+        check_margin(margin)?;
         self.margin = margin;
         Ok(self)
     }
@@ -338,6 +328,30 @@ impl Oaca {
         (-de / self.period)
             .max(reach.lower.max(-bound))
             .min(reach.upper.min(bound))
+    }
+}
+
+/// A control period is finite and positive.
+pub(crate) fn check_period(period: f64) -> Result<(), ParamError> {
+    if period.is_finite() && period > 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError {
+            name: "period",
+            reason: "must be finite and positive",
+        })
+    }
+}
+
+/// A margin is between 0 and [`MAX_MARGIN`].
+pub(crate) fn check_margin(margin: f64) -> Result<(), ParamError> {
+    if (0.0..=MAX_MARGIN).contains(&margin) {
+        Ok(())
+    } else {
+        Err(ParamError {
+            name: "margin",
+            reason: "must be between 0 and 0.5",
+        })
     }
 }
 

@@ -3,7 +3,7 @@
 //! computed-torque PD and the independent-joint PID.
 
 use crate::config::{ConfigError, ControllerKind, Experiment, LimitSource, TrajectoryConfig};
-use crate::report::Document;
+use crate::report::{number as f, Document};
 use crate::run::{posture_gravity, RunOutput};
 use std::path::Path;
 
@@ -199,16 +199,6 @@ fn beyond_limits(exp: &Experiment) -> LimitSource<Vec<[f64; 2]>> {
 
 fn worst(v: &[f64]) -> f64 {
     v.iter().fold(0.0_f64, |m, &x| m.max(x))
-}
-
-fn f(v: f64) -> String {
-    if v == 0.0 {
-        "0".into()
-    } else if v.abs() >= 1e-3 && v.abs() < 1e4 {
-        format!("{v:.4}")
-    } else {
-        format!("{v:.2e}")
-    }
 }
 
 /// The goals, checked on the runs: `(goal, met, what was seen)`.

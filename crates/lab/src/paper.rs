@@ -6,7 +6,7 @@ use crate::config::{ConfigError, ControllerKind, Experiment};
 use crate::figures;
 use crate::output::{run_csv, write_atomic};
 use crate::plot::{render, Figure};
-use crate::report::Document;
+use crate::report::{number as f, Document};
 use crate::run::{run, RunOutput};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -344,16 +344,6 @@ fn paper_figures(results: &[(Group, RunOutput)]) -> Vec<(&'static str, Figure)> 
             ),
         ),
     ]
-}
-
-fn f(v: f64) -> String {
-    if v == 0.0 {
-        "0".into()
-    } else if v.abs() >= 1e-3 && v.abs() < 1e4 {
-        format!("{v:.4}")
-    } else {
-        format!("{v:.3e}")
-    }
 }
 
 /// The first two values, as in the "θ1 / θ2" columns.

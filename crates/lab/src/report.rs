@@ -169,6 +169,18 @@ fn inline(s: &str) -> String {
     out
 }
 
+/// A number for a report table: four decimals in `[1e-3, 1e4)`, else three significant
+/// decimals in scientific form, and a plain `0`.
+pub fn number(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 1e-3 && v.abs() < 1e4 {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

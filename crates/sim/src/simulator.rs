@@ -134,8 +134,9 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
     if q0.len() != dof || dq0.len() != dof {
         return Err(format!("the initial state needs {dof} joint values"));
     }
-    let limits = opts.limits.clone().unwrap_or_else(|| Limits::none(dof));
-    limits.check(dof)?;
+    if let Some(limits) = &opts.limits {
+        limits.check(dof)?;
+    }
     if !(opts.period > 0.0
         && opts.duration >= 0.0
         && opts.duration.is_finite()
@@ -156,8 +157,9 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
         space,
         opts.period,
         samples,
-        limits,
+        opts.limits.clone().unwrap_or_else(|| Limits::none(dof)),
     );
+    // The plant's limits, if any: the loop clamps, clips and watches only with them.
     let limits = &opts.limits;
     let mut watch = Watch::new(dof);
     record.discontinuities = reference.discontinuities().to_vec();
