@@ -1,17 +1,15 @@
 //! `oaca`: wires the library layers to the command line. All the work is in oaca-lab.
 
 use clap::{Parser, Subcommand};
-use nalgebra::Vector3;
-use oaca_control::{Oaca, OacaAxis};
-use oaca_dynamics::{Model, UrdfRobot};
-use oaca_lab::config::Experiment;
-use oaca_lab::figures::run_figure;
-use oaca_lab::output::{run_csv, write_atomic};
+use oaca_control::{Oaca, StatefulOaca};
+use oaca_dynamics::Model;
+use oaca_lab::config::{Experiment, RobotConfig};
+use oaca_lab::output::write_run;
 use oaca_lab::paper::run_paper;
-use oaca_lab::plot::render;
 use oaca_lab::query::{answer, parse_list, Query};
+use oaca_lab::robot::Arm;
 use oaca_lab::run::run;
-use oaca_robot::{Robot, TwoLinkArm, TwoLinkParams};
+use oaca_robot::Robot;
 use oaca_verify::campaign::Campaign;
 use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
@@ -221,75 +219,19 @@ fn run_one(config: &Path, out: Option<PathBuf>) -> Result<(), String> {
         .or(exp.output.clone())
         .unwrap_or_else(|| Path::new("results").join(&exp.name));
     let result = run(&exp).map_err(|e| format!("{}: {e}", config.display()))?;
-    let csv = dir.join("run.csv");
-    write_atomic(&csv, &run_csv(&result.record))
-        .map_err(|e| format!("writing {}: {e}", csv.display()))?;
-    let summary = dir.join("summary.json");
-    let json = serde_json::json!({
-        "name": exp.name,
-        "controller": exp.controller.kind.name(),
-        "space": result.record.space.name(),
-        "alpha": exp.controller.alpha,
-        "samples": result.record.len(),
-        "mae_joint": result.metrics.joint.mae,
-        "mae_task": result.metrics.task.mae,
-        "overshoot_joint": result.metrics.joint.overshoot,
-        "overshoot_task": result.metrics.task.overshoot,
-        "growth_joint": result.metrics.joint.growth,
-        "growth_task": result.metrics.task.growth,
-        "settling_time_joint": result.metrics.joint.settling_time,
-        "settling_time_task": result.metrics.task.settling_time,
-        "time_within_joint": result.metrics.joint.time_within,
-        "peak_torque": result.metrics.peak_torque,
-        "rms_torque": result.metrics.rms_torque,
-        "peak_command": result.metrics.peak_command,
-        "limits": {
-            "torque": finite_or_null(&result.record.limits.torque),
-            "lower": finite_or_null(&result.record.limits.lower),
-            "upper": finite_or_null(&result.record.limits.upper),
-            "velocity": finite_or_null(&result.record.limits.velocity),
-        },
-        "command_over_limit": result.metrics.command_over_limit,
-        "verdict": if result.record.violations.is_empty() {
-            "within limits".to_string()
-        } else {
-            format!("{} limit violations", result.record.violations.len())
-        },
-        "violations": result.record.violations.iter().map(|v| serde_json::json!({
-            "joint": result.record.joint_names[v.joint],
-            "kind": v.kind.name(),
-            "start": v.start,
-            "end": v.end,
-            "amount": v.amount,
-        })).collect::<Vec<_>>(),
-        "reference_beyond": result.record.reference_beyond,
-        "law_share": oaca_control::Law::ALL
-            .iter()
-            .map(|&l| (l.name().to_string(), result.metrics.share(l).into()))
-            .collect::<serde_json::Map<_, _>>(),
-        "stopped": result.failure.as_ref().map(|f| f.to_string()),
-    });
-    let text = serde_json::to_string_pretty(&json).expect("a JSON value serialises");
-    write_atomic(&summary, text.as_bytes())
-        .map_err(|e| format!("writing {}: {e}", summary.display()))?;
-    render(&run_figure(&result), &dir.join("tracking")).map_err(|e| format!("figure: {e}"))?;
-    println!("{}", text);
+    let summary = write_run(&result, &dir).map_err(|e| e.to_string())?;
+    println!("{summary}");
     println!(
         "wrote {} (run.csv, summary.json, tracking.png/svg)",
         dir.display()
     );
-    match result.failure {
+    match result.stop {
         None => Ok(()),
-        Some(f) => Err(format!(
-            "{f} (the samples up to then are in {})",
-            csv.display()
+        Some(stop) => Err(format!(
+            "{stop} (the samples up to then are in {})",
+            dir.join("run.csv").display()
         )),
     }
-}
-
-/// Limits for JSON: `null` where there is none.
-fn finite_or_null(values: &[f64]) -> Vec<Option<f64>> {
-    values.iter().map(|v| v.is_finite().then_some(*v)).collect()
 }
 
 fn dynamics(args: &DynamicsArgs) -> Result<(), String> {
@@ -339,42 +281,35 @@ fn dynamics(args: &DynamicsArgs) -> Result<(), String> {
     }
 }
 
+/// The robot of `oaca dynamics`, loaded as a config's `[robot]` is; errors name the flag.
 fn robot(args: &DynamicsArgs) -> Result<Box<dyn Robot>, String> {
+    if args.urdf.is_none() && args.robot != "two-link" {
+        return Err(format!(
+            "--robot: unknown robot {:?} (known: two-link)",
+            args.robot
+        ));
+    }
     let gravity = args
         .gravity
         .as_ref()
         .map(|g| parse_list("--gravity", g))
         .transpose()?;
-    if let Some(g) = &gravity {
-        if g.len() != 3 || g.iter().any(|v| !v.is_finite()) {
-            return Err("--gravity needs three finite numbers GX,GY,GZ".into());
-        }
+    if gravity
+        .as_ref()
+        .is_some_and(|g| g.len() != 3 || g.iter().any(|v| !v.is_finite()))
+    {
+        return Err("--gravity needs three finite numbers GX,GY,GZ".into());
     }
-    if let Some(path) = &args.urdf {
-        let bad = |e: oaca_dynamics::ModelError| format!("--urdf {}: {e}", path.display());
-        let mut model = Model::from_urdf_file(path).map_err(bad)?;
-        if let Some(g) = gravity {
-            model
-                .set_gravity(Vector3::new(g[0], g[1], g[2]))
-                .map_err(bad)?;
-        }
-        return Ok(Box::new(UrdfRobot::new(model)));
-    }
-    match args.robot.as_str() {
-        "two-link" => {
-            let mut params = TwoLinkParams::default();
-            if let Some(g) = gravity {
-                if g[0] != 0.0 || g[2] != 0.0 || g[1] > 0.0 {
-                    return Err("--gravity: the two-link arm moves in the x-y plane with gravity along -y; give 0,-G,0".into());
-                }
-                params.g = -g[1];
-            }
-            Ok(Box::new(TwoLinkArm::new(params)))
-        }
-        other => Err(format!(
-            "--robot: unknown robot {other:?} (known: two-link)"
-        )),
-    }
+    let config = RobotConfig {
+        urdf: args.urdf.clone(),
+        gravity,
+        ..RobotConfig::default()
+    };
+    let arm = Arm::load(&config).map_err(|e| {
+        let flag = e.field.trim_start_matches("robot.");
+        format!("--{flag} {}", e.message)
+    })?;
+    Ok(arm.model())
 }
 
 /// The most periods `oaca axis` runs.
@@ -402,12 +337,18 @@ fn axis(args: &AxisArgs) -> Result<(), String> {
     let mut f = ryu::Buffer::new();
     let mut g = ryu::Buffer::new();
     let mut written = writeln!(out, "k,t,e,de,dde,law").and_then(|()| {
-        oaca_verify::axis::simulate(OacaAxis::new(law), args.e0, args.de0, args.periods, |s| {
-            write!(out, "{},{},", s.k, f.format(s.t))?;
-            write!(out, "{},", g.format(s.e))?;
-            write!(out, "{},", f.format(s.de))?;
-            writeln!(out, "{},{}", g.format(s.dde), s.law.name())
-        })
+        oaca_verify::axis::simulate(
+            StatefulOaca::new(law),
+            args.e0,
+            args.de0,
+            args.periods,
+            |s| {
+                write!(out, "{},{},", s.k, f.format(s.t))?;
+                write!(out, "{},", g.format(s.e))?;
+                write!(out, "{},", f.format(s.de))?;
+                writeln!(out, "{},{}", g.format(s.dde), s.law.name())
+            },
+        )
     });
     written = written.and_then(|()| out.flush());
     match written {

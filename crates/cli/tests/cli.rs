@@ -204,7 +204,9 @@ fn every_example_config_is_valid() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let text = std::fs::read_to_string(&path).unwrap();
-            oaca_lab::config::Experiment::from_toml(&text, &root)
+            let exp = oaca_lab::config::Experiment::from_toml(&text, &root)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            oaca_lab::setup::Setup::try_from(&exp)
                 .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             n += 1;
         }

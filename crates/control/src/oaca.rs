@@ -49,10 +49,12 @@ pub enum Law {
     /// No held acceleration within the bound avoids a crossing: braking as hard as
     /// allowed without turning back, which crosses by the least possible amount.
     Saturated = 3,
+    /// PD with an integral term: the independent-joint baseline's PID, never OACA's.
+    Pid = 4,
 }
 
 impl Law {
-    pub const ALL: [Law; 4] = [Law::Pd, Law::Cea, Law::Stop, Law::Saturated];
+    pub const ALL: [Law; 5] = [Law::Pd, Law::Cea, Law::Stop, Law::Saturated, Law::Pid];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -60,6 +62,7 @@ impl Law {
             Law::Cea => "cea",
             Law::Stop => "stop",
             Law::Saturated => "saturated",
+            Law::Pid => "pid",
         }
     }
 }
@@ -383,7 +386,7 @@ fn finite(a: f64) -> f64 {
 ///   leftover is at most half the one before. Seen afresh, a leftover rate at `e = 0` would
 ///   look like a new departure, and PD would let it drift for about `1/α h` periods.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct OacaAxis {
+pub struct StatefulOaca {
     law: Oaca,
     stop: StopUnderWay,
 }
@@ -411,7 +414,7 @@ const LAST_PERIOD: f64 = 1e-9;
 /// the removals end at rest, while a disturbance that keeps a rate ends them at once.
 const LEFTOVER: f64 = 0.5;
 
-impl OacaAxis {
+impl StatefulOaca {
     pub fn new(law: Oaca) -> Self {
         Self {
             law,
@@ -551,7 +554,7 @@ mod tests {
             .unwrap()
             .with_accel_bound(100.0)
             .unwrap();
-        let mut axis = OacaAxis::new(law);
+        let mut axis = StatefulOaca::new(law);
         assert_eq!(axis.update(1e-3, -2.0).law, Law::Saturated);
         // Past zero and still moving on: the stateless law would see a state moving away
         // and apply PD; the axis keeps braking at the bound.

@@ -375,10 +375,7 @@ pub fn report(d: &mut Document, planned: &[Planned], results: &[RunOutput]) {
                     f(m.joint.mae.iter().sum::<f64>() / m.joint.mae.len() as f64),
                     within.map(|t| format!("{t:.3}")).unwrap_or("never".into()),
                     f(m.reference_beyond),
-                    r.failure
-                        .as_ref()
-                        .map(|e| e.to_string())
-                        .unwrap_or_default(),
+                    r.stop.as_ref().map(|e| e.to_string()).unwrap_or_default(),
                 ]
             })
             .collect();

@@ -1,7 +1,11 @@
 //! The description of one experiment, as read from TOML by `oaca run` and as built by
-//! `oaca paper`. Every field is checked before anything runs; errors name the field.
+//! `oaca paper`. [`Experiment::validate`] checks every value that does not need the robot;
+//! [`Setup`](crate::setup::Setup) converts a valid experiment into what runs, checking the
+//! rest. Errors name the field.
 
 use oaca_control::{Oaca, MAX_ALPHA_PERIOD};
+use oaca_sim::trajectory::Interpolation;
+use oaca_sim::Space;
 use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer};
 use std::path::{Path, PathBuf};
@@ -182,21 +186,13 @@ impl ControllerKind {
     }
 }
 
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum SpaceConfig {
-    #[default]
-    Joint,
-    Task,
-}
-
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
     pub kind: ControllerKind,
     /// The space the errors live in.
     #[serde(default)]
-    pub space: SpaceConfig,
+    pub space: Space,
     /// The critically damped gain α (1/s).
     pub alpha: f64,
     /// Bound on |ë| per axis (OACA only), one value for all axes or one per axis.
@@ -235,30 +231,22 @@ pub enum TrajectoryConfig {
     /// file with a header row and the time in the first column.
     Waypoints {
         #[serde(default)]
-        space: SpaceConfig,
+        space: Space,
         #[serde(default = "default_interpolation")]
-        interpolation: InterpolationConfig,
+        interpolation: Interpolation,
         points: Option<Vec<Vec<f64>>>,
         file: Option<PathBuf>,
     },
 }
 
-fn default_interpolation() -> InterpolationConfig {
-    InterpolationConfig::Smooth
-}
-
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum InterpolationConfig {
-    Hold,
-    Linear,
-    Smooth,
+fn default_interpolation() -> Interpolation {
+    Interpolation::Smooth
 }
 
 impl TrajectoryConfig {
-    pub fn space(&self) -> SpaceConfig {
+    pub fn space(&self) -> Space {
         match self {
-            TrajectoryConfig::Circle { .. } => SpaceConfig::Task,
+            TrajectoryConfig::Circle { .. } => Space::Task,
             TrajectoryConfig::Waypoints { space, .. } => *space,
         }
     }
@@ -296,13 +284,9 @@ impl Default for InitialConfig {
     }
 }
 
-/// Most samples a run may have, to refuse a typo like `period = 1e-9` up front.
-pub const MAX_SAMPLES: f64 = 5e6;
-/// Most values a run may record (about 400 MB), checked once the robot is known.
-pub const MAX_VALUES: f64 = 5e7;
-
 impl Experiment {
-    /// Parses TOML; relative trajectory files are resolved against `base`.
+    /// Parses TOML; relative trajectory and URDF files are resolved against `base`. The
+    /// values are checked when the experiment becomes a [`Setup`](crate::setup::Setup).
     pub fn from_toml(text: &str, base: &Path) -> Result<Self, ConfigError> {
         let mut exp: Experiment = toml::from_str(text).map_err(|e| {
             let field = e
@@ -333,12 +317,12 @@ impl Experiment {
                 return Err(ConfigError::new("output", "must be a directory path"));
             }
         }
-        exp.validate()?;
         Ok(exp)
     }
 
     /// Checks every value that does not depend on the robot; the first problem found is
-    /// returned with its field. [`Experiment::check_sizes`] does the rest.
+    /// returned with its field. The conversion into a [`Setup`](crate::setup::Setup) does
+    /// it first, then checks the rest against the robot.
     pub fn validate(&self) -> Result<(), ConfigError> {
         if self.name.trim().is_empty() || self.name.contains(['/', '\\']) {
             return Err(ConfigError::new(
@@ -348,16 +332,6 @@ impl Experiment {
         }
         positive("duration", self.duration)?;
         positive("period", self.period)?;
-        if self.duration / self.period > MAX_SAMPLES {
-            return Err(ConfigError::new(
-                "period",
-                format!(
-                    "{} samples over {} s is more than {MAX_SAMPLES:e}",
-                    self.duration / self.period,
-                    self.duration
-                ),
-            ));
-        }
         if self.substeps == 0 || self.substeps > 1000 {
             return Err(ConfigError::new(
                 "substeps",
@@ -424,12 +398,6 @@ impl Experiment {
         }
         if let Some(g) = &r.gravity {
             fixed_length("robot.gravity", g, 3)?;
-            if r.urdf.is_none() && (g[0] != 0.0 || g[2] != 0.0 || g[1] > 0.0) {
-                return Err(ConfigError::new(
-                    "robot.gravity",
-                    "the two-link arm moves in the x-y plane with gravity along -y: give [0, -g, 0]",
-                ));
-            }
         }
         Ok(())
     }
@@ -532,14 +500,14 @@ impl Experiment {
         }
         if let Some(d) = c.damping {
             non_negative("controller.damping", d)?;
-            if c.space != SpaceConfig::Task {
+            if c.space != Space::Task {
                 return Err(ConfigError::new(
                     "controller.damping",
                     "applies to task space only",
                 ));
             }
         }
-        if !c.kind.is_model_based() && c.space == SpaceConfig::Task {
+        if !c.kind.is_model_based() && c.space == Space::Task {
             return Err(ConfigError::new(
                 "controller.space",
                 format!(
@@ -548,7 +516,7 @@ impl Experiment {
                 ),
             ));
         }
-        if c.space == SpaceConfig::Task && self.trajectory.space() == SpaceConfig::Joint {
+        if c.space == Space::Task && self.trajectory.space() == Space::Joint {
             return Err(ConfigError::new(
                 "trajectory.space",
                 "a task-space controller needs a task-space trajectory",
@@ -596,79 +564,6 @@ impl Experiment {
         }
     }
 
-    /// The checks that need the robot: the length of every per-joint and per-axis list.
-    pub fn check_sizes(&self, dof: usize, task_dim: usize) -> Result<(), ConfigError> {
-        let dim = |space: SpaceConfig| match space {
-            SpaceConfig::Joint => dof,
-            SpaceConfig::Task => task_dim,
-        };
-        let axes = dim(self.controller.space);
-        // t, q, q̇, q_ref, τ, x, x_ref and the laws, per sample.
-        let columns = 1 + 4 * dof + 2 * task_dim + axes;
-        let values = (self.duration / self.period + 1.0) * columns as f64;
-        if values > MAX_VALUES {
-            return Err(ConfigError::new(
-                "period",
-                format!("{values:.1e} recorded values ({columns} per sample) is more than the {MAX_VALUES:e} a run may hold in memory"),
-            ));
-        }
-        if let Some(v) = &self.plant.damping {
-            per_axis("plant.damping", v, dof, false)?;
-        }
-        let l = &self.limits;
-        for (name, len) in [
-            ("limits.torque", list_len(&l.torque)),
-            ("limits.position", list_len(&l.position)),
-            ("limits.velocity", list_len(&l.velocity)),
-        ] {
-            if let Some(n) = len {
-                if n != dof {
-                    return Err(ConfigError::new(
-                        name,
-                        format!("needs {dof} values, one per joint, got {n}"),
-                    ));
-                }
-            }
-        }
-        if let Some(b) = &self.controller.accel_bound {
-            per_axis("controller.accel_bound", b, axes, true)?;
-        }
-        per_axis("initial.error", &self.initial.error, axes, true)?;
-        per_axis("initial.error_rate", &self.initial.error_rate, axes, true)?;
-        if let Some(q) = &self.initial.q {
-            per_axis("initial.q", q, dof, false)?;
-        }
-        if let Some(dq) = &self.initial.dq {
-            per_axis("initial.dq", dq, dof, false)?;
-        }
-        let traj_dim = dim(self.trajectory.space());
-        match &self.trajectory {
-            TrajectoryConfig::Circle { center, .. } if center.len() != task_dim => {
-                Err(ConfigError::new(
-                    "trajectory.center",
-                    format!(
-                        "needs {task_dim} values for this robot's tool, got {}",
-                        center.len()
-                    ),
-                ))
-            }
-            TrajectoryConfig::Waypoints {
-                points: Some(p), ..
-            } => {
-                for (i, row) in p.iter().enumerate() {
-                    if row.len() != traj_dim + 1 {
-                        return Err(ConfigError::new(
-                            format!("trajectory.points[{i}]"),
-                            format!("needs [t, {traj_dim} values], got {} values", row.len()),
-                        ));
-                    }
-                }
-                Ok(())
-            }
-            _ => Ok(()),
-        }
-    }
-
     /// A per-axis list that may be given as one value for all axes, expanded.
     pub fn expand(values: &[f64], axes: usize) -> Vec<f64> {
         if values.len() == 1 {
@@ -676,13 +571,6 @@ impl Experiment {
         } else {
             values.to_vec()
         }
-    }
-}
-
-fn list_len<T>(source: &Option<LimitSource<Vec<T>>>) -> Option<usize> {
-    match source {
-        Some(LimitSource::Values(v)) => Some(v.len()),
-        _ => None,
     }
 }
 
@@ -726,27 +614,6 @@ fn fixed_length(field: &str, values: &[f64], n: usize) -> Result<(), ConfigError
     match values.iter().position(|v| !v.is_finite()) {
         Some(i) => Err(ConfigError::new(format!("{field}[{i}]"), "must be finite")),
         None => Ok(()),
-    }
-}
-
-fn per_axis(
-    field: &str,
-    values: &[f64],
-    axes: usize,
-    one_for_all: bool,
-) -> Result<(), ConfigError> {
-    if values.len() == axes || (one_for_all && values.len() == 1) {
-        Ok(())
-    } else {
-        let expected = if one_for_all {
-            format!("1 or {axes}")
-        } else {
-            axes.to_string()
-        };
-        Err(ConfigError::new(
-            field,
-            format!("needs {expected} values, got {}", values.len()),
-        ))
     }
 }
 
@@ -795,8 +662,11 @@ radius = 0.5
 period = 10.0
 "#;
 
+    /// Parses and checks, as `oaca run` does.
     fn parse(text: &str) -> Result<Experiment, ConfigError> {
-        Experiment::from_toml(text, Path::new("."))
+        let exp = Experiment::from_toml(text, Path::new("."))?;
+        crate::setup::Setup::try_from(&exp)?;
+        Ok(exp)
     }
 
     #[test]
@@ -804,7 +674,7 @@ period = 10.0
         let e = parse(GOOD).unwrap();
         assert_eq!(e.period, 1e-3);
         assert_eq!(e.substeps, 4);
-        assert_eq!(e.controller.space, SpaceConfig::Joint);
+        assert_eq!(e.controller.space, Space::Joint);
     }
 
     #[test]

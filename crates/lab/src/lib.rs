@@ -9,4 +9,6 @@ pub mod paper;
 pub mod plot;
 pub mod query;
 pub mod report;
+pub mod robot;
 pub mod run;
+pub mod setup;

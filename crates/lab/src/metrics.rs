@@ -39,7 +39,7 @@ pub struct RunMetrics {
     /// was clamped.
     pub reference_beyond: f64,
     /// Share of axis-samples under each law, in the order of [`Law::ALL`].
-    pub law_share: [f64; 4],
+    pub law_share: [f64; Law::ALL.len()],
 }
 
 /// The settling band as a share of the initial error.
@@ -80,7 +80,7 @@ impl RunMetrics {
                 .filter(|v| v.kind == kind)
                 .fold(0.0_f64, |m, v| m.max(v.amount))
         };
-        let mut law_share = [0.0; 4];
+        let mut law_share = [0.0; Law::ALL.len()];
         for law in &record.laws {
             law_share[*law as usize] += 1.0;
         }

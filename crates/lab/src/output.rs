@@ -1,9 +1,15 @@
 //! Files written by experiments: every file is written whole to a temporary name in its
 //! directory and then renamed, so a reader never sees half a file.
 
+use crate::figures::run_figure;
+use crate::plot::{render, PlotError};
+use crate::run::RunOutput;
+use oaca_control::Law;
 use oaca_sim::Record;
+use serde::Serialize;
+use std::collections::BTreeMap;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Writes `bytes` to `path` atomically, creating the parent directory.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
@@ -87,4 +93,132 @@ pub fn run_csv(record: &Record) -> Vec<u8> {
         out.push(b'\n');
     }
     out
+}
+
+/// `summary.json`: the run's metrics, its limits and how it ended.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    pub name: String,
+    pub controller: &'static str,
+    pub space: &'static str,
+    pub alpha: f64,
+    pub samples: usize,
+    pub mae_joint: Vec<f64>,
+    pub mae_task: Vec<f64>,
+    pub overshoot_joint: Vec<f64>,
+    pub overshoot_task: Vec<f64>,
+    pub growth_joint: Vec<f64>,
+    pub growth_task: Vec<f64>,
+    pub settling_time_joint: Vec<Option<f64>>,
+    pub settling_time_task: Vec<Option<f64>>,
+    pub time_within_joint: Vec<Option<f64>>,
+    pub peak_torque: Vec<f64>,
+    pub rms_torque: Vec<f64>,
+    pub peak_command: Vec<f64>,
+    /// `null` where a joint has no such limit.
+    pub limits: LimitsSummary,
+    pub command_over_limit: f64,
+    /// `within limits`, or how many violations there were.
+    pub verdict: String,
+    pub violations: Vec<ViolationSummary>,
+    pub reference_beyond: Vec<f64>,
+    /// The share of axis-samples under each law, by the law's name.
+    pub law_share: BTreeMap<&'static str, f64>,
+    /// Why the run stopped early, if it did.
+    pub stopped: Option<String>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LimitsSummary {
+    pub torque: Vec<Option<f64>>,
+    pub lower: Vec<Option<f64>>,
+    pub upper: Vec<Option<f64>>,
+    pub velocity: Vec<Option<f64>>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ViolationSummary {
+    pub joint: String,
+    pub kind: &'static str,
+    pub start: f64,
+    pub end: f64,
+    pub amount: f64,
+}
+
+impl Summary {
+    pub fn of(run: &RunOutput) -> Self {
+        let (exp, record, m) = (&run.experiment, &run.record, &run.metrics);
+        let finite = |values: &[f64]| -> Vec<Option<f64>> {
+            values.iter().map(|v| v.is_finite().then_some(*v)).collect()
+        };
+        Self {
+            name: exp.name.clone(),
+            controller: exp.controller.kind.name(),
+            space: record.space.name(),
+            alpha: exp.controller.alpha,
+            samples: record.len(),
+            mae_joint: m.joint.mae.clone(),
+            mae_task: m.task.mae.clone(),
+            overshoot_joint: m.joint.overshoot.clone(),
+            overshoot_task: m.task.overshoot.clone(),
+            growth_joint: m.joint.growth.clone(),
+            growth_task: m.task.growth.clone(),
+            settling_time_joint: m.joint.settling_time.clone(),
+            settling_time_task: m.task.settling_time.clone(),
+            time_within_joint: m.joint.time_within.clone(),
+            peak_torque: m.peak_torque.clone(),
+            rms_torque: m.rms_torque.clone(),
+            peak_command: m.peak_command.clone(),
+            limits: LimitsSummary {
+                torque: finite(&record.limits.torque),
+                lower: finite(&record.limits.lower),
+                upper: finite(&record.limits.upper),
+                velocity: finite(&record.limits.velocity),
+            },
+            command_over_limit: m.command_over_limit,
+            verdict: match record.violations.len() {
+                0 => "within limits".to_string(),
+                n => format!("{n} limit violations"),
+            },
+            violations: record
+                .violations
+                .iter()
+                .map(|v| ViolationSummary {
+                    joint: record.joint_names[v.joint].clone(),
+                    kind: v.kind.name(),
+                    start: v.start,
+                    end: v.end,
+                    amount: v.amount,
+                })
+                .collect(),
+            reference_beyond: record.reference_beyond.clone(),
+            law_share: Law::ALL.iter().map(|&l| (l.name(), m.share(l))).collect(),
+            stopped: run.stop.as_ref().map(|s| s.to_string()),
+        }
+    }
+}
+
+/// The files of one run in `dir`: `run.csv`, `summary.json` and the `tracking` figure.
+/// Returns the summary's JSON text.
+pub fn write_run(run: &RunOutput, dir: &Path) -> Result<String, WriteError> {
+    let csv = dir.join("run.csv");
+    write_atomic(&csv, &run_csv(&run.record))
+        .map_err(|error| WriteError::Io { path: csv, error })?;
+    let path = dir.join("summary.json");
+    let json = serde_json::to_string_pretty(&Summary::of(run)).expect("a summary serialises");
+    write_atomic(&path, json.as_bytes()).map_err(|error| WriteError::Io { path, error })?;
+    render(&run_figure(run), &dir.join("tracking"))?;
+    Ok(json)
+}
+
+/// A run's file that could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError {
+    #[error("writing {}: {error}", path.display())]
+    Io {
+        path: PathBuf,
+        error: std::io::Error,
+    },
+    #[error("figure: {0}")]
+    Figure(#[from] PlotError),
 }

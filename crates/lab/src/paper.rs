@@ -207,7 +207,7 @@ pub fn run_paper(out: &Path, log: &mut dyn FnMut(&str)) -> Result<PaperSummary, 
 
     let failures = all_runs
         .iter()
-        .filter_map(|r| r.failure.as_ref().map(|f| format!("{}: {f}", run_file(r))))
+        .filter_map(|r| r.stop.as_ref().map(|f| format!("{}: {f}", run_file(r))))
         .collect();
     Ok(PaperSummary {
         out: out.to_path_buf(),
@@ -367,10 +367,7 @@ fn shares(m: &crate::metrics::RunMetrics) -> String {
 }
 
 fn stopped(r: &RunOutput) -> String {
-    r.failure
-        .as_ref()
-        .map(|f| f.to_string())
-        .unwrap_or_default()
+    r.stop.as_ref().map(|f| f.to_string()).unwrap_or_default()
 }
 
 fn pct(v: f64) -> String {

@@ -27,7 +27,7 @@ fn the_ur5_keeps_every_limit_at_a_quarter_of_pds_torque() {
         let r = run(&p.experiment).unwrap();
         let m = &r.metrics;
         let name = p.case.name();
-        assert!(r.failure.is_none(), "{name}: {:?}", r.failure);
+        assert!(r.stop.is_none(), "{name}: {:?}", r.stop);
         assert!(
             r.record.violations.is_empty(),
             "{name}: {:?}",
@@ -86,7 +86,7 @@ fn a_reference_beyond_the_upper_limit_stops_the_joint_at_the_limit() {
     let mut pd = exp.clone();
     pd.controller.kind = ControllerKind::Pd;
     let r = run(&pd).unwrap();
-    assert!(r.failure.is_none());
+    assert!(r.stop.is_none());
     assert!(
         r.record.violations.iter().any(|v| v.joint == 0),
         "{:?}",

@@ -4,10 +4,10 @@
 //! benches use a state in the middle of an approach, so OACA runs its full decision.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use oaca_control::{Law, Oaca, OacaAxis};
+use oaca_control::{Law, Oaca, StatefulOaca};
 use oaca_dynamics::UrdfRobot;
 use oaca_robot::TwoLinkArm;
-use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Limits, Output, Plant, Reference, Space};
+use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Input, Limits, Output, Plant, Space, State};
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
@@ -38,7 +38,7 @@ fn benches(c: &mut Criterion) {
             b.iter(|| l.update(black_box(e), black_box(de)))
         });
     }
-    let mut axis = OacaAxis::new(law);
+    let mut axis = StatefulOaca::new(law);
     g.bench_function("oaca axis (with memory)", |b| {
         b.iter(|| axis.update(black_box(0.5), black_box(-1.0)))
     });
@@ -47,12 +47,13 @@ fn benches(c: &mut Criterion) {
     let arm = TwoLinkArm::default();
     let (q, dq) = ([0.3, 1.1], [0.5, -0.4]);
     let (pos, vel, acc) = ([0.5, 0.9], [0.1, 0.2], [0.0, 0.0]);
-    let reference = Reference {
-        pos: &pos,
-        vel: &vel,
-        acc: &acc,
+    let joint_input = Input {
+        q: &q,
+        dq: &dq,
+        ref_pos: &pos,
+        ref_vel: &vel,
+        ref_acc: &acc,
     };
-    let mut out = Output::new(2, 2);
 
     let mut g = c.benchmark_group("two-link controller update");
     for (name, space, law) in [
@@ -60,38 +61,36 @@ fn benches(c: &mut Criterion) {
         ("pd joint", Space::Joint, ErrorLaw::Pd { alpha }),
         ("oaca task", Space::Task, ErrorLaw::oaca([law; 2])),
     ] {
-        let mut ctl = ComputedTorque::new(name, arm.clone(), space, law)
-            .unwrap()
-            .with_period(h);
-        let task_ref = Reference {
-            pos: &[1.2, 0.8],
-            ..reference
-        };
-        let r = if space == Space::Task {
-            task_ref
-        } else {
-            reference
+        let mut ctl = ComputedTorque::new(name, arm.clone(), space, law, h).unwrap();
+        let mut out = Output::for_controller(&ctl);
+        let input = match space {
+            Space::Task => Input {
+                ref_pos: &[1.2, 0.8],
+                ..joint_input
+            },
+            Space::Joint => joint_input,
         };
         g.bench_function(name, |b| {
-            b.iter(|| {
-                ctl.update(black_box(&q), black_box(&dq), &r, &mut out)
-                    .unwrap()
-            })
+            b.iter(|| ctl.update(black_box(&input), &mut out).unwrap())
         });
     }
     g.finish();
 
-    let mut plant = Plant::new(arm);
+    let mut plant = Plant::new(arm, 2.5e-4).unwrap();
+    let start = State {
+        q: q.to_vec(),
+        dq: dq.to_vec(),
+    };
     let mut g = c.benchmark_group("two-link plant");
     g.bench_function("one RK4 step", |b| {
-        let (mut q, mut dq) = (q, dq);
-        b.iter(|| plant.step(&mut q, &mut dq, black_box(&[100.0, 20.0]), 2.5e-4))
+        let mut state = start.clone();
+        b.iter(|| plant.step(&mut state, black_box(&[100.0, 20.0])))
     });
     g.bench_function("one control period (4 RK4 substeps)", |b| {
-        let (mut q, mut dq) = (q, dq);
+        let mut state = start.clone();
         b.iter(|| {
             for _ in 0..4 {
-                plant.step(&mut q, &mut dq, black_box(&[100.0, 20.0]), 2.5e-4);
+                plant.step(&mut state, black_box(&[100.0, 20.0]));
             }
         })
     });
@@ -107,21 +106,19 @@ fn benches(c: &mut Criterion) {
     let dq = [0.5, -0.4, 0.8, 0.3, -0.6, 1.0];
     let pos = [0.35, -1.15, 1.38, -1.58, -1.52, 0.25];
     let zero = [0.0; 6];
-    let reference = Reference {
-        pos: &pos,
-        vel: &zero,
-        acc: &zero,
+    let input = Input {
+        q: &q,
+        dq: &dq,
+        ref_pos: &pos,
+        ref_vel: &zero,
+        ref_acc: &zero,
     };
-    let mut out = Output::new(6, 6);
     let mut g = c.benchmark_group("UR5 control period");
-    let mut ctl = ComputedTorque::new("oaca", ur5(), Space::Joint, ErrorLaw::oaca([law; 6]))
-        .unwrap()
-        .with_period(h);
+    let mut ctl =
+        ComputedTorque::new("oaca", ur5(), Space::Joint, ErrorLaw::oaca([law; 6]), h).unwrap();
+    let mut out = Output::for_controller(&ctl);
     g.bench_function("oaca joint update", |b| {
-        b.iter(|| {
-            ctl.update(black_box(&q), black_box(&dq), &reference, &mut out)
-                .unwrap()
-        })
+        b.iter(|| ctl.update(black_box(&input), &mut out).unwrap())
     });
     // With the URDF's limits: the torque box (mass matrix and free acceleration at
     // mid-period), each joint's viable accelerations, and the margin.
@@ -136,24 +133,20 @@ fn benches(c: &mut Criterion) {
         ur5(),
         Space::Joint,
         ErrorLaw::oaca([law.with_margin(0.2).unwrap(); 6]),
+        h,
     )
     .unwrap()
-    .with_period(h)
     .with_limits(&limits, 0.2)
     .unwrap();
     g.bench_function("oaca joint update, URDF limits", |b| {
-        b.iter(|| {
-            limited
-                .update(black_box(&q), black_box(&dq), &reference, &mut out)
-                .unwrap()
-        })
+        b.iter(|| limited.update(black_box(&input), &mut out).unwrap())
     });
-    let mut plant = Plant::new(ur5());
+    let mut plant = Plant::new(ur5(), h / 8.0).unwrap();
     g.bench_function("plant, 8 RK4 substeps", |b| {
-        let (mut q, mut dq) = (q, dq);
+        let mut state = plant.state(&q, &dq).unwrap();
         b.iter(|| {
             for _ in 0..8 {
-                plant.step(&mut q, &mut dq, black_box(&out.tau), h / 8.0);
+                plant.step(&mut state, black_box(&out.tau));
             }
         })
     });

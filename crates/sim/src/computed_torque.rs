@@ -5,17 +5,18 @@
 //! In task space `q̈* = J⁺ (ẍ* - J̇ q̇)` with `J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹`, which is `J⁻¹` for
 //! a square Jacobian and `λ = 0`. A redundant arm adds a null-space posture term.
 
-use crate::controller::{check_finite, ControlError, Controller, Output, Reference, Space};
+use crate::controller::{check_finite, ControlError, Controller, Input, Output, Space};
+use crate::error::{check_period, SetupError};
 use crate::limits::{box_centre, Dynamics, Limits, TorqueBox};
 use nalgebra::{DMatrix, Matrix3, Vector3};
-use oaca_control::{pd_error_acceleration, JointRange, Law, Oaca, OacaAxis, Reach};
+use oaca_control::{pd_error_acceleration, JointRange, Law, Oaca, Reach, StatefulOaca};
 use oaca_robot::Robot;
 
 /// The per-axis law that picks the error acceleration.
 #[derive(Clone, Debug)]
 pub enum ErrorLaw {
     /// OACA, one instance per axis (each with its own bound).
-    Oaca(Vec<OacaAxis>),
+    Oaca(Vec<StatefulOaca>),
     /// The critically damped PD with gain α on every axis, no overshoot logic.
     Pd { alpha: f64 },
 }
@@ -23,7 +24,7 @@ pub enum ErrorLaw {
 impl ErrorLaw {
     /// OACA on every axis, each with one sample of memory.
     pub fn oaca(axes: impl IntoIterator<Item = Oaca>) -> Self {
-        ErrorLaw::Oaca(axes.into_iter().map(OacaAxis::new).collect())
+        ErrorLaw::Oaca(axes.into_iter().map(StatefulOaca::new).collect())
     }
 
     /// The law's error acceleration; OACA keeps it within `reach`, PD ignores it.
@@ -103,34 +104,47 @@ pub struct ComputedTorque<R: Robot> {
 }
 
 impl<R: Robot> ComputedTorque<R> {
-    /// `law` must have one OACA instance per axis of `space` (checked).
+    /// Computed torque at the control period `period`, over which each torque is held: the
+    /// model is evaluated at the state predicted for mid-period. `law` has one OACA instance
+    /// per axis of `space`, each built for the same period (both checked).
     pub fn new(
         name: impl Into<String>,
         model: R,
         space: Space,
         law: ErrorLaw,
-    ) -> Result<Self, String> {
+        period: f64,
+    ) -> Result<Self, SetupError> {
         let (dof, task) = (model.dof(), model.task_dim());
         let axes = match space {
             Space::Joint => dof,
             Space::Task => task,
         };
+        check_period(period)?;
         if let ErrorLaw::Oaca(v) = &law {
             if v.len() != axes {
-                return Err(format!(
-                    "OACA needs {axes} axes in {} space, got {}",
-                    space.name(),
-                    v.len()
-                ));
+                return Err(SetupError::Length {
+                    what: "OACA (one instance per axis)",
+                    expected: axes,
+                    got: v.len(),
+                });
+            }
+            if let Some((axis, a)) = v
+                .iter()
+                .enumerate()
+                .find(|(_, a)| a.law().period() != period)
+            {
+                return Err(SetupError::PeriodMismatch {
+                    axis,
+                    law: a.law().period(),
+                    controller: period,
+                });
             }
         }
         if space == Space::Task && !(1..=3).contains(&task) {
-            return Err(format!("task space of dimension {task} is not supported"));
+            return Err(SetupError::TaskDimension(task));
         }
         if space == Space::Task && dof < task {
-            return Err(format!(
-                "task space needs at least {task} joints, the robot has {dof}"
-            ));
+            return Err(SetupError::TooFewJoints { task, dof });
         }
         Ok(Self {
             name: name.into(),
@@ -149,7 +163,7 @@ impl<R: Robot> ComputedTorque<R> {
             qdd: vec![0.0; dof],
             null: vec![0.0; dof],
             projected: vec![0.0; dof],
-            period: 0.0,
+            period,
             q_mid: vec![0.0; dof],
             dq_mid: vec![0.0; dof],
             keeper: None,
@@ -169,25 +183,23 @@ impl<R: Robot> ComputedTorque<R> {
     /// the accelerations that keep the target's guarantee (`docs/guarantee.md` §11). In
     /// task space the joint accelerations are clamped after the task law, which keeps the
     /// limits but not the task's guarantee.
-    /// Needs [`with_period`](Self::with_period) first. Torque limits must be all finite
-    /// or all infinite.
-    pub fn with_limits(mut self, limits: &Limits, margin: f64) -> Result<Self, String> {
+    /// Torque limits must be all finite or all infinite.
+    pub fn with_limits(mut self, limits: &Limits, margin: f64) -> Result<Self, SetupError> {
         let dof = self.qdd.len();
         limits.check(dof)?;
         let torque = match limits.torque.iter().filter(|t| t.is_finite()).count() {
             0 => None,
             n if n == dof => Some(limits.torque.clone()),
-            _ => return Err("torque limits must be given for every joint or for none".into()),
+            _ => return Err(SetupError::PartialTorqueLimits),
         };
-        if let Some(i) =
-            (0..dof).find(|&i| limits.upper[i] - limits.lower[i] <= 2.0 * POSITION_RESERVE)
-        {
-            return Err(format!(
-                "joint {i}: the position range [{}, {}] is narrower than the {:e} OACA keeps inside it",
-                limits.lower[i],
-                limits.upper[i],
-                2.0 * POSITION_RESERVE
-            ));
+        let reserve = 2.0 * POSITION_RESERVE;
+        if let Some(joint) = (0..dof).find(|&i| limits.upper[i] - limits.lower[i] <= reserve) {
+            return Err(SetupError::NarrowRange {
+                joint,
+                lower: limits.lower[joint],
+                upper: limits.upper[joint],
+                reserve,
+            });
         }
         let ranges = (0..dof)
             .map(|i| {
@@ -198,7 +210,7 @@ impl<R: Robot> ComputedTorque<R> {
                     self.period,
                     margin,
                 )
-                .map_err(|e| format!("joint {i}: {e}"))
+                .map_err(|error| SetupError::JointRange { joint: i, error })
             })
             .collect::<Result<_, _>>()?;
         self.keeper = Some(Keeper {
@@ -218,13 +230,6 @@ impl<R: Robot> ComputedTorque<R> {
         Ok(self)
     }
 
-    /// The control period `h` over which the torque will be held. With it the model is
-    /// evaluated at the predicted mid-period state; without it (0) at the sampled state.
-    pub fn with_period(mut self, period: f64) -> Self {
-        self.period = period;
-        self
-    }
-
     /// Damped least squares with damping `lambda` (task space only).
     pub fn with_damping(mut self, lambda: f64) -> Self {
         self.damping2 = lambda * lambda;
@@ -232,13 +237,13 @@ impl<R: Robot> ComputedTorque<R> {
     }
 
     /// A null-space posture task for redundant arms (task space only).
-    pub fn with_posture(mut self, posture: Posture) -> Result<Self, String> {
+    pub fn with_posture(mut self, posture: Posture) -> Result<Self, SetupError> {
         if posture.q.len() != self.qdd.len() {
-            return Err(format!(
-                "posture needs {} joint values, got {}",
-                self.qdd.len(),
-                posture.q.len()
-            ));
+            return Err(SetupError::Length {
+                what: "the posture",
+                expected: self.qdd.len(),
+                got: posture.q.len(),
+            });
         }
         self.posture = Some(posture);
         Ok(self)
@@ -427,22 +432,24 @@ impl<R: Robot> Controller for ComputedTorque<R> {
         self.space
     }
 
+    fn dof(&self) -> usize {
+        self.qdd.len()
+    }
+
     fn axes(&self) -> usize {
         self.axis_acc.len()
     }
 
-    fn update(
-        &mut self,
-        q: &[f64],
-        dq: &[f64],
-        reference: &Reference,
-        out: &mut Output,
-    ) -> Result<(), ControlError> {
-        check_finite(q, "joint position")?;
-        check_finite(dq, "joint velocity")?;
-        self.errors(q, dq, reference.pos, reference.vel);
-        self.reach(q, dq, reference.acc);
-        self.accelerations(q, dq, reference.acc, &mut out.laws)?;
+    fn period(&self) -> f64 {
+        self.period
+    }
+
+    fn update(&mut self, input: &Input, out: &mut Output) -> Result<(), ControlError> {
+        self.validate(input, out)?;
+        let (q, dq) = (input.q, input.dq);
+        self.errors(q, dq, input.ref_pos, input.ref_vel);
+        self.reach(q, dq, input.ref_acc);
+        self.accelerations(q, dq, input.ref_acc, &mut out.laws)?;
         self.held_torque(q, dq, &mut out.tau);
         check_finite(&out.tau, "computed torque")
     }

@@ -1,11 +1,18 @@
-//! The cycle API shared by every controller.
+//! The cycle API shared by every controller: [`Controller::update`] takes one period's
+//! [`Input`] and fills an [`Output`] allocated once, and every problem is a typed error.
 
 use oaca_control::Law;
 
 /// The space the controller's errors live in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize, serde::Serialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum Space {
     /// One axis per joint.
+    #[default]
     Joint,
     /// One axis per coordinate of the tool point (x, y for the planar arm; x, y, z).
     Task,
@@ -20,21 +27,25 @@ impl Space {
     }
 }
 
-/// The reference for one period, in the controller's space.
+/// What a controller reads each period: the measured joint state and the reference in the
+/// controller's space.
 #[derive(Clone, Copy, Debug)]
-pub struct Reference<'a> {
-    /// Position and velocity at the sample.
-    pub pos: &'a [f64],
-    pub vel: &'a [f64],
+pub struct Input<'a> {
+    /// Joint positions and velocities at the sample, one per joint.
+    pub q: &'a [f64],
+    pub dq: &'a [f64],
+    /// The reference's position and velocity at the sample, one per axis.
+    pub ref_pos: &'a [f64],
+    pub ref_vel: &'a [f64],
     /// The feedforward acceleration to hold over the coming period: the reference's
     /// acceleration at mid-period. The sample's own would lag a curving reference by half a
     /// period, which a held torque turns into a tracking floor (1.4e-5 rad on the article's
     /// circle at α = 4, against 0 with the mid-period value).
-    pub acc: &'a [f64],
+    pub ref_acc: &'a [f64],
 }
 
 /// What a controller writes each period. Allocated once, reused every cycle.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Output {
     /// Joint torques to hold over the coming period.
     pub tau: Vec<f64>,
@@ -43,41 +54,81 @@ pub struct Output {
 }
 
 impl Output {
-    pub fn new(dof: usize, axes: usize) -> Self {
+    /// The output of `controller`, sized for it.
+    pub fn for_controller(controller: &(impl Controller + ?Sized)) -> Self {
         Self {
-            tau: vec![0.0; dof],
-            laws: vec![Law::Pd; axes],
+            tau: vec![0.0; controller.dof()],
+            laws: vec![Law::Pd; controller.axes()],
         }
     }
 }
 
-/// Why a controller could not produce a torque this period.
+/// Why a controller could not produce a torque this period. The output is then unspecified.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ControlError {
+    #[error("the {what} has {got} values, the controller needs {expected}")]
+    Length {
+        what: &'static str,
+        expected: usize,
+        got: usize,
+    },
     #[error("the {what} is not finite")]
     NonFinite { what: &'static str },
     #[error("the tool Jacobian is singular (det(J Jᵀ) = {det:e})")]
     SingularJacobian { det: f64 },
 }
 
-/// One controller: called once per control period.
+/// One controller: called once per control period `h`, the period it was built for.
 pub trait Controller: Send {
     /// A short name for reports (`oaca`, `pd`, ...).
     fn name(&self) -> &str;
 
     fn space(&self) -> Space;
 
+    /// Number of joints of the robot it drives.
+    fn dof(&self) -> usize;
+
     /// Number of axes in the controller's space.
     fn axes(&self) -> usize;
 
-    /// From the measured joint state `(q, dq)` and the reference, the torque to apply.
-    fn update(
-        &mut self,
-        q: &[f64],
-        dq: &[f64],
-        reference: &Reference,
-        out: &mut Output,
-    ) -> Result<(), ControlError>;
+    /// The control period `h` (s) the torque is held over.
+    fn period(&self) -> f64;
+
+    /// Checks that `input` and `output` fit this controller and that the input is finite.
+    /// [`update`](Self::update) calls it first; it allocates nothing.
+    fn validate(&self, input: &Input, output: &Output) -> Result<(), ControlError> {
+        let (dof, axes) = (self.dof(), self.axes());
+        for (what, len, expected) in [
+            ("joint position", input.q.len(), dof),
+            ("joint velocity", input.dq.len(), dof),
+            ("reference position", input.ref_pos.len(), axes),
+            ("reference velocity", input.ref_vel.len(), axes),
+            ("reference acceleration", input.ref_acc.len(), axes),
+            ("torque output", output.tau.len(), dof),
+            ("law output", output.laws.len(), axes),
+        ] {
+            if len != expected {
+                return Err(ControlError::Length {
+                    what,
+                    expected,
+                    got: len,
+                });
+            }
+        }
+        for (what, values) in [
+            ("joint position", input.q),
+            ("joint velocity", input.dq),
+            ("reference position", input.ref_pos),
+            ("reference velocity", input.ref_vel),
+            ("reference acceleration", input.ref_acc),
+        ] {
+            check_finite(values, what)?;
+        }
+        Ok(())
+    }
+
+    /// From one period's input, the torque to hold over the period and the law per axis.
+    fn update(&mut self, input: &Input, output: &mut Output) -> Result<(), ControlError>;
 }
 
 pub(crate) fn check_finite(values: &[f64], what: &'static str) -> Result<(), ControlError> {

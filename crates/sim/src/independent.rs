@@ -7,7 +7,8 @@
 //! `kd = b_ii α` (the critically damped double pole at -α/2 for a decoupled unit), PID
 //! places a triple pole at -α/2 (see [`Pid::critically_damped`]).
 
-use crate::controller::{check_finite, ControlError, Controller, Output, Reference, Space};
+use crate::controller::{check_finite, ControlError, Controller, Input, Output, Space};
+use crate::error::{check_period, SetupError};
 use nalgebra::DMatrix;
 use oaca_control::{Law, Pid};
 use oaca_robot::Robot;
@@ -16,14 +17,17 @@ pub struct IndependentJoint<R: Robot> {
     name: String,
     model: R,
     pids: Vec<Pid>,
+    /// `Law::Pid` with an integral term, `Law::Pd` without.
+    law: Law,
     period: f64,
     gravity: Vec<f64>,
     limit: Vec<f64>,
 }
 
 impl<R: Robot> IndependentJoint<R> {
-    /// PD (`integral = false`) or PID on every joint, tuned at the posture `nominal_q`.
-    /// `torque_limit` bounds each joint's total torque (and drives the anti-windup).
+    /// PD (`integral = false`) or PID on every joint at the control period `period`, tuned
+    /// at the posture `nominal_q`. `torque_limit` bounds each joint's total torque (and
+    /// drives the anti-windup).
     pub fn new(
         name: impl Into<String>,
         mut model: R,
@@ -32,11 +36,24 @@ impl<R: Robot> IndependentJoint<R> {
         integral: bool,
         nominal_q: &[f64],
         torque_limit: &[f64],
-    ) -> Self {
+    ) -> Result<Self, SetupError> {
         let n = model.dof();
+        check_period(period)?;
+        for (what, v) in [
+            ("the nominal posture", nominal_q),
+            ("the torque limits", torque_limit),
+        ] {
+            if v.len() != n {
+                return Err(SetupError::Length {
+                    what,
+                    expected: n,
+                    got: v.len(),
+                });
+            }
+        }
         let mut b = DMatrix::zeros(n, n);
         model.mass_matrix(nominal_q, &mut b);
-        let pids = (0..n)
+        let pids: Vec<Pid> = (0..n)
             .map(|i| {
                 let (m, limit) = (b[(i, i)], torque_limit[i]);
                 if integral {
@@ -46,14 +63,18 @@ impl<R: Robot> IndependentJoint<R> {
                 }
             })
             .collect();
-        Self {
+        if let Some(joint) = pids.iter().position(|g| g.kp.is_nan() || g.kp <= 0.0) {
+            return Err(SetupError::NoInertia { joint });
+        }
+        Ok(Self {
             name: name.into(),
             model,
             pids,
+            law: if integral { Law::Pid } else { Law::Pd },
             period,
             gravity: vec![0.0; n],
             limit: torque_limit.to_vec(),
-        }
+        })
     }
 
     pub fn gains(&self) -> &[Pid] {
@@ -70,32 +91,33 @@ impl<R: Robot> Controller for IndependentJoint<R> {
         Space::Joint
     }
 
+    fn dof(&self) -> usize {
+        self.pids.len()
+    }
+
     fn axes(&self) -> usize {
         self.pids.len()
     }
 
-    fn update(
-        &mut self,
-        q: &[f64],
-        dq: &[f64],
-        reference: &Reference,
-        out: &mut Output,
-    ) -> Result<(), ControlError> {
-        check_finite(q, "joint position")?;
-        check_finite(dq, "joint velocity")?;
-        self.model.gravity(q, &mut self.gravity);
+    fn period(&self) -> f64 {
+        self.period
+    }
+
+    fn update(&mut self, input: &Input, out: &mut Output) -> Result<(), ControlError> {
+        self.validate(input, out)?;
+        self.model.gravity(input.q, &mut self.gravity);
         for (i, pid) in self.pids.iter_mut().enumerate() {
             // The drive's bound applies to gravity plus feedback: the feedback gets what is left.
             let (g, l) = (self.gravity[i], self.limit[i]);
             let u = pid.update_within(
-                reference.pos[i] - q[i],
-                reference.vel[i] - dq[i],
+                input.ref_pos[i] - input.q[i],
+                input.ref_vel[i] - input.dq[i],
                 self.period,
                 -l - g,
                 l - g,
             );
             out.tau[i] = g + u;
-            out.laws[i] = Law::Pd;
+            out.laws[i] = self.law;
         }
         check_finite(&out.tau, "torque")
     }

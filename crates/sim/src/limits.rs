@@ -1,6 +1,7 @@
 //! A robot's limits, shared by the plant and the controllers: torque, joint position and
 //! joint velocity, one value per joint, infinite where there is none.
 
+use crate::error::LimitsError;
 use nalgebra::DMatrix;
 use oaca_control::Reach;
 
@@ -40,28 +41,29 @@ impl Limits {
             || self.velocity.iter().any(|v| v.is_finite())
     }
 
-    /// The first inconsistent value, as `(what, joint)`.
-    pub fn check(&self, dof: usize) -> Result<(), String> {
-        for (name, v) in [
+    /// The first inconsistent value.
+    pub fn check(&self, dof: usize) -> Result<(), LimitsError> {
+        for (what, v) in [
             ("torque", &self.torque),
             ("lower", &self.lower),
             ("upper", &self.upper),
             ("velocity", &self.velocity),
         ] {
             if v.len() != dof {
-                return Err(format!("{name} limits need {dof} values, got {}", v.len()));
+                return Err(LimitsError::Length {
+                    what,
+                    expected: dof,
+                    got: v.len(),
+                });
             }
         }
-        for i in 0..dof {
-            if !(self.torque[i] > 0.0 && self.velocity[i] > 0.0) {
-                return Err(format!(
-                    "joint {i}: torque and velocity limits must be positive"
-                ));
+        for joint in 0..dof {
+            if !(self.torque[joint] > 0.0 && self.velocity[joint] > 0.0) {
+                return Err(LimitsError::NotPositive { joint });
             }
-            if self.lower[i].is_nan() || self.upper[i].is_nan() || self.lower[i] >= self.upper[i] {
-                return Err(format!(
-                    "joint {i}: the lower limit must be below the upper"
-                ));
+            let (lower, upper) = (self.lower[joint], self.upper[joint]);
+            if lower.is_nan() || upper.is_nan() || lower >= upper {
+                return Err(LimitsError::EmptyRange { joint });
             }
         }
         Ok(())

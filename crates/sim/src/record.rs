@@ -2,7 +2,9 @@
 
 use crate::controller::Space;
 use crate::limits::{Limits, Violation};
+use crate::simulator::State;
 use oaca_control::Law;
+use oaca_robot::Robot;
 
 /// The samples of one run. Row `k` is the state at `t[k]`, the reference there, and the
 /// torque held over the period that starts at `t[k]` (with the law chosen per axis).
@@ -71,6 +73,41 @@ impl Record {
             limits,
             violations: Vec::new(),
             reference_beyond: vec![0.0; dof],
+        }
+    }
+
+    /// The values one sample holds: `t`, `q`, `q̇`, `q_ref`, `τ`, `τ_cmd`, `x`, `x_ref`
+    /// and one law per axis.
+    pub fn width(dof: usize, task_dim: usize, axes: usize) -> usize {
+        1 + 5 * dof + 2 * task_dim + axes
+    }
+
+    /// Records the sample at `t`: the state, the tool point, and the reference `pos` in the
+    /// run's space. `x` and `x_ref` are scratch space of the tool's dimension.
+    pub(crate) fn sample<R: Robot + ?Sized>(
+        &mut self,
+        robot: &mut R,
+        t: f64,
+        state: &State,
+        pos: &[f64],
+        x: &mut [f64],
+        x_ref: &mut [f64],
+    ) {
+        robot.tool_position(&state.q, x);
+        self.t.push(t);
+        self.q.extend_from_slice(&state.q);
+        self.dq.extend_from_slice(&state.dq);
+        self.x.extend_from_slice(x);
+        match self.space {
+            Space::Joint => {
+                robot.tool_position(pos, x_ref);
+                self.q_ref.extend_from_slice(pos);
+                self.x_ref.extend_from_slice(x_ref);
+            }
+            Space::Task => {
+                self.q_ref.extend(std::iter::repeat_n(f64::NAN, self.dof));
+                self.x_ref.extend_from_slice(pos);
+            }
         }
     }
 

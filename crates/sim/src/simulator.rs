@@ -1,17 +1,27 @@
 //! The sampled-data loop: the controller runs every period `h`, its torque is held over
 //! the period (zero-order hold), and the plant is integrated with RK4 substeps.
 
-use crate::controller::{Controller, Output, Reference, Space};
+use crate::controller::{Controller, Input, Output, Space};
+use crate::error::{SetupError, Stop};
 use crate::limits::{Limits, Watch};
 use crate::record::Record;
 use crate::trajectory::Trajectory;
 use oaca_robot::Robot;
 
-/// The simulated robot with the scratch space of its integrator.
+/// The joint state of the simulated robot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    pub q: Vec<f64>,
+    pub dq: Vec<f64>,
+}
+
+/// The simulated robot: its dynamics, the damping the controller does not know, and the
+/// timestep of its integrator, with the integrator's scratch space.
 pub struct Plant<R: Robot> {
-    pub robot: R,
+    robot: R,
     /// Viscous joint damping (N·m·s/rad), applied as `-d q̇` on top of the torque.
-    pub damping: Vec<f64>,
+    damping: Vec<f64>,
+    timestep: f64,
     k_q: [Vec<f64>; 4],
     k_dq: [Vec<f64>; 4],
     q_tmp: Vec<f64>,
@@ -20,18 +30,77 @@ pub struct Plant<R: Robot> {
 }
 
 impl<R: Robot> Plant<R> {
-    pub fn new(robot: R) -> Self {
+    /// A plant integrated by classical RK4 steps of `timestep` (s).
+    pub fn new(robot: R, timestep: f64) -> Result<Self, SetupError> {
+        if !(timestep.is_finite() && timestep > 0.0) {
+            return Err(SetupError::Value {
+                what: "the plant's timestep",
+                sign: "positive",
+                value: timestep,
+            });
+        }
         let n = robot.dof();
         let z = || vec![0.0; n];
-        Self {
+        Ok(Self {
             robot,
             damping: z(),
+            timestep,
             k_q: [z(), z(), z(), z()],
             k_dq: [z(), z(), z(), z()],
             q_tmp: z(),
             dq_tmp: z(),
             tau_net: z(),
+        })
+    }
+
+    /// Viscous damping per joint (N·m·s/rad), finite and non-negative.
+    pub fn with_damping(mut self, damping: &[f64]) -> Result<Self, SetupError> {
+        let expected = self.damping.len();
+        if damping.len() != expected {
+            return Err(SetupError::Length {
+                what: "the plant's damping",
+                expected,
+                got: damping.len(),
+            });
         }
+        if let Some(&value) = damping.iter().find(|d| !(d.is_finite() && **d >= 0.0)) {
+            return Err(SetupError::Value {
+                what: "the plant's damping",
+                sign: "non-negative",
+                value,
+            });
+        }
+        self.damping.copy_from_slice(damping);
+        Ok(self)
+    }
+
+    pub fn robot(&mut self) -> &mut R {
+        &mut self.robot
+    }
+
+    pub fn timestep(&self) -> f64 {
+        self.timestep
+    }
+
+    /// A fresh state for this plant, checked.
+    pub fn state(&self, q: &[f64], dq: &[f64]) -> Result<State, SetupError> {
+        let expected = self.damping.len();
+        for (what, v) in [("the initial q", q), ("the initial q̇", dq)] {
+            if v.len() != expected {
+                return Err(SetupError::Length {
+                    what,
+                    expected,
+                    got: v.len(),
+                });
+            }
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(SetupError::NonFinite { what });
+            }
+        }
+        Ok(State {
+            q: q.to_vec(),
+            dq: dq.to_vec(),
+        })
     }
 
     fn derivative(&mut self, stage: usize, tau: &[f64]) {
@@ -47,8 +116,12 @@ impl<R: Robot> Plant<R> {
         self.k_q[stage].copy_from_slice(&self.dq_tmp);
     }
 
-    /// One classical RK4 step of length `dt` with the torque `tau` held.
-    pub fn step(&mut self, q: &mut [f64], dq: &mut [f64], tau: &[f64], dt: f64) {
+    /// One classical RK4 step of the timestep with the torque `tau` held: the plant's
+    /// transition, and nothing else. `state` and `tau` have one value per joint (a state
+    /// from [`Plant::state`] has).
+    pub fn step(&mut self, state: &mut State, tau: &[f64]) {
+        let dt = self.timestep;
+        let (q, dq) = (&mut state.q, &mut state.dq);
         let n = q.len();
         for (stage, frac) in [(0, 0.0), (1, 0.5), (2, 0.5), (3, 1.0)] {
             for i in 0..n {
@@ -79,83 +152,106 @@ impl<R: Robot> Plant<R> {
             dq[i] += dt / 6.0 * (a + 2.0 * b + 2.0 * c + d);
         }
     }
+
+    /// The RK4 steps in one control period `period`: a whole number, or an error.
+    pub fn substeps(&self, period: f64) -> Result<usize, SetupError> {
+        let n = (period / self.timestep).round();
+        if n >= 1.0 && (n * self.timestep - period).abs() <= 1e-9 * period {
+            Ok(n as usize)
+        } else {
+            Err(SetupError::Timestep {
+                timestep: self.timestep,
+                period,
+            })
+        }
+    }
 }
 
-/// Timing and actuator options of a run.
+/// What a run records beside the plant's transition.
 #[derive(Clone, Debug)]
 pub struct SimOptions {
-    /// Control period `h` (s).
-    pub period: f64,
-    /// RK4 steps per control period.
-    pub substeps: usize,
-    /// Simulated time (s); the run has `round(duration / h) + 1` samples.
+    /// Simulated time (s); the run has `round(duration / h) + 1` samples at the
+    /// controller's period `h`.
     pub duration: f64,
     /// The robot's limits: the plant clips the torque to them, records every position or
     /// velocity violation, and a joint-space reference is clamped to the position limits.
     pub limits: Option<Limits>,
 }
 
-/// A run that stopped early, and why. The record up to that point is kept.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("the run stopped at t = {t} s: {reason}")]
-pub struct SimError {
-    pub t: f64,
-    pub reason: String,
+/// A finished run: every sample, and why it stopped early if it did.
+#[derive(Clone, Debug)]
+pub struct Run {
+    pub record: Record,
+    pub stop: Option<Stop>,
 }
 
-/// Most samples one run may record (each holds a few rows of joint values).
-pub const MAX_SAMPLES: f64 = 1e8;
+/// Most values one run may record (about 400 MB): a typo like `period = 1e-9` is refused
+/// before anything runs.
+pub const MAX_VALUES: f64 = 5e7;
+
+/// The samples of a run of `duration` at `period` whose rows hold `width` values, checked
+/// against [`MAX_VALUES`].
+pub fn samples(duration: f64, period: f64, width: usize) -> Result<usize, SetupError> {
+    if !(duration.is_finite() && duration >= 0.0) {
+        return Err(SetupError::Value {
+            what: "the duration",
+            sign: "non-negative",
+            value: duration,
+        });
+    }
+    let samples = (duration / period).round() + 1.0;
+    if samples * width as f64 > MAX_VALUES {
+        return Err(SetupError::TooManySamples {
+            samples,
+            width,
+            max: MAX_VALUES,
+        });
+    }
+    Ok(samples as usize)
+}
 
 /// Beyond this the state is taken as diverged, before it overflows.
 const DIVERGED: f64 = 1e8;
 
-/// Runs `controller` on `plant` from `(q0, dq0)` against `reference` (in the controller's
-/// space). Returns the record and, if the run stopped early, why.
+/// Runs `controller` on `plant` from `start` against `reference` (in the controller's
+/// space), sampling every controller period and holding each torque over it.
 pub fn simulate<R: Robot, C: Controller + ?Sized>(
     plant: &mut Plant<R>,
     controller: &mut C,
     reference: &dyn Trajectory,
-    q0: &[f64],
-    dq0: &[f64],
+    start: &State,
     opts: &SimOptions,
-) -> Result<(Record, Option<SimError>), String> {
-    let robot = &mut plant.robot;
-    let (dof, task_dim) = (robot.dof(), robot.task_dim());
+) -> Result<Run, SetupError> {
+    let (dof, task_dim) = (plant.robot.dof(), plant.robot.task_dim());
     let space = controller.space();
     let axes = controller.axes();
+    let period = controller.period();
     if reference.dim() != axes {
-        return Err(format!(
-            "the reference has {} axes but the {} controller in {} space has {axes}",
-            reference.dim(),
-            controller.name(),
-            space.name()
-        ));
+        return Err(SetupError::ReferenceAxes {
+            reference: reference.dim(),
+            controller: controller.name().to_string(),
+            space: space.name(),
+            axes,
+        });
     }
-    if q0.len() != dof || dq0.len() != dof {
-        return Err(format!("the initial state needs {dof} joint values"));
+    if controller.dof() != dof {
+        return Err(SetupError::Length {
+            what: "the controller's model",
+            expected: dof,
+            got: controller.dof(),
+        });
     }
+    let mut state = plant.state(&start.q, &start.dq)?;
     if let Some(limits) = &opts.limits {
         limits.check(dof)?;
     }
-    if !(opts.period > 0.0
-        && opts.duration >= 0.0
-        && opts.duration.is_finite()
-        && opts.substeps > 0)
-    {
-        return Err("the period and substeps must be positive and the duration finite".into());
-    }
-    if opts.duration / opts.period > MAX_SAMPLES {
-        return Err(format!(
-            "{} samples is more than the {MAX_SAMPLES:e} a run may record",
-            opts.duration / opts.period
-        ));
-    }
-    let samples = (opts.duration / opts.period).round() as usize + 1;
+    let substeps = plant.substeps(period)?;
+    let samples = samples(opts.duration, period, Record::width(dof, task_dim, axes))?;
     let mut record = Record::with_capacity(
-        robot.joint_names().to_vec(),
+        plant.robot.joint_names().to_vec(),
         task_dim,
         space,
-        opts.period,
+        period,
         samples,
         opts.limits.clone().unwrap_or_else(|| Limits::none(dof)),
     );
@@ -164,52 +260,35 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
     let mut watch = Watch::new(dof);
     record.discontinuities = reference.discontinuities().to_vec();
 
-    let (mut q, mut dq) = (q0.to_vec(), dq0.to_vec());
     let (mut pos, mut vel, mut acc) = (vec![0.0; axes], vec![0.0; axes], vec![0.0; axes]);
     let (mut pos_mid, mut vel_mid) = (vec![0.0; axes], vec![0.0; axes]);
     let (mut x, mut x_ref) = (vec![0.0; task_dim], vec![0.0; task_dim]);
-    let mut out = Output::new(dof, axes);
-    let dt = opts.period / opts.substeps as f64;
+    let mut out = Output::for_controller(controller);
+    let dt = plant.timestep;
 
     for k in 0..samples {
-        let t = k as f64 * opts.period;
+        let t = k as f64 * period;
         reference.sample(t, &mut pos, &mut vel, &mut acc);
         // The feedforward held over the period is the reference's at mid-period.
-        reference.sample(t + 0.5 * opts.period, &mut pos_mid, &mut vel_mid, &mut acc);
+        reference.sample(t + 0.5 * period, &mut pos_mid, &mut vel_mid, &mut acc);
         if let (Some(limits), Space::Joint) = (limits, space) {
             clamp_reference(limits, &mut pos, &mut vel, &mut acc, &pos_mid, &mut record);
         }
-        let robot = &mut plant.robot;
-        robot.tool_position(&q, &mut x);
-        record.t.push(t);
-        record.q.extend_from_slice(&q);
-        record.dq.extend_from_slice(&dq);
-        record.x.extend_from_slice(&x);
-        match space {
-            Space::Joint => {
-                robot.tool_position(&pos, &mut x_ref);
-                record.q_ref.extend_from_slice(&pos);
-                record.x_ref.extend_from_slice(&x_ref);
-            }
-            Space::Task => {
-                record.q_ref.extend(std::iter::repeat_n(f64::NAN, dof));
-                record.x_ref.extend_from_slice(&pos);
-            }
-        }
-        let failure = |reason: String| SimError { t, reason };
-        if let Err(e) = controller.update(
-            &q,
-            &dq,
-            &Reference {
-                pos: &pos,
-                vel: &vel,
-                acc: &acc,
-            },
-            &mut out,
-        ) {
+        record.sample(plant.robot(), t, &state, &pos, &mut x, &mut x_ref);
+        let input = Input {
+            q: &state.q,
+            dq: &state.dq,
+            ref_pos: &pos,
+            ref_vel: &vel,
+            ref_acc: &acc,
+        };
+        if let Err(error) = controller.update(&input, &mut out) {
             record.truncate_to(k);
             record.violations = watch.done;
-            return Ok((record, Some(failure(e.to_string()))));
+            return Ok(Run {
+                record,
+                stop: Some(Stop::Control { t, error }),
+            });
         }
         record.tau_cmd.extend_from_slice(&out.tau);
         if let Some(limits) = limits {
@@ -222,30 +301,30 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
         if k + 1 == samples {
             break;
         }
-        for s in 0..opts.substeps {
-            plant.step(&mut q, &mut dq, &out.tau, dt);
+        for s in 0..substeps {
+            plant.step(&mut state, &out.tau);
             if let Some(limits) = limits {
-                watch.observe(t + (s + 1) as f64 * dt, &q, &dq, limits);
+                watch.observe(t + (s + 1) as f64 * dt, &state.q, &state.dq, limits);
             }
         }
 
+        let (q, dq) = (&state.q, &state.dq);
         if let Some(i) = (0..dof).find(|&i| !(q[i].abs() < DIVERGED && dq[i].abs() < DIVERGED)) {
-            let reason = format!(
-                "the simulation diverged: joint {} reached q = {:e}, q̇ = {:e}",
-                record.joint_names[i], q[i], dq[i]
-            );
             record.violations = watch.done;
-            return Ok((
+            let stop = Stop::Diverged {
+                t: t + period,
+                joint: record.joint_names[i].clone(),
+                q: q[i],
+                dq: dq[i],
+            };
+            return Ok(Run {
                 record,
-                Some(SimError {
-                    t: t + opts.period,
-                    reason,
-                }),
-            ));
+                stop: Some(stop),
+            });
         }
     }
     record.violations = watch.done;
-    Ok((record, None))
+    Ok(Run { record, stop: None })
 }
 
 /// Clamps a joint-space reference to the position limits, at rest where it is clamped, and

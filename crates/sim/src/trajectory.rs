@@ -62,8 +62,42 @@ impl Trajectory for Ellipse {
     }
 }
 
+/// A trajectory that cannot be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TrajectoryError {
+    #[error("a waypoint trajectory needs at least one point")]
+    NoPoints,
+    #[error("{times} waypoint times but {values} values for dimension {dim}")]
+    Values {
+        times: usize,
+        values: usize,
+        dim: usize,
+    },
+    #[error("waypoint {point} has a non-finite time")]
+    NonFiniteTime { point: usize },
+    #[error("waypoint {point} has a non-finite value")]
+    NonFiniteValue { point: usize },
+    #[error("waypoint times must increase strictly: waypoint {point} at {time} follows {before}")]
+    NotIncreasing {
+        point: usize,
+        time: f64,
+        before: f64,
+    },
+    #[error("the two-link tip path must be 2-dimensional, got {0}")]
+    TipDimension(usize),
+    #[error("the tip path passes near the elbow singularity at t = {t} s")]
+    NearSingularity { t: f64 },
+    #[error("the tip path leaves the workspace at t = {t} s: ({x}, {y})")]
+    OutOfReach { t: f64, x: f64, y: f64 },
+}
+
 /// How a waypoint trajectory moves between its points.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize, serde::Serialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum Interpolation {
     /// Jump to each point at its time and hold it: a step reference.
     Hold,
@@ -92,30 +126,29 @@ impl Waypoints {
         points: Vec<f64>,
         dim: usize,
         interpolation: Interpolation,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, TrajectoryError> {
         if dim == 0 || times.is_empty() {
-            return Err("a waypoint trajectory needs at least one point".into());
+            return Err(TrajectoryError::NoPoints);
         }
         if points.len() != times.len() * dim {
-            return Err(format!(
-                "{} waypoint times but {} values for dimension {dim}",
-                times.len(),
-                points.len()
-            ));
+            return Err(TrajectoryError::Values {
+                times: times.len(),
+                values: points.len(),
+                dim,
+            });
         }
         if let Some(i) = times.iter().position(|t| !t.is_finite()) {
-            return Err(format!("waypoint {} has a non-finite time", i + 1));
+            return Err(TrajectoryError::NonFiniteTime { point: i + 1 });
         }
         if let Some(i) = points.iter().position(|v| !v.is_finite()) {
-            return Err(format!("waypoint {} has a non-finite value", i / dim + 1));
+            return Err(TrajectoryError::NonFiniteValue { point: i / dim + 1 });
         }
         if let Some(i) = times.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(format!(
-                "waypoint times must increase strictly: waypoint {} at {} follows {}",
-                i + 2,
-                times[i + 1],
-                times[i]
-            ));
+            return Err(TrajectoryError::NotIncreasing {
+                point: i + 2,
+                time: times[i + 1],
+                before: times[i],
+            });
         }
         let jumps = match interpolation {
             Interpolation::Smooth => Vec::new(),
@@ -190,12 +223,15 @@ pub struct TwoLinkJointPath<T: Trajectory> {
 impl<T: Trajectory> TwoLinkJointPath<T> {
     /// Checks that the tip path stays reachable and away from the elbow singularity
     /// (|sin θ2| ≥ 0.05), sampling it every `dt` up to `t_end`.
-    pub fn new(tip: T, arm: TwoLinkArm, elbow: Elbow, t_end: f64, dt: f64) -> Result<Self, String> {
+    pub fn new(
+        tip: T,
+        arm: TwoLinkArm,
+        elbow: Elbow,
+        t_end: f64,
+        dt: f64,
+    ) -> Result<Self, TrajectoryError> {
         if tip.dim() != 2 {
-            return Err(format!(
-                "the two-link tip path must be 2-dimensional, got {}",
-                tip.dim()
-            ));
+            return Err(TrajectoryError::TipDimension(tip.dim()));
         }
         let path = Self { tip, arm, elbow };
         let (mut p, mut v, mut a) = ([0.0; 2], [0.0; 2], [0.0; 2]);
@@ -205,16 +241,13 @@ impl<T: Trajectory> TwoLinkJointPath<T> {
             path.tip.sample(t, &mut p, &mut v, &mut a);
             match path.arm.inverse_kinematics(p[0], p[1], elbow) {
                 Some(q) if q[1].sin().abs() >= 0.05 => {}
-                Some(_) => {
-                    return Err(format!(
-                        "the tip path passes near the elbow singularity at t = {t} s"
-                    ))
-                }
+                Some(_) => return Err(TrajectoryError::NearSingularity { t }),
                 None => {
-                    return Err(format!(
-                        "the tip path leaves the workspace at t = {t} s: ({}, {})",
-                        p[0], p[1]
-                    ))
+                    return Err(TrajectoryError::OutOfReach {
+                        t,
+                        x: p[0],
+                        y: p[1],
+                    })
                 }
             }
         }

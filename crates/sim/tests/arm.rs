@@ -3,16 +3,28 @@
 use oaca_control::{critically_damped_error, Law, Oaca};
 use oaca_robot::{Elbow, TwoLinkArm, TwoLinkParams};
 use oaca_sim::trajectory::{Ellipse, Interpolation, TwoLinkJointPath, Waypoints};
-use oaca_sim::{simulate, ComputedTorque, ErrorLaw, Plant, SimOptions, Space, Trajectory};
+use oaca_sim::{
+    simulate, ComputedTorque, Controller, ErrorLaw, Plant, Run, SetupError, SimOptions, Space,
+    State, Stop, Trajectory,
+};
 use proptest::prelude::*;
 
-fn options(period: f64, duration: f64) -> SimOptions {
-    SimOptions {
-        period,
-        substeps: 4,
+/// Runs `ctl` on the arm for `duration` with 4 RK4 steps per control period.
+fn run(
+    arm: &TwoLinkArm,
+    ctl: &mut dyn Controller,
+    reference: &dyn Trajectory,
+    q0: &[f64],
+    dq0: &[f64],
+    duration: f64,
+) -> Result<Run, SetupError> {
+    let mut plant = Plant::new(arm.clone(), ctl.period() / 4.0)?;
+    let start = plant.state(q0, dq0)?;
+    let opts = SimOptions {
         duration,
         limits: None,
-    }
+    };
+    simulate(&mut plant, ctl, reference, &start, &opts)
 }
 
 /// The article's tip circle: radius 0.5 m around (1.0, 0.5) m, one lap per `period`.
@@ -41,13 +53,16 @@ fn energy_is_conserved_without_torque() {
             g,
             ..Default::default()
         });
-        let mut plant = Plant::new(arm.clone());
-        let (mut q, mut dq) = ([0.5, 1.0], [1.0, -2.0]);
-        let e0 = arm.energy(&q, &dq);
+        let mut plant = Plant::new(arm.clone(), 1e-3).unwrap();
+        let mut state = State {
+            q: vec![0.5, 1.0],
+            dq: vec![1.0, -2.0],
+        };
+        let e0 = arm.energy(&state.q, &state.dq);
         let mut worst = 0.0_f64;
         for _ in 0..10_000 {
-            plant.step(&mut q, &mut dq, &[0.0, 0.0], 1e-3);
-            worst = worst.max((arm.energy(&q, &dq) - e0).abs() / e0.abs());
+            plant.step(&mut state, &[0.0, 0.0]);
+            worst = worst.max((arm.energy(&state.q, &state.dq) - e0).abs() / e0.abs());
         }
         assert!(worst < 1e-8, "g = {g}: relative energy drift {worst:e}");
     }
@@ -61,17 +76,12 @@ fn computed_torque_pd_follows_the_closed_form_error() {
     let arm = TwoLinkArm::default();
     let target = [0.4, 0.9];
     let mut ctl =
-        ComputedTorque::new("pd", arm.clone(), Space::Joint, ErrorLaw::Pd { alpha }).unwrap();
+        ComputedTorque::new("pd", arm.clone(), Space::Joint, ErrorLaw::Pd { alpha }, h).unwrap();
     let (q0, dq0) = ([target[0] - e0, target[1] - e0], [-de0, -de0]);
-    let (rec, failure) = simulate(
-        &mut Plant::new(arm),
-        &mut ctl,
-        &hold(target),
-        &q0,
-        &dq0,
-        &options(h, 2.0),
-    )
-    .unwrap();
+    let Run {
+        record: rec,
+        stop: failure,
+    } = run(&arm, &mut ctl, &hold(target), &q0, &dq0, 2.0).unwrap();
     assert!(failure.is_none());
     let mut worst = 0.0_f64;
     for k in 0..rec.len() {
@@ -101,16 +111,8 @@ fn oaca_stops_without_crossing_where_pd_overshoots() {
         .into_iter()
         .enumerate()
     {
-        let mut ctl = ComputedTorque::new("c", arm.clone(), Space::Joint, law).unwrap();
-        let (rec, _) = simulate(
-            &mut Plant::new(arm.clone()),
-            &mut ctl,
-            &hold(target),
-            &q0,
-            &dq0,
-            &options(h, 3.0),
-        )
-        .unwrap();
+        let mut ctl = ComputedTorque::new("c", arm.clone(), Space::Joint, law, h).unwrap();
+        let Run { record: rec, .. } = run(&arm, &mut ctl, &hold(target), &q0, &dq0, 3.0).unwrap();
         for k in 0..rec.len() {
             // e0 = (+0.5, -0.5): an excursion past zero is e1 < 0 or e2 > 0.
             let e = [target[0] - rec.q[2 * k], target[1] - rec.q[2 * k + 1]];
@@ -133,19 +135,13 @@ fn task_space_oaca_tracks_the_tip_path() {
     let (alpha, h) = (40.0, 1e-3);
     let arm = TwoLinkArm::default();
     let path = article_circle(5.0);
-    let mut ctl = ComputedTorque::new("oaca", arm.clone(), Space::Task, oaca(alpha, h, 2))
-        .unwrap()
-        .with_period(h);
+    let mut ctl =
+        ComputedTorque::new("oaca", arm.clone(), Space::Task, oaca(alpha, h, 2), h).unwrap();
     let q0 = arm.inverse_kinematics(1.4, 0.6, Elbow::Down).unwrap();
-    let (rec, failure) = simulate(
-        &mut Plant::new(arm),
-        &mut ctl,
-        &path,
-        &q0,
-        &[0.0, 0.0],
-        &options(h, 5.0),
-    )
-    .unwrap();
+    let Run {
+        record: rec,
+        stop: failure,
+    } = run(&arm, &mut ctl, &path, &q0, &[0.0, 0.0], 5.0).unwrap();
     assert!(failure.is_none(), "{failure:?}");
     let last = rec.len() - 1;
     for i in 0..2 {
@@ -158,19 +154,25 @@ fn task_space_oaca_tracks_the_tip_path() {
 fn a_singular_jacobian_stops_the_run_with_a_named_error() {
     let arm = TwoLinkArm::default();
     let mut ctl =
-        ComputedTorque::new("oaca", arm.clone(), Space::Task, oaca(10.0, 1e-3, 2)).unwrap();
+        ComputedTorque::new("oaca", arm.clone(), Space::Task, oaca(10.0, 1e-3, 2), 1e-3).unwrap();
     // Stretched out: sin θ2 = 0.
-    let (rec, failure) = simulate(
-        &mut Plant::new(arm),
+    let Run {
+        record: rec,
+        stop: failure,
+    } = run(
+        &arm,
         &mut ctl,
         &hold([1.0, 1.0]),
         &[0.0, 0.0],
         &[0.0, 0.0],
-        &options(1e-3, 1.0),
+        1.0,
     )
     .unwrap();
     let failure = failure.expect("the run should stop");
-    assert!(failure.reason.contains("singular"), "{}", failure.reason);
+    assert!(
+        matches!(failure, Stop::Control { t: 0.0, .. }) && failure.to_string().contains("singular"),
+        "{failure}"
+    );
     assert_eq!(rec.len(), 0);
 }
 
@@ -180,18 +182,21 @@ fn an_unstable_sampling_rate_is_reported_as_divergence() {
     let (alpha, h) = (300.0, 1e-2);
     let arm = TwoLinkArm::default();
     let mut ctl =
-        ComputedTorque::new("pd", arm.clone(), Space::Joint, ErrorLaw::Pd { alpha }).unwrap();
-    let (rec, failure) = simulate(
-        &mut Plant::new(arm),
+        ComputedTorque::new("pd", arm.clone(), Space::Joint, ErrorLaw::Pd { alpha }, h).unwrap();
+    let Run {
+        record: rec,
+        stop: failure,
+    } = run(
+        &arm,
         &mut ctl,
         &hold([0.4, 0.9]),
         &[0.0, 0.0],
         &[0.0, 0.0],
-        &options(h, 20.0),
+        20.0,
     )
     .unwrap();
     let failure = failure.expect("the run should diverge");
-    assert!(failure.reason.contains("diverged"), "{}", failure.reason);
+    assert!(matches!(failure, Stop::Diverged { .. }), "{failure}");
     assert!(rec.len() > 1 && rec.t.last().unwrap() < &20.0);
     assert!(rec.q.iter().all(|v| v.is_finite()));
 }
@@ -199,19 +204,27 @@ fn an_unstable_sampling_rate_is_reported_as_divergence() {
 #[test]
 fn mismatched_reference_is_an_error() {
     let arm = TwoLinkArm::default();
-    let mut ctl =
-        ComputedTorque::new("pd", arm.clone(), Space::Joint, ErrorLaw::Pd { alpha: 1.0 }).unwrap();
-    let one_d = Waypoints::new(vec![0.0], vec![1.0], 1, Interpolation::Hold).unwrap();
-    let err = simulate(
-        &mut Plant::new(arm),
-        &mut ctl,
-        &one_d,
-        &[0.0, 0.0],
-        &[0.0, 0.0],
-        &options(1e-3, 1.0),
+    let mut ctl = ComputedTorque::new(
+        "pd",
+        arm.clone(),
+        Space::Joint,
+        ErrorLaw::Pd { alpha: 1.0 },
+        1e-3,
     )
-    .unwrap_err();
-    assert!(err.contains("1 axes"), "{err}");
+    .unwrap();
+    let one_d = Waypoints::new(vec![0.0], vec![1.0], 1, Interpolation::Hold).unwrap();
+    let err = run(&arm, &mut ctl, &one_d, &[0.0, 0.0], &[0.0, 0.0], 1.0).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            SetupError::ReferenceAxes {
+                reference: 1,
+                axes: 2,
+                ..
+            }
+        ),
+        "{err}"
+    );
 }
 
 #[test]
@@ -266,9 +279,9 @@ proptest! {
         let q0 = [target[0] - e0[0], target[1] - e0[1]];
         // Joint rates up to 2 rad/s.
         let dq0 = [0, 1].map(|j| (depth[j] * 0.5 * alpha * e0[j]).clamp(-2.0, 2.0));
-        let mut ctl = ComputedTorque::new("oaca", arm.clone(), Space::Joint, oaca(alpha, h, 2)).unwrap().with_period(h);
+        let mut ctl = ComputedTorque::new("oaca", arm.clone(), Space::Joint, oaca(alpha, h, 2), h).unwrap();
         let duration = 30.0 / alpha;
-        let (rec, failure) = simulate(&mut Plant::new(arm), &mut ctl, &hold(target), &q0, &dq0, &options(h, duration)).unwrap();
+        let Run { record: rec, stop: failure } = run(&arm, &mut ctl, &hold(target), &q0, &dq0, duration).unwrap();
         prop_assert!(failure.is_none());
         for j in 0..2 {
             let worst = (0..rec.len()).map(|k| -(target[j] - rec.q[2 * k + j]) * e0[j].signum()).fold(0.0, f64::max);
@@ -290,18 +303,12 @@ fn the_feedforward_held_over_a_period_is_the_references_at_mid_period() {
     path.sample(0.0, &mut q0, &mut v0, &mut a0);
     let q_start = [q0[0] - 1.0, q0[1] - 1.0];
     let dq_start = [v0[0] - 0.1, v0[1] - 0.1];
-    let mut ctl = ComputedTorque::new("oaca", arm.clone(), Space::Joint, oaca(alpha, h, 2))
-        .unwrap()
-        .with_period(h);
-    let (rec, failure) = simulate(
-        &mut Plant::new(arm),
-        &mut ctl,
-        &path,
-        &q_start,
-        &dq_start,
-        &options(h, 10.0),
-    )
-    .unwrap();
+    let mut ctl =
+        ComputedTorque::new("oaca", arm.clone(), Space::Joint, oaca(alpha, h, 2), h).unwrap();
+    let Run {
+        record: rec,
+        stop: failure,
+    } = run(&arm, &mut ctl, &path, &q_start, &dq_start, 10.0).unwrap();
     assert!(failure.is_none(), "{failure:?}");
     for j in 0..2 {
         let crossing = (0..rec.len())
@@ -309,4 +316,158 @@ fn the_feedforward_held_over_a_period_is_the_references_at_mid_period() {
             .fold(0.0_f64, f64::max);
         assert!(crossing < 1e-7, "joint {j} crossed by {crossing:e}");
     }
+}
+
+#[test]
+fn a_period_given_twice_must_agree() {
+    let arm = TwoLinkArm::default();
+    // OACA built for 1 ms in a controller of 2 ms.
+    let err = ComputedTorque::new("oaca", arm.clone(), Space::Joint, oaca(10.0, 1e-3, 2), 2e-3)
+        .err()
+        .expect("a mismatch");
+    assert!(
+        matches!(err, SetupError::PeriodMismatch { axis: 0, law, controller } if law == 1e-3 && controller == 2e-3),
+        "{err}"
+    );
+    // A plant whose timestep does not divide the controller's period.
+    let mut ctl = ComputedTorque::new(
+        "pd",
+        arm.clone(),
+        Space::Joint,
+        ErrorLaw::Pd { alpha: 1.0 },
+        1e-3,
+    )
+    .unwrap();
+    let mut plant = Plant::new(arm, 0.3e-3).unwrap();
+    let start = plant.state(&[0.0, 0.0], &[0.0, 0.0]).unwrap();
+    let opts = SimOptions {
+        duration: 1.0,
+        limits: None,
+    };
+    let err = simulate(&mut plant, &mut ctl, &hold([0.4, 0.9]), &start, &opts).unwrap_err();
+    assert!(matches!(err, SetupError::Timestep { .. }), "{err}");
+    for period in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        let err = ComputedTorque::new(
+            "pd",
+            TwoLinkArm::default(),
+            Space::Joint,
+            ErrorLaw::Pd { alpha: 1.0 },
+            period,
+        )
+        .err()
+        .expect("a bad period");
+        assert!(matches!(err, SetupError::Period(_)), "{period}: {err}");
+    }
+}
+
+#[test]
+fn wrong_lengths_and_non_finite_input_are_errors_not_panics() {
+    use oaca_sim::{ControlError, Input, Output};
+    let arm = TwoLinkArm::default();
+    let mut ctl =
+        ComputedTorque::new("oaca", arm, Space::Joint, oaca(10.0, 1e-3, 2), 1e-3).unwrap();
+    let mut out = Output::for_controller(&ctl);
+    let (two, one) = ([0.1, 0.2], [0.1]);
+    let good = Input {
+        q: &two,
+        dq: &two,
+        ref_pos: &two,
+        ref_vel: &two,
+        ref_acc: &two,
+    };
+    assert_eq!(ctl.update(&good, &mut out), Ok(()));
+    let short = [
+        Input { q: &one, ..good },
+        Input { dq: &one, ..good },
+        Input {
+            ref_pos: &one,
+            ..good
+        },
+        Input {
+            ref_vel: &one,
+            ..good
+        },
+        Input {
+            ref_acc: &one,
+            ..good
+        },
+    ];
+    for input in short {
+        let err = ctl.update(&input, &mut out).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                ControlError::Length {
+                    expected: 2,
+                    got: 1,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+    let mut small = Output {
+        tau: vec![0.0],
+        laws: out.laws.clone(),
+    };
+    assert!(matches!(
+        ctl.update(&good, &mut small),
+        Err(ControlError::Length {
+            what: "torque output",
+            ..
+        })
+    ));
+    let nan = [f64::NAN, 0.0];
+    let err = ctl
+        .update(
+            &Input {
+                ref_acc: &nan,
+                ..good
+            },
+            &mut out,
+        )
+        .unwrap_err();
+    assert_eq!(
+        err,
+        ControlError::NonFinite {
+            what: "reference acceleration"
+        }
+    );
+}
+
+#[test]
+fn independent_joint_pid_records_the_pid_law() {
+    use oaca_sim::IndependentJoint;
+    let arm = TwoLinkArm::default();
+    let target = [0.4, 0.9];
+    for (integral, law) in [(false, Law::Pd), (true, Law::Pid)] {
+        let mut ctl = IndependentJoint::new(
+            "ij",
+            arm.clone(),
+            10.0,
+            1e-3,
+            integral,
+            &target,
+            &[1e3, 1e3],
+        )
+        .unwrap();
+        let Run { record, stop } =
+            run(&arm, &mut ctl, &hold(target), &[0.3, 0.8], &[0.0, 0.0], 0.1).unwrap();
+        assert!(stop.is_none());
+        assert!(record.laws.iter().all(|&l| l == law), "{law:?}");
+    }
+    let err = IndependentJoint::new("ij", arm, 10.0, 1e-3, true, &target, &[1e3])
+        .err()
+        .expect("one limit per joint");
+    assert!(
+        matches!(
+            err,
+            SetupError::Length {
+                expected: 2,
+                got: 1,
+                ..
+            }
+        ),
+        "{err}"
+    );
 }

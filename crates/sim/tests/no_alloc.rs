@@ -3,7 +3,7 @@
 
 use oaca_control::Oaca;
 use oaca_dynamics::UrdfRobot;
-use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Limits, Output, Plant, Reference, Space};
+use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Input, Limits, Output, Plant, Space};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -50,35 +50,31 @@ fn oaca_with_its_limits_does_not_allocate() {
     let dq = [0.5, -0.4, 0.8, 0.3, -0.6, 1.0];
     let pos = [0.35, -1.15, 1.38, -1.58, -1.52, 0.25];
     let zero = [0.0; 6];
-    let joint = Reference {
-        pos: &pos,
-        vel: &zero,
-        acc: &zero,
-    };
     let (x, v3, a3) = ([0.4, 0.1, 0.5], [0.0; 3], [0.0; 3]);
-    let task = Reference {
-        pos: &x,
-        vel: &v3,
-        acc: &a3,
-    };
-    let mut plant = Plant::new(ur5());
-    for (space, axes, reference, with_limits) in [
-        (Space::Joint, 6, &joint, false),
-        (Space::Joint, 6, &joint, true),
-        (Space::Task, 3, &task, true),
+    let mut plant = Plant::new(ur5(), h).unwrap();
+    for (space, axes, (ref_pos, ref_vel, ref_acc), with_limits) in [
+        (Space::Joint, 6, (&pos[..], &zero[..], &zero[..]), false),
+        (Space::Joint, 6, (&pos[..], &zero[..], &zero[..]), true),
+        (Space::Task, 3, (&x[..], &v3[..], &a3[..]), true),
     ] {
-        let mut ctl = ComputedTorque::new("oaca", ur5(), space, ErrorLaw::oaca(vec![law; axes]))
-            .unwrap()
-            .with_period(h);
+        let mut ctl =
+            ComputedTorque::new("oaca", ur5(), space, ErrorLaw::oaca(vec![law; axes]), h).unwrap();
         if with_limits {
             ctl = ctl.with_limits(&limits, 0.2).unwrap();
         }
-        let mut out = Output::new(6, axes);
-        let (mut q, mut dq) = (q, dq);
+        let mut out = Output::for_controller(&ctl);
+        let mut state = plant.state(&q, &dq).unwrap();
         let before = allocations();
         for _ in 0..3 {
-            ctl.update(&q, &dq, reference, &mut out).unwrap();
-            plant.step(&mut q, &mut dq, &out.tau, h);
+            let input = Input {
+                q: &state.q,
+                dq: &state.dq,
+                ref_pos,
+                ref_vel,
+                ref_acc,
+            };
+            ctl.update(&input, &mut out).unwrap();
+            plant.step(&mut state, &out.tau);
         }
         assert_eq!(allocations() - before, 0, "{space:?}, limits {with_limits}");
     }

@@ -7,10 +7,10 @@
 
 use crate::strata::Unit;
 use crate::track::Track;
-use oaca_control::{Oaca, OacaAxis};
+use oaca_control::{Oaca, StatefulOaca};
 use oaca_dynamics::{Model, UrdfRobot};
 use oaca_robot::{Robot, TwoLinkArm};
-use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Output, Plant, Reference, Space};
+use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Input, Output, Plant, Space};
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
@@ -183,7 +183,7 @@ pub fn draw(robot: &ArmRobot, u: &mut impl Unit) -> ArmCase {
         let mut jump_target = vec![0.0; n];
         for i in 0..n {
             let (mut e, mut de) = (target[i] - q0[i], 0.0);
-            let mut axis = OacaAxis::new(law);
+            let mut axis = StatefulOaca::new(law);
             for _ in 0..steps {
                 let a = axis.update(e, de).error_acceleration;
                 (e, de) = (e + de * PERIOD + 0.5 * a * PERIOD * PERIOD, de + a * PERIOD);
@@ -213,15 +213,16 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
         robot.build(),
         Space::Joint,
         ErrorLaw::oaca(vec![law; n]),
+        PERIOD,
     )
-    .expect("one axis per joint")
-    .with_period(PERIOD);
-    let mut plant = Plant::new(robot.build());
-    let (mut q, mut dq) = (case.q0.clone(), case.dq0.clone());
+    .expect("one axis per joint, at one period");
+    let mut plant =
+        Plant::new(robot.build(), PERIOD / SUBSTEPS as f64).expect("a positive timestep");
+    let mut state = plant.state(&case.q0, &case.dq0).expect("a start per joint");
     let zeros = vec![0.0; n];
     // The errors at the start of each substep.
     let mut before = vec![0.0; n];
-    let mut out = Output::new(n, n);
+    let mut out = Output::for_controller(&controller);
     let mut outcome = ArmOutcome {
         crossing: (0.0, 0.0),
         growth: (0.0, 0.0),
@@ -231,7 +232,7 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
         failure: None,
     };
     let mut target = &case.target;
-    let mut tracks: Vec<Track> = (0..n).map(|i| Track::new(target[i] - q[i])).collect();
+    let mut tracks: Vec<Track> = (0..n).map(|i| Track::new(target[i] - state.q[i])).collect();
     let finish = |tracks: &[Track], outcome: &mut ArmOutcome| {
         for (j, t) in tracks.iter().enumerate() {
             let scale = t.scale();
@@ -246,35 +247,41 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
         }
     };
     let samples = (case.duration / PERIOD).round() as usize;
-    let dt = PERIOD / SUBSTEPS as f64;
     for k in 0..samples {
         let t = k as f64 * PERIOD;
         if let Some((t_jump, next)) = &case.jump {
             if target != next && t >= t_jump - 0.5 * PERIOD {
                 finish(&tracks, &mut outcome);
                 target = next;
-                tracks = (0..n).map(|i| Track::new(target[i] - q[i])).collect();
+                tracks = (0..n).map(|i| Track::new(target[i] - state.q[i])).collect();
             }
         }
-        let reference = Reference {
-            pos: target,
-            vel: &zeros,
-            acc: &zeros,
+        let input = Input {
+            q: &state.q,
+            dq: &state.dq,
+            ref_pos: target,
+            ref_vel: &zeros,
+            ref_acc: &zeros,
         };
-        if let Err(e) = controller.update(&q, &dq, &reference, &mut out) {
+        if let Err(e) = controller.update(&input, &mut out) {
             outcome.failure = Some(format!("t = {t}: {e}"));
             break;
         }
         for _ in 0..SUBSTEPS {
             for i in 0..n {
-                before[i] = target[i] - q[i];
+                before[i] = target[i] - state.q[i];
             }
-            plant.step(&mut q, &mut dq, &out.tau, dt);
+            plant.step(&mut state, &out.tau);
             for i in 0..n {
-                tracks[i].piece(before[i], target[i] - q[i]);
+                tracks[i].piece(before[i], target[i] - state.q[i]);
             }
         }
-        if q.iter().chain(&dq).any(|v| !v.is_finite() || v.abs() > 1e6) {
+        if state
+            .q
+            .iter()
+            .chain(&state.dq)
+            .any(|v| !v.is_finite() || v.abs() > 1e6)
+        {
             outcome.failure = Some(format!("t = {t}: the simulation diverged"));
             break;
         }

@@ -2,7 +2,7 @@
 //! the plant it assumes, `e⁺ = e + ė h + ½ ë h²` and `ė⁺ = ė + ë h`.
 
 use crate::spec::step;
-use oaca_control::{Law, OacaAxis};
+use oaca_control::{Law, StatefulOaca};
 
 /// One sample: the state at `t = k h` and the error acceleration held over `[t, t + h)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,7 +19,7 @@ pub struct Sample {
 /// in all: the last is the final state with the command the law would hold next. Stops at
 /// the first error of `sink`.
 pub fn simulate<E>(
-    mut axis: OacaAxis,
+    mut axis: StatefulOaca,
     e0: f64,
     de0: f64,
     periods: u64,

@@ -3,7 +3,7 @@
 use crate::spec::{grid_limit, in_covered_set, period, step, CROSSING_TOLERANCE, GROWTH_TOLERANCE};
 use crate::strata::Case;
 use crate::track::Track;
-use oaca_control::{Law, Oaca, OacaAxis, ParamError};
+use oaca_control::{Law, Oaca, ParamError, StatefulOaca};
 
 /// What broke, if anything.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -163,7 +163,7 @@ pub fn full_run(case: &Case, limits: RunLimits) -> RunOutcome {
     } else {
         deficit(case.e, case.de, case)
     };
-    let mut axis = OacaAxis::new(law);
+    let mut axis = StatefulOaca::new(law);
     let mut track = Track::new(case.e);
     let (mut e, mut de) = (case.e, case.de);
     let mut command_ok = true;

@@ -16,7 +16,7 @@ use crate::check::{Outcome, Violation};
 use crate::spec::{grid_limit, in_covered_set, step, CROSSING_TOLERANCE, GROWTH_TOLERANCE};
 use crate::strata::{draw, Case, Ranges, Stratum, Unit};
 use crate::track::Track;
-use oaca_control::{JointRange, Oaca, OacaAxis, Reach};
+use oaca_control::{JointRange, Oaca, Reach, StatefulOaca};
 
 /// Where the start sits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -153,7 +153,7 @@ pub fn limited_run(c: &LimitedCase, max_periods: u64) -> Option<(Outcome, u64)> 
     if !range.is_viable(-e, -de, reach) || !in_covered_set(e, de, bound, h, 0.0) {
         return None;
     }
-    let mut axis = OacaAxis::new(law);
+    let mut axis = StatefulOaca::new(law);
     let mut track = Track::new(e);
     // The joint's reach beyond its range, and beyond its speed limit at the samples.
     let (mut beyond, mut overspeed) = (0.0_f64, 0.0_f64);

@@ -15,7 +15,7 @@
 //! short by `ρ` again.
 
 use crate::strata::Unit;
-use oaca_control::{Oaca, OacaAxis};
+use oaca_control::{Oaca, StatefulOaca};
 
 /// One row of the study.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,7 +92,7 @@ pub fn worst_crossing(
 fn crossing(law: Oaca, shortfall: f64, (e0, de0): (f64, f64), periods: usize) -> f64 {
     let h = law.period();
     let (mut e, mut de) = (e0, de0);
-    let mut axis = OacaAxis::new(law);
+    let mut axis = StatefulOaca::new(law);
     let mut worst = 0.0_f64;
     for _ in 0..periods {
         let a = (1.0 - shortfall) * axis.update(e, de).error_acceleration;

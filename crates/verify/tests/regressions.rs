@@ -2,7 +2,7 @@
 //! axis on the exact plant and checks the whole trajectory with the statement's own
 //! arithmetic (`oaca_verify::check`), inside the periods too.
 
-use oaca_control::{Law, Oaca, OacaAxis};
+use oaca_control::{Law, Oaca, StatefulOaca};
 use oaca_verify::axis::simulate;
 use oaca_verify::check::{full_run, one_period, RunLimits};
 use oaca_verify::spec::grid_limit;
@@ -40,7 +40,7 @@ fn laws(c: &Case, periods: u64) -> Vec<Law> {
         .with_accel_bound(c.bound)
         .unwrap();
     let mut seen: Vec<Law> = Vec::new();
-    simulate(OacaAxis::new(law), c.e, c.de, periods, |s| {
+    simulate(StatefulOaca::new(law), c.e, c.de, periods, |s| {
         if seen.last() != Some(&s.law) {
             seen.push(s.law);
         }
@@ -161,7 +161,7 @@ fn finite_output_for_every_finite_input() {
             .unwrap()
             .with_accel_bound(bound)
             .unwrap();
-        let mut axis = OacaAxis::new(law);
+        let mut axis = StatefulOaca::new(law);
         for (e, de) in [
             (-1.28e294, 8.37e298),
             (f64::MAX, -f64::MAX),
@@ -239,7 +239,7 @@ fn the_covered_set_beyond_f64_in_grid_units() {
 /// Runs `axis` from `(e, de)` on a plant that realizes `gain` times the commanded error
 /// acceleration, and returns the deepest excursion past zero against `side`.
 fn crossing_on(
-    mut axis: OacaAxis,
+    mut axis: StatefulOaca,
     (mut e, mut de): (f64, f64),
     side: f64,
     gain: f64,
@@ -263,7 +263,7 @@ fn a_jump_after_a_stops_last_period_is_a_new_approach() {
         .unwrap()
         .with_accel_bound(100.0)
         .unwrap();
-    let mut axis = OacaAxis::new(law);
+    let mut axis = StatefulOaca::new(law);
     assert_eq!(axis.update(5e-5, -0.1).error_acceleration, 100.0);
     let (e, de) = (1e-3, -2.0);
     assert_eq!(axis.update(e, de).law, Law::Saturated);
@@ -290,7 +290,7 @@ fn a_real_plants_residual_after_a_stop_is_removed() {
         .unwrap();
     for share in [0.0, 1e-7] {
         let e0 = grid_limit(0.05, bound, h) * (1.0 + share);
-        let crossing = crossing_on(OacaAxis::new(law), (e0, -0.05), 1.0, 0.999999, 200_000);
+        let crossing = crossing_on(StatefulOaca::new(law), (e0, -0.05), 1.0, 0.999999, 200_000);
         assert!(crossing <= 1e-5 * e0, "{share}: {:e} of e0", crossing / e0);
     }
 }
@@ -315,10 +315,10 @@ fn a_rate_jump_after_a_last_period_keeps_the_crossing_in_memory() {
     // Removing it as a leftover forgot the approach, and the plant's shortfall then crossed
     // by 0.15 of the error at α h = 1e-2, 70 times what a fresh axis does.
     let law = Oaca::new(10.0, 1e-3).unwrap();
-    let mut axis = OacaAxis::new(law);
+    let mut axis = StatefulOaca::new(law);
     axis.update(1.5e-3, -3.0);
     let jumped = crossing_on(axis, (1.5e-3, -3.0), 1.0, 0.999, 3_000);
-    let fresh = crossing_on(OacaAxis::new(law), (1.5e-3, -3.0), 1.0, 0.999, 3_000);
+    let fresh = crossing_on(StatefulOaca::new(law), (1.5e-3, -3.0), 1.0, 0.999, 3_000);
     assert!(jumped <= 1.01 * fresh + 1e-18, "{jumped:e} vs {fresh:e}");
     // The shortfall of the last hard period is the least any axis can cross by: 2e-3 e0.
     assert!(fresh <= 2.5e-3 * 1.5e-3, "{fresh:e}");
@@ -332,7 +332,7 @@ fn what_a_short_plant_leaves_is_removed_until_it_is_gone() {
     // whatever α is.
     for alpha in [10.0, 0.1] {
         let law = Oaca::new(alpha, 1e-3).unwrap();
-        let crossing = crossing_on(OacaAxis::new(law), (1.5e-3, -3.0), 1.0, 0.999, 300_000);
+        let crossing = crossing_on(StatefulOaca::new(law), (1.5e-3, -3.0), 1.0, 0.999, 300_000);
         assert!(
             crossing <= 2.5e-3 * 1.5e-3,
             "α = {alpha}: {:e} of e0",

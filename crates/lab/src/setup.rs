@@ -1,0 +1,421 @@
+//! An [`Experiment`] converted, once, into what runs: the robot loaded, every list checked
+//! against it, the limits resolved, and the reference, start, controller and plant built.
+//! The runner receives only values that are already valid.
+
+use crate::config::{ConfigError, ControllerKind, Experiment, LimitSource, TrajectoryConfig};
+use crate::robot::Arm;
+use oaca_control::Oaca;
+use oaca_robot::{Elbow, Robot, TwoLinkArm};
+use oaca_sim::trajectory::{Ellipse, TwoLinkJointPath, Waypoints};
+use oaca_sim::{
+    ComputedTorque, Controller, ErrorLaw, IndependentJoint, Limits, Plant, Posture, Record,
+    SimOptions, Space, State, Trajectory,
+};
+use std::path::Path;
+
+/// The elbow branch used for every inverse-kinematics call of the two-link arm.
+pub const ELBOW: Elbow = Elbow::Down;
+
+/// Damping of the task-space pseudo-inverse for a redundant arm, unless configured.
+pub const REDUNDANT_DAMPING: f64 = 1e-3;
+
+/// One experiment, ready to run.
+pub struct Setup {
+    pub experiment: Experiment,
+    pub controller: Box<dyn Controller>,
+    pub plant: Plant<Box<dyn Robot>>,
+    pub reference: Box<dyn Trajectory>,
+    pub start: State,
+    pub options: SimOptions,
+    /// The two-link arm's inverse kinematics, for the joint reference of a task-space run.
+    pub two_link: Option<TwoLinkArm>,
+}
+
+impl TryFrom<&Experiment> for Setup {
+    type Error = ConfigError;
+
+    /// Checks the experiment and builds it; the first problem is returned with its field.
+    fn try_from(exp: &Experiment) -> Result<Self, ConfigError> {
+        exp.validate()?;
+        let arm = Arm::load(&exp.robot)?;
+        let model = arm.model();
+        check_sizes(exp, model.dof(), model.task_dim())?;
+        let space = exp.controller.space;
+        let limits = arm.limits(&exp.limits)?;
+        let reference = reference(exp, &arm, model.as_ref())?;
+        let (q0, dq0) = initial_state(exp, &arm, reference.as_ref())?;
+        check_start(&limits, &q0, &dq0, model.joint_names())?;
+        let controller = controller(exp, model, reference.as_ref(), &q0, &limits)?;
+        let plant_error = |e: oaca_sim::SetupError| ConfigError::new("plant", e.to_string());
+        let mut plant = Plant::new(arm.plant(&exp.plant)?, exp.period / exp.substeps as f64)
+            .map_err(plant_error)?;
+        if let Some(d) = &exp.plant.damping {
+            plant = plant.with_damping(d).map_err(plant_error)?;
+        }
+        let start = plant
+            .state(&q0, &dq0)
+            .map_err(|e| ConfigError::new("initial", e.to_string()))?;
+        Ok(Setup {
+            experiment: exp.clone(),
+            controller,
+            plant,
+            reference,
+            start,
+            options: SimOptions {
+                duration: exp.duration,
+                limits: Some(limits),
+            },
+            two_link: (space == Space::Task).then(|| arm.two_link()).flatten(),
+        })
+    }
+}
+
+/// The length of every per-joint and per-axis list, and the size of the record.
+fn check_sizes(exp: &Experiment, dof: usize, task_dim: usize) -> Result<(), ConfigError> {
+    let dim = |space: Space| match space {
+        Space::Joint => dof,
+        Space::Task => task_dim,
+    };
+    let axes = dim(exp.controller.space);
+    oaca_sim::samples(exp.duration, exp.period, Record::width(dof, task_dim, axes))
+        .map_err(|e| ConfigError::new("period", e.to_string()))?;
+    if let Some(v) = &exp.plant.damping {
+        per_axis("plant.damping", v, dof, false)?;
+    }
+    let l = &exp.limits;
+    for (name, len) in [
+        ("limits.torque", list_len(&l.torque)),
+        ("limits.position", list_len(&l.position)),
+        ("limits.velocity", list_len(&l.velocity)),
+    ] {
+        if let Some(n) = len {
+            if n != dof {
+                return Err(ConfigError::new(
+                    name,
+                    format!("needs {dof} values, one per joint, got {n}"),
+                ));
+            }
+        }
+    }
+    if let Some(b) = &exp.controller.accel_bound {
+        per_axis("controller.accel_bound", b, axes, true)?;
+    }
+    per_axis("initial.error", &exp.initial.error, axes, true)?;
+    per_axis("initial.error_rate", &exp.initial.error_rate, axes, true)?;
+    if let Some(q) = &exp.initial.q {
+        per_axis("initial.q", q, dof, false)?;
+    }
+    if let Some(dq) = &exp.initial.dq {
+        per_axis("initial.dq", dq, dof, false)?;
+    }
+    let traj_dim = dim(exp.trajectory.space());
+    match &exp.trajectory {
+        TrajectoryConfig::Circle { center, .. } if center.len() != task_dim => {
+            Err(ConfigError::new(
+                "trajectory.center",
+                format!(
+                    "needs {task_dim} values for this robot's tool, got {}",
+                    center.len()
+                ),
+            ))
+        }
+        TrajectoryConfig::Waypoints {
+            points: Some(p), ..
+        } => {
+            for (i, row) in p.iter().enumerate() {
+                if row.len() != traj_dim + 1 {
+                    return Err(ConfigError::new(
+                        format!("trajectory.points[{i}]"),
+                        format!("needs [t, {traj_dim} values], got {} values", row.len()),
+                    ));
+                }
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
+fn list_len<T>(source: &Option<LimitSource<Vec<T>>>) -> Option<usize> {
+    match source {
+        Some(LimitSource::Values(v)) => Some(v.len()),
+        _ => None,
+    }
+}
+
+fn per_axis(
+    field: &str,
+    values: &[f64],
+    axes: usize,
+    one_for_all: bool,
+) -> Result<(), ConfigError> {
+    if values.len() == axes || (one_for_all && values.len() == 1) {
+        Ok(())
+    } else {
+        let expected = if one_for_all {
+            format!("1 or {axes}")
+        } else {
+            axes.to_string()
+        };
+        Err(ConfigError::new(
+            field,
+            format!("needs {expected} values, got {}", values.len()),
+        ))
+    }
+}
+
+/// A run must start within its limits, or none of them means anything.
+fn check_start(
+    limits: &Limits,
+    q0: &[f64],
+    dq0: &[f64],
+    names: &[String],
+) -> Result<(), ConfigError> {
+    for i in 0..q0.len() {
+        if !(limits.lower[i]..=limits.upper[i]).contains(&q0[i]) {
+            return Err(ConfigError::new(
+                "initial",
+                format!(
+                    "joint {} starts at {}, outside its position limits [{}, {}] (limits.position)",
+                    names[i], q0[i], limits.lower[i], limits.upper[i]
+                ),
+            ));
+        }
+        if dq0[i].abs() > limits.velocity[i] {
+            return Err(ConfigError::new(
+                "initial",
+                format!(
+                    "joint {} starts at {} /s, beyond its velocity limit {} (limits.velocity); a reference that starts moving starts the arm at its rate",
+                    names[i], dq0[i], limits.velocity[i]
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The reference in the controller's space.
+fn reference(
+    exp: &Experiment,
+    arm: &Arm,
+    model: &dyn Robot,
+) -> Result<Box<dyn Trajectory>, ConfigError> {
+    let space = exp.controller.space;
+    let (traj, traj_space): (Box<dyn Trajectory>, Space) = match &exp.trajectory {
+        TrajectoryConfig::Circle {
+            center,
+            radius,
+            period,
+            phase,
+        } => {
+            let mut u = vec![0.0; center.len()];
+            let mut v = vec![0.0; center.len()];
+            u[0] = *radius;
+            v[1] = *radius;
+            (
+                Box::new(Ellipse {
+                    center: center.clone(),
+                    u,
+                    v,
+                    period: *period,
+                    phase: *phase,
+                }),
+                Space::Task,
+            )
+        }
+        TrajectoryConfig::Waypoints {
+            space,
+            interpolation,
+            points,
+            file,
+        } => {
+            let dim = match space {
+                Space::Joint => model.dof(),
+                Space::Task => model.task_dim(),
+            };
+            // `validate` has checked that exactly one of them is given.
+            let rows = match file {
+                Some(f) => read_waypoints(f, dim)?,
+                None => points.clone().unwrap_or_default(),
+            };
+            let times = rows.iter().map(|r| r[0]).collect();
+            let values = rows.iter().flat_map(|r| r[1..].iter().copied()).collect();
+            let w = Waypoints::new(times, values, dim, *interpolation)
+                .map_err(|e| ConfigError::new("trajectory.points", e.to_string()))?;
+            (Box::new(w), *space)
+        }
+    };
+    match (space, traj_space, arm.two_link()) {
+        (Space::Joint, Space::Task, Some(two_link)) => {
+            let path = TwoLinkJointPath::new(traj, two_link, ELBOW, exp.duration, exp.period.max(1e-3))
+                .map_err(|e| ConfigError::new("trajectory", e.to_string()))?;
+            Ok(Box::new(path))
+        }
+        (Space::Joint, Space::Task, None) => Err(ConfigError::new(
+            "controller.space",
+            "joint-space control of a tool path needs inverse kinematics, which only the two-link arm has: use space = \"task\" or a joint-space trajectory",
+        )),
+        _ => Ok(traj),
+    }
+}
+
+/// Reads `t, v1, v2, ...` rows after a header line.
+fn read_waypoints(path: &Path, dim: usize) -> Result<Vec<Vec<f64>>, ConfigError> {
+    let field = "trajectory.file";
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| ConfigError::new(field, format!("cannot read {}: {e}", path.display())))?;
+    let mut rows = Vec::new();
+    for (i, record) in reader.records().enumerate() {
+        let line = i + 2;
+        let record =
+            record.map_err(|e| ConfigError::new(field, format!("{}: {e}", path.display())))?;
+        let row: Result<Vec<f64>, _> = record.iter().map(str::parse::<f64>).collect();
+        let row = row
+            .map_err(|e| ConfigError::new(field, format!("{} line {line}: {e}", path.display())))?;
+        if row.len() != dim + 1 {
+            return Err(ConfigError::new(
+                field,
+                format!(
+                    "{} line {line}: needs t and {dim} values, got {} columns",
+                    path.display(),
+                    row.len()
+                ),
+            ));
+        }
+        rows.push(row);
+    }
+    if rows.is_empty() {
+        return Err(ConfigError::new(
+            field,
+            format!("{} has no waypoints", path.display()),
+        ));
+    }
+    Ok(rows)
+}
+
+/// `q0, q̇0`: given, or from the reference at t = 0 and the initial error.
+fn initial_state(
+    exp: &Experiment,
+    arm: &Arm,
+    reference: &dyn Trajectory,
+) -> Result<(Vec<f64>, Vec<f64>), ConfigError> {
+    let space = exp.controller.space;
+    if let Some(q) = &exp.initial.q {
+        let dq = exp.initial.dq.clone().unwrap_or(vec![0.0; q.len()]);
+        return Ok((q.clone(), dq));
+    }
+    let n = reference.dim();
+    let (mut pos, mut vel, mut acc) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    reference.sample(0.0, &mut pos, &mut vel, &mut acc);
+    let e0 = Experiment::expand(&exp.initial.error, n);
+    let de0 = Experiment::expand(&exp.initial.error_rate, n);
+    let start: Vec<f64> = (0..n).map(|i| pos[i] - e0[i]).collect();
+    let rate: Vec<f64> = (0..n).map(|i| vel[i] - de0[i]).collect();
+    match (space, arm.two_link()) {
+        (Space::Joint, _) => Ok((start, rate)),
+        (Space::Task, Some(two_link)) => {
+            let q = two_link
+                .inverse_kinematics(start[0], start[1], ELBOW)
+                .ok_or_else(|| {
+                    ConfigError::new(
+                        "initial.error",
+                        format!(
+                            "the initial tip position ({}, {}) is out of reach",
+                            start[0], start[1]
+                        ),
+                    )
+                })?;
+            let j_inv = two_link.jacobian(&q).try_inverse().ok_or_else(|| {
+                ConfigError::new("initial.error", "the initial posture is singular")
+            })?;
+            let dq = j_inv * nalgebra::Vector2::new(rate[0], rate[1]);
+            Ok((q.to_vec(), dq.as_slice().to_vec()))
+        }
+        (Space::Task, None) => Err(ConfigError::new(
+            "initial.q",
+            "task-space control of a URDF robot needs the initial joint posture q",
+        )),
+    }
+}
+
+fn controller(
+    exp: &Experiment,
+    model: Box<dyn Robot>,
+    reference: &dyn Trajectory,
+    q0: &[f64],
+    limits: &Limits,
+) -> Result<Box<dyn Controller>, ConfigError> {
+    let c = &exp.controller;
+    let space = c.space;
+    let name = c.kind.name();
+    let (dof, task_dim) = (model.dof(), model.task_dim());
+    let bad = |e: oaca_sim::SetupError| ConfigError::new("controller", e.to_string());
+    match c.kind {
+        ControllerKind::Oaca | ControllerKind::Pd => {
+            let law = if c.kind == ControllerKind::Oaca {
+                let bounds = Experiment::expand(
+                    c.accel_bound.as_deref().unwrap_or(&[f64::INFINITY]),
+                    reference.dim(),
+                );
+                let axes: Result<Vec<Oaca>, _> = bounds
+                    .iter()
+                    .map(|&b| {
+                        Oaca::new(c.alpha, exp.period)
+                            .and_then(|o| o.with_accel_bound(b))
+                            .and_then(|o| o.with_position_tolerance(c.position_tolerance))
+                            .and_then(|o| o.with_margin(c.margin))
+                    })
+                    .collect();
+                ErrorLaw::oaca(
+                    axes.map_err(|e| ConfigError::new(format!("controller.{}", e.name), e.reason))?,
+                )
+            } else {
+                ErrorLaw::Pd { alpha: c.alpha }
+            };
+            let mut ct = ComputedTorque::new(name, model, space, law, exp.period).map_err(bad)?;
+            // OACA keeps the limits itself; PD, like an industrial drive, is only clipped.
+            if c.kind == ControllerKind::Oaca && (limits.has_torque() || limits.has_motion()) {
+                ct = ct
+                    .with_limits(limits, c.margin)
+                    .map_err(|e| ConfigError::new("limits.position", e.to_string()))?;
+            }
+            if space == Space::Task {
+                let redundant = dof > task_dim;
+                ct = ct.with_damping(c.damping.unwrap_or(if redundant {
+                    REDUNDANT_DAMPING
+                } else {
+                    0.0
+                }));
+                if redundant {
+                    // Critically damped pull towards the start posture, in the null space.
+                    let posture = Posture {
+                        q: q0.to_vec(),
+                        kp: 0.25 * c.alpha * c.alpha,
+                        kd: c.alpha,
+                    };
+                    ct = ct.with_posture(posture).map_err(bad)?;
+                }
+            }
+            Ok(Box::new(ct))
+        }
+        ControllerKind::IjPd | ControllerKind::IjPid => {
+            // Tuned at the reference posture at t = 0.
+            let (mut q, mut v, mut a) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
+            reference.sample(0.0, &mut q, &mut v, &mut a);
+            let integral = c.kind == ControllerKind::IjPid;
+            let ij = IndependentJoint::new(
+                name,
+                model,
+                c.alpha,
+                exp.period,
+                integral,
+                &q,
+                &limits.torque,
+            )
+            .map_err(bad)?;
+            Ok(Box::new(ij))
+        }
+    }
+}
