@@ -1,16 +1,20 @@
-//! Fuzzes the experiment config parser, `Experiment::from_toml`, with arbitrary text.
+//! Fuzzes the experiment config parser, `Experiment::from_toml`, and its one conversion
+//! into what runs, `Setup::try_from`, with arbitrary text.
 //!
 //! Input: the bytes as UTF-8; inputs that are not valid UTF-8 are skipped (the parser
 //! takes `&str`, and a crash file is then exactly the text that was parsed). The base
 //! directory does not exist, and `from_toml` only joins paths to it, so nothing is read
 //! or written. Asserts, besides never panicking:
-//! - an `Ok` experiment passes its own `validate()`, and its waypoint and URDF paths are
-//!   resolved against the base (absolute, as the base is);
-//! - every `Err` says something: a non-empty `field` or `message`.
+//! - a parsed experiment's waypoint and URDF paths are resolved against the base
+//!   (absolute, as the base is);
+//! - the conversion never panics, and a `Setup` only comes from an experiment that passes
+//!   its own `validate()`;
+//! - every `Err`, of either step, says something: a non-empty `field` or `message`.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use oaca_lab::config::{Experiment, TrajectoryConfig};
+use oaca_lab::config::{ConfigError, Experiment, TrajectoryConfig};
+use oaca_lab::setup::Setup;
 use std::path::Path;
 
 fuzz_target!(|data: &[u8]| {
@@ -19,8 +23,9 @@ fuzz_target!(|data: &[u8]| {
     };
     match Experiment::from_toml(text, Path::new("/nonexistent-fuzz-base")) {
         Ok(exp) => {
-            if let Err(e) = exp.validate() {
-                panic!("from_toml accepted what validate() rejects: {e}\n{exp:#?}");
+            match Setup::try_from(&exp) {
+                Ok(_) => assert!(exp.validate().is_ok(), "a setup from an invalid {exp:#?}"),
+                Err(e) => says_something(&e, text),
             }
             let file = match &exp.trajectory {
                 TrajectoryConfig::Waypoints { file, .. } => file.as_ref(),
@@ -30,9 +35,13 @@ fuzz_target!(|data: &[u8]| {
                 assert!(path.is_absolute(), "path not resolved: {path:?}");
             }
         }
-        Err(e) => assert!(
-            !e.field.is_empty() || !e.message.is_empty(),
-            "empty error for {text:?}"
-        ),
+        Err(e) => says_something(&e, text),
     }
 });
+
+fn says_something(e: &ConfigError, text: &str) {
+    assert!(
+        !e.field.is_empty() || !e.message.is_empty(),
+        "empty error for {text:?}"
+    );
+}

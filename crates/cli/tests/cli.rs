@@ -46,73 +46,16 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
     name.to_string()
 }
 
+/// The table of bad values is the lab's (`config.rs`); here, that the binary exits cleanly
+/// with the field's name for a parse error and for a conversion error.
 #[test]
-fn every_broken_config_value_is_named() {
+fn a_broken_config_value_is_named() {
     let dir = tempfile::tempdir().unwrap();
-    let cases = [
-        ("alpha = 20.0", "alpha = 0.0", "controller.alpha"),
+    for (from, to, field) in [
         ("alpha = 20.0", "alpha = -3.0", "controller.alpha"),
-        ("alpha = 20.0", "alpha = 5000.0", "controller.alpha"),
-        // OACA's guarantee holds up to α h = 1 (h = 1 ms here).
-        ("alpha = 20.0", "alpha = 1000.5", "controller.alpha"),
-        ("duration = 0.5", "duration = -1.0", "duration"),
-        ("duration = 0.5", "duration = 0.5\nperiod = 0.0", "period"),
-        ("duration = 0.5", "duration = 0.5\nsubsteps = 0", "substeps"),
-        ("radius = 0.5", "radius = 0.0", "trajectory.radius"),
         ("radius = 0.5", "radius = 5.0", "trajectory"),
-        ("period = 10.0", "period = inf", "trajectory.period"),
-        (
-            "center = [1.0, 0.5]",
-            "center = [1.0, 0.5, 2.0]",
-            "trajectory.center",
-        ),
-        ("kind = \"circle\"", "kind = \"spiral\"", "trajectory"),
         ("kind = \"oaca\"", "kind = \"lqr\"", "controller.kind"),
-        (
-            "kind = \"oaca\"",
-            "kind = \"ij-pid\"\nspace = \"task\"",
-            "controller.space",
-        ),
-        (
-            "alpha = 20.0",
-            "alpha = 20.0\naccel_bound = [0.0]",
-            "controller.accel_bound",
-        ),
-        (
-            "alpha = 20.0",
-            "alpha = 20.0\naccel_bound = [1.0, 2.0, 3.0]",
-            "controller.accel_bound",
-        ),
-        (
-            "alpha = 20.0",
-            "alpha = 20.0\nposition_tolerance = -1.0",
-            "controller.position_tolerance",
-        ),
-        ("error = [0.2]", "error = [0.2, 0.1, 0.0]", "initial.error"),
-        (
-            "error_rate = [-8.0]",
-            "error_rate = [nan]",
-            "initial.error_rate",
-        ),
-        ("name = \"small\"", "name = \"\"", "name"),
-        ("name = \"small\"", "name = \"small\"\ncolour = 3", "colour"),
-        (
-            "[initial]",
-            "[plant]\ntorque_limit = [1.0]\n[initial]",
-            "plant.torque_limit",
-        ),
-        (
-            "[initial]",
-            "[plant]\npayload = -2.0\n[initial]",
-            "plant.payload",
-        ),
-        (
-            "[initial]",
-            "[plant]\nmass_scale = 0.0\n[initial]",
-            "plant.mass_scale",
-        ),
-    ];
-    for (from, to, field) in cases {
+    ] {
         let name = write(dir.path(), "bad.toml", &GOOD.replace(from, to));
         let o = oaca(&["run", &name, "--out", "out"], dir.path());
         assert_clean_failure(&o, field);

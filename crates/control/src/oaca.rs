@@ -1,28 +1,9 @@
 //! OACA, the Overshoot Avoiding Control Algorithm, for one axis in error space.
 //!
-//! Read this against `docs/paper.md` §1-4 (the article's law) and `docs/guarantee.md` (what
-//! this implementation guarantees, and why). Each period, with `e` made positive (the law
-//! is odd in `(e, ė, ë)`):
-//!
-//! 1. **The article's law.** CEA `ė²/2e` in the overshoot region, else PD clipped to the
-//!    bound `A`.
-//! 2. **The grid interval.** The acceleration is held for the whole period, so it is
-//!    clamped into the held accelerations `[lo, hi]` (within `±A`) that keep the axis in the
-//!    covered set `S`:
-//!    - `hi = |ė|/h` while approaching: the period must not turn an approach back;
-//!    - `lo`: the next state must leave room for a stop on the grid, `|e⁺| ≥ D(|ė⁺|)`
-//!      (module `grid`).
-//!
-//!    A clamped value is the law [`Law::Stop`]: the final periods of a stop, planned so
-//!    that the axis arrives at `e = ė = 0` at a sample.
-//! 3. **Outside `S`** no held acceleration avoids the crossing (`lo > hi`). The axis brakes
-//!    as hard as it may without turning back, `min(A, |ė|/h)`, which crosses by the least
-//!    amount, `D − |e|`, and reports [`Law::Saturated`].
-//!
-//! The article also halves and averages a PD acceleration that would enter the overshoot
-//! region. For `α h ≤ 1`, which [`Oaca::new`] enforces, a held PD never enters the region
-//! from outside it (`docs/paper.md` §5), so that step never fires and the grid interval
-//! takes its place: its ends are what a bisection would converge to, found in closed form.
+//! The law is specified, with its proof, in `docs/guarantee.md` §4-5; `docs/controller.md`
+//! gives the decisions behind it. [`Oaca`] is the pure law (`&self`): the article's
+//! acceleration clamped into the held accelerations that keep a stop on the sample grid.
+//! [`StatefulOaca`] adds one period of memory to finish what the last command meant.
 
 use crate::grid::{GridStop, ROUNDING_MARGIN};
 use crate::limits::Reach;

@@ -650,16 +650,19 @@ mod tests {
     use super::*;
 
     const GOOD: &str = r#"
-name = "t"
-duration = 1.0
+name = "small"
+duration = 0.5
 [controller]
 kind = "oaca"
-alpha = 10.0
+alpha = 20.0
 [trajectory]
 kind = "circle"
 center = [1.0, 0.5]
 radius = 0.5
 period = 10.0
+[initial]
+error = [0.2]
+error_rate = [-8.0]
 "#;
 
     /// Parses and checks, as `oaca run` does.
@@ -677,18 +680,67 @@ period = 10.0
         assert_eq!(e.controller.space, Space::Joint);
     }
 
+    /// Every bad value is refused, by the parser or the conversion, naming its field.
     #[test]
     fn bad_values_name_their_field() {
         let cases = [
-            ("alpha = 10.0", "alpha = -1.0", "controller.alpha"),
-            ("alpha = 10.0", "alpha = 3000.0", "controller.alpha"),
-            ("duration = 1.0", "duration = 0.0", "duration"),
+            ("alpha = 20.0", "alpha = 0.0", "controller.alpha"),
+            ("alpha = 20.0", "alpha = -3.0", "controller.alpha"),
+            ("alpha = 20.0", "alpha = 5000.0", "controller.alpha"),
+            // OACA's guarantee holds up to α h = 1 (h = 1 ms here).
+            ("alpha = 20.0", "alpha = 1000.5", "controller.alpha"),
+            ("alpha = 20.0", "alpha = \"ten\"", "controller.alpha"),
+            ("alpha = 20.0", "alpha = 20.0\ngain = 3", "controller"),
+            ("duration = 0.5", "duration = -1.0", "duration"),
+            ("duration = 0.5", "duration = 0.0", "duration"),
+            ("duration = 0.5", "duration = 0.5\nperiod = 0.0", "period"),
+            ("duration = 0.5", "duration = 1e9\nperiod = 1e-3", "period"),
+            ("duration = 0.5", "duration = 0.5\nsubsteps = 0", "substeps"),
+            ("radius = 0.5", "radius = 0.0", "trajectory.radius"),
             ("radius = 0.5", "radius = nan", "trajectory.radius"),
+            ("radius = 0.5", "radius = 5.0", "trajectory"),
+            ("period = 10.0", "period = inf", "trajectory.period"),
             ("center = [1.0, 0.5]", "center = [1.0]", "trajectory.center"),
+            (
+                "center = [1.0, 0.5]",
+                "center = [1.0, 0.5, 2.0]",
+                "trajectory.center",
+            ),
+            ("kind = \"circle\"", "kind = \"spiral\"", "trajectory"),
             ("kind = \"oaca\"", "kind = \"lqr\"", "controller.kind"),
-            ("alpha = 10.0", "alpha = 10.0\ngain = 3", "controller"),
-            ("alpha = 10.0", "alpha = \"ten\"", "controller.alpha"),
-            ("duration = 1.0", "duration = 1.0\nsubsteps = 0", "substeps"),
+            (
+                "kind = \"oaca\"",
+                "kind = \"ij-pid\"\nspace = \"task\"",
+                "controller.space",
+            ),
+            (
+                "alpha = 20.0",
+                "alpha = 20.0\naccel_bound = [0.0]",
+                "controller.accel_bound",
+            ),
+            (
+                "alpha = 20.0",
+                "alpha = 20.0\naccel_bound = [1.0, 2.0, 3.0]",
+                "controller.accel_bound",
+            ),
+            (
+                "alpha = 20.0",
+                "alpha = 20.0\nposition_tolerance = -1.0",
+                "controller.position_tolerance",
+            ),
+            (
+                "alpha = 20.0",
+                "alpha = 20.0\nmargin = 0.7",
+                "controller.margin",
+            ),
+            ("error = [0.2]", "error = [0.2, 0.1, 0.0]", "initial.error"),
+            (
+                "error_rate = [-8.0]",
+                "error_rate = [nan]",
+                "initial.error_rate",
+            ),
+            ("name = \"small\"", "name = \"\"", "name"),
+            ("name = \"small\"", "name = \"small\"\ncolour = 3", "colour"),
             (
                 "[controller]",
                 "[limits]\ntorque = \"urdf\"\n[controller]",
@@ -706,6 +758,11 @@ period = 10.0
             ),
             (
                 "[controller]",
+                "[limits]\ntorque = [1, 2, 3]\n[controller]",
+                "limits.torque",
+            ),
+            (
+                "[controller]",
                 "[limits]\nposition = [[1, 0]]\n[controller]",
                 "limits.position[0]",
             ),
@@ -715,18 +772,34 @@ period = 10.0
                 "limits",
             ),
             (
-                "[controller]",
-                "[plant]\ntorque_limit = [1, 2]\n[controller]",
+                "[initial]",
+                "[plant]\ntorque_limit = [1.0]\n[initial]",
                 "plant.torque_limit",
             ),
             (
-                "alpha = 10.0",
-                "alpha = 10.0\nmargin = 0.7",
-                "controller.margin",
+                "[initial]",
+                "[plant]\npayload = -2.0\n[initial]",
+                "plant.payload",
+            ),
+            (
+                "[initial]",
+                "[plant]\nmass_scale = 0.0\n[initial]",
+                "plant.mass_scale",
+            ),
+            (
+                "[initial]",
+                "[plant]\ndamping = [1.0]\n[initial]",
+                "plant.damping",
+            ),
+            (
+                "[initial]",
+                "[robot]\ngravity = [1.0, 0.0, 0.0]\n[initial]",
+                "robot.gravity",
             ),
         ];
         for (from, to, field) in cases {
             let text = GOOD.replace(from, to);
+            assert_ne!(text, GOOD, "{from} is not in the config");
             let e = parse(&text).unwrap_err();
             assert!(
                 e.field.starts_with(field),

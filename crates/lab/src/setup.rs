@@ -419,3 +419,95 @@ fn controller(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::output::Summary;
+    use oaca_control::Law;
+
+    /// A step of both joints of the two-link arm, held from t = 0.
+    fn step(kind: &str, extra: &str) -> Experiment {
+        let text = format!(
+            r#"
+name = "step"
+duration = 0.3
+period = 2e-3
+substeps = 5
+[controller]
+kind = "{kind}"
+alpha = 20.0
+[trajectory]
+kind = "waypoints"
+interpolation = "hold"
+points = [[0.0, 0.4, 0.9]]
+[initial]
+error = [0.1, -0.05]
+{extra}
+"#
+        );
+        Experiment::from_toml(&text, Path::new(".")).unwrap()
+    }
+
+    #[test]
+    fn the_conversion_gives_the_period_once_to_controller_and_plant() {
+        let setup = Setup::try_from(&step("oaca", "")).unwrap();
+        assert_eq!(setup.controller.period(), 2e-3);
+        assert_eq!(setup.plant.timestep(), 2e-3 / 5.0);
+        assert_eq!(setup.plant.substeps(2e-3), Ok(5));
+        assert_eq!(setup.start.q, vec![0.4 - 0.1, 0.9 + 0.05]);
+        assert!(setup.two_link.is_none(), "a joint-space run needs no IK");
+    }
+
+    #[test]
+    fn the_runner_records_every_sample_and_the_law_each_controller_ran() {
+        for (kind, law) in [
+            ("oaca", None),
+            ("ij-pd", Some(Law::Pd)),
+            ("ij-pid", Some(Law::Pid)),
+        ] {
+            let out = Setup::try_from(&step(kind, "")).unwrap().run().unwrap();
+            assert!(out.stop.is_none(), "{kind}: {:?}", out.stop);
+            assert_eq!(
+                out.record.len(),
+                151,
+                "{kind}: round(0.3 / 2e-3) + 1 samples"
+            );
+            assert_eq!(out.record.t[150], 150.0 * 2e-3);
+            if let Some(law) = law {
+                assert!(out.record.laws.iter().all(|&l| l == law), "{kind}");
+                assert_eq!(out.metrics.share(law), 1.0, "{kind}");
+            }
+            let summary = Summary::of(&out);
+            assert_eq!(summary.law_share.len(), Law::ALL.len());
+            assert_eq!(summary.samples, 151);
+            assert_eq!(summary.verdict, "within limits");
+        }
+    }
+
+    #[test]
+    fn a_start_outside_the_limits_is_refused_before_anything_runs() {
+        let exp = step("oaca", "[limits]\nposition = [[0.35, 1.0], [0.0, 1.0]]");
+        let e = Setup::try_from(&exp).err().expect("q1 starts at 0.3");
+        assert_eq!(e.field, "initial");
+        assert!(e.message.contains("outside its position limits"), "{e}");
+    }
+
+    #[test]
+    fn a_diverging_run_keeps_its_samples_and_says_why() {
+        // α h = 1.6 is a stable sampled PD on the model, but on a plant five times lighter
+        // the same torque is five times the acceleration, and the loop diverges.
+        let mut exp = step("pd", "[plant]\nmass_scale = 0.2");
+        exp.controller.alpha = 800.0;
+        exp.duration = 5.0;
+        let out = run_or_stop(&exp);
+        let stop = out.stop.as_ref().expect("the run diverges");
+        assert!(matches!(stop, oaca_sim::Stop::Diverged { .. }), "{stop}");
+        assert!(out.record.len() > 1 && out.record.len() < 2501);
+        assert!(Summary::of(&out).stopped.unwrap().contains("diverged"));
+    }
+
+    fn run_or_stop(exp: &Experiment) -> crate::run::RunOutput {
+        Setup::try_from(exp).unwrap().run().unwrap()
+    }
+}
