@@ -4,94 +4,47 @@
 use crate::{Data, Model, SizeError};
 use nalgebra::{DMatrix, DVector};
 
-fn len(what: &'static str, x: &[f64], expected: usize) -> Result<(), SizeError> {
-    if x.len() == expected {
+fn expect(what: &'static str, got: usize, expected: usize) -> Result<(), SizeError> {
+    if got == expected {
         Ok(())
     } else {
         Err(SizeError {
             what,
             expected,
-            got: x.len(),
+            got,
         })
     }
 }
 
-fn data(model: &Model, data: &Data) -> Result<(), SizeError> {
-    if data.nv() == model.nv() {
-        Ok(())
-    } else {
-        Err(SizeError {
-            what: "data (nv)",
-            expected: model.nv(),
-            got: data.nv(),
-        })
-    }
+/// `data` made for `model`, then every named argument `nv` long, in order.
+fn check(model: &Model, data: &Data, args: &[(&'static str, &[f64])]) -> Result<(), SizeError> {
+    expect("data (nv)", data.nv(), model.nv())?;
+    args.iter()
+        .try_for_each(|&(what, x)| expect(what, x.len(), model.nv()))
 }
 
-pub fn rnea<'a>(
-    model: &Model,
-    d: &'a mut Data,
-    q: &[f64],
-    v: &[f64],
-    a: &[f64],
-) -> Result<&'a DVector<f64>, SizeError> {
-    data(model, d)?;
-    len("q", q, model.nv())?;
-    len("v", v, model.nv())?;
-    len("a", a, model.nv())?;
-    Ok(crate::rnea(model, d, q, v, a))
+/// `checked!(name(q, v, ...) -> Output)`: `name` checking `data` and each argument (the
+/// error names the argument), then calling `crate::name`.
+macro_rules! checked {
+    ($($name:ident($($arg:ident),+) -> $out:ty;)+) => {$(
+        #[doc = concat!("[`", stringify!($name), "`](crate::", stringify!($name), ") with the")]
+        /// lengths of `data` and of every argument checked.
+        pub fn $name<'a>(
+            model: &Model,
+            data: &'a mut Data,
+            $($arg: &[f64],)+
+        ) -> Result<&'a $out, SizeError> {
+            check(model, data, &[$((stringify!($arg), $arg)),+])?;
+            Ok(crate::$name(model, data, $($arg),+))
+        }
+    )+};
 }
 
-pub fn crba<'a>(model: &Model, d: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>, SizeError> {
-    data(model, d)?;
-    len("q", q, model.nv())?;
-    Ok(crate::crba(model, d, q))
-}
-
-pub fn aba<'a>(
-    model: &Model,
-    d: &'a mut Data,
-    q: &[f64],
-    v: &[f64],
-    tau: &[f64],
-) -> Result<&'a DVector<f64>, SizeError> {
-    data(model, d)?;
-    len("q", q, model.nv())?;
-    len("v", v, model.nv())?;
-    len("tau", tau, model.nv())?;
-    Ok(crate::aba(model, d, q, v, tau))
-}
-
-pub fn gravity_torque<'a>(
-    model: &Model,
-    d: &'a mut Data,
-    q: &[f64],
-) -> Result<&'a DVector<f64>, SizeError> {
-    data(model, d)?;
-    len("q", q, model.nv())?;
-    Ok(crate::gravity_torque(model, d, q))
-}
-
-pub fn coriolis<'a>(
-    model: &Model,
-    d: &'a mut Data,
-    q: &[f64],
-    v: &[f64],
-) -> Result<&'a DVector<f64>, SizeError> {
-    data(model, d)?;
-    len("q", q, model.nv())?;
-    len("v", v, model.nv())?;
-    Ok(crate::coriolis(model, d, q, v))
-}
-
-pub fn bias<'a>(
-    model: &Model,
-    d: &'a mut Data,
-    q: &[f64],
-    v: &[f64],
-) -> Result<&'a DVector<f64>, SizeError> {
-    data(model, d)?;
-    len("q", q, model.nv())?;
-    len("v", v, model.nv())?;
-    Ok(crate::bias(model, d, q, v))
+checked! {
+    rnea(q, v, a) -> DVector<f64>;
+    crba(q) -> DMatrix<f64>;
+    aba(q, v, tau) -> DVector<f64>;
+    gravity_torque(q) -> DVector<f64>;
+    coriolis(q, v) -> DVector<f64>;
+    bias(q, v) -> DVector<f64>;
 }
