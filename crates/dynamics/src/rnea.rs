@@ -16,20 +16,60 @@ pub fn rnea<'a>(
     v: &[f64],
     a: &[f64],
 ) -> &'a DVector<f64> {
+    run::<true, true, true>(model, data, q, v, a, Output::Tau)
+}
+
+/// The output of [`Data`] an RNEA-type pass writes.
+#[derive(Clone, Copy)]
+pub(crate) enum Output {
+    /// `data.tau`, by [`rnea`].
+    Tau,
+    /// `data.g`, by [`gravity_torque`](crate::gravity_torque).
+    G,
+    /// `data.cv`, by [`coriolis`](crate::coriolis).
+    Cv,
+    /// `data.nle`, by [`bias`](crate::bias).
+    Nle,
+}
+
+/// [`pass`] over `data`'s workspace, into `out`; checks (in debug builds) the lengths of
+/// `q`, of `v` and `a` where `VEL` and `ACC` use them, and of `data`.
+#[inline(always)]
+pub(crate) fn run<'a, const VEL: bool, const ACC: bool, const GRAV: bool>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    out: Output,
+) -> &'a DVector<f64> {
     debug_assert_eq!(q.len(), model.nv, "q has the wrong length");
-    debug_assert_eq!(v.len(), model.nv, "v has the wrong length");
-    debug_assert_eq!(a.len(), model.nv, "a has the wrong length");
+    if VEL {
+        debug_assert_eq!(v.len(), model.nv, "v has the wrong length");
+    }
+    if ACC {
+        debug_assert_eq!(a.len(), model.nv, "a has the wrong length");
+    }
     debug_assert_eq!(data.nv(), model.nv, "data was made for another model");
     let Data {
         li_m_i,
         v: vs,
         a: acc,
         f,
-        tau,
         sincos,
+        tau,
+        g,
+        cv,
+        nle,
         ..
     } = data;
-    pass::<true, true, true>(
+    let out = match out {
+        Output::Tau => tau,
+        Output::G => g,
+        Output::Cv => cv,
+        Output::Nle => nle,
+    };
+    pass::<VEL, ACC, GRAV>(
         model,
         li_m_i,
         vs,
@@ -39,16 +79,16 @@ pub fn rnea<'a>(
         q,
         v,
         a,
-        tau.as_mut_slice(),
+        out.as_mut_slice(),
     );
-    &data.tau
+    out
 }
 
 /// The two RNEA passes. `VEL`, `ACC`, `GRAV` switch the velocity, acceleration and gravity
 /// terms off at compile time (for `g(q)`, `C(q, v) v` and the bias).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(crate) fn pass<const VEL: bool, const ACC: bool, const GRAV: bool>(
+fn pass<const VEL: bool, const ACC: bool, const GRAV: bool>(
     model: &Model,
     li_m_i: &mut [Se3],
     vs: &mut [Motion],
