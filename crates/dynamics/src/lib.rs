@@ -25,7 +25,7 @@
 //! Internally each body frame has its `z` axis along its joint axis; see [`model`].
 //!
 //! ```
-//! use oaca_dynamics::{aba, crba, rnea, Data, Model};
+//! use oaca_dynamics::{aba, crba, rnea, Data, Model, DEFAULT_GRAVITY};
 //!
 //! let urdf = r#"<robot name="pendulum">
 //!   <link name="base"/>
@@ -42,10 +42,11 @@
 //! let q = [0.5];
 //! let m = crba(&model, &mut data, &q)[(0, 0)]; // m l² = 2
 //! assert!((m - 2.0).abs() < 1e-12);
+//! let g = -DEFAULT_GRAVITY.z; // 9.81
 //! let tau = rnea(&model, &mut data, &q, &[0.0], &[0.0])[0]; // m g l sin q
-//! assert!((tau - 2.0 * 9.81 * q[0].sin()).abs() < 1e-12);
+//! assert!((tau - 2.0 * g * q[0].sin()).abs() < 1e-12);
 //! let qdd = aba(&model, &mut data, &q, &[0.0], &[0.0])[0];
-//! assert!((qdd + 9.81 * q[0].sin()).abs() < 1e-12);
+//! assert!((qdd + g * q[0].sin()).abs() < 1e-12);
 //! ```
 
 mod aba;

@@ -167,8 +167,8 @@ pub struct Model {
     pub(crate) links: Vec<Link>,
 }
 
-/// Standard gravity along `-z`.
-pub const DEFAULT_GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+/// Gravity along `-z`, of magnitude [`oaca_robot::GRAVITY`] (9.81 m/s²).
+pub const DEFAULT_GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -oaca_robot::GRAVITY);
 
 impl Model {
     /// Loads a URDF document (see [`UrdfOptions`] for the defaults).
@@ -253,7 +253,7 @@ impl Model {
         self.links.len() - 1
     }
 
-    /// Gravity in the base frame (default `(0, 0, -9.81)`).
+    /// Gravity in the base frame (default [`DEFAULT_GRAVITY`], `(0, 0, -9.81)`).
     pub fn gravity(&self) -> Vector3<f64> {
         self.gravity
     }

@@ -13,6 +13,10 @@ mod two_link;
 
 pub use two_link::{Elbow, TwoLinkArm, TwoLinkParams};
 
+/// The magnitude of gravity the models default to (m/s²), the paper's `g`: along -y for
+/// [`TwoLinkArm`], along -z for URDF models (`oaca_dynamics::DEFAULT_GRAVITY`).
+pub const GRAVITY: f64 = 9.81;
+
 use nalgebra::DMatrix;
 
 /// Rigid-body dynamics `τ = B(q) q̈ + C(q, q̇) q̇ + g(q)` and tool kinematics of a robot.

@@ -4,7 +4,7 @@
 //! Names follow the textbook: link `l` and motor (rotor) `m` masses and inertias, the
 //! centre-of-mass distances `l1, l2`, the link lengths `a1, a2` and gear ratios `k_r`.
 
-use crate::Robot;
+use crate::{Robot, GRAVITY};
 use nalgebra::{DMatrix, Matrix2, Vector2};
 
 /// Table I of the paper, with the textbook's names.
@@ -29,7 +29,7 @@ pub struct TwoLinkParams {
 }
 
 impl Default for TwoLinkParams {
-    /// The paper's Table I with g = 9.81.
+    /// The paper's Table I with g = [`GRAVITY`] = 9.81.
     fn default() -> Self {
         Self {
             a1: 1.0,
@@ -46,7 +46,7 @@ impl Default for TwoLinkParams {
             m_m2: 5.0,
             i_m1: 0.01,
             i_m2: 0.01,
-            g: 9.81,
+            g: GRAVITY,
         }
     }
 }

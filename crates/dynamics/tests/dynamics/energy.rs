@@ -58,7 +58,9 @@ fn energy_is_conserved_without_torque() {
         let (mut q, mut v, _) = random_state(&model, &mut rng);
         let zero = vec![0.0; model.nv()];
         let e0 = energy(&model, &mut data, &q, &v);
-        let scale = kinetic_energy(&model, &mut data, &q, &v) + model.total_mass() * 9.81 + 1.0;
+        let scale = kinetic_energy(&model, &mut data, &q, &v)
+            + model.total_mass() * model.gravity().norm()
+            + 1.0;
         let mut worst = 0.0f64;
         for _ in 0..2000 {
             rk4(&model, &mut data, &zero, &mut q, &mut v, 5e-4);

@@ -3,6 +3,7 @@
 
 use crate::common::{load, urdf_path};
 use oaca_dynamics::*;
+use oaca_robot::GRAVITY;
 
 #[test]
 fn real_robots_load_with_pinocchio_sizes() {
@@ -203,10 +204,10 @@ fn prismatic_lift_holds_the_total_weight() {
     let mut data = Data::new(&m);
     for q in [[0.0, 0.0], [0.4, 1.0], [0.9, -2.5]] {
         let g = gravity_torque(&m, &mut data, &q);
-        assert!((g[0] - 3.5 * 9.81).abs() < 1e-12, "lift force {}", g[0]);
+        assert!((g[0] - 3.5 * GRAVITY).abs() < 1e-12, "lift force {}", g[0]);
         // The pendulum: m g l sin(θ) about x, COM at (0, 0, -0.3) in its frame.
         assert!(
-            (g[1] - 1.0 * 9.81 * 0.3 * q[1].sin()).abs() < 1e-12,
+            (g[1] - 1.0 * GRAVITY * 0.3 * q[1].sin()).abs() < 1e-12,
             "swing torque {}",
             g[1]
         );

@@ -3,11 +3,11 @@
 use crate::common::{load, rel_err};
 use nalgebra::{Matrix3, Vector3};
 use oaca_dynamics::*;
-use oaca_robot::{TwoLinkArm, TwoLinkParams};
+use oaca_robot::{TwoLinkArm, TwoLinkParams, GRAVITY};
 
 fn two_link() -> Model {
     let mut m = load("two_link.urdf");
-    m.set_gravity(Vector3::new(0.0, -9.81, 0.0)).unwrap();
+    m.set_gravity(Vector3::new(0.0, -GRAVITY, 0.0)).unwrap();
     m.set_armature(0, 100.0).unwrap();
     m.set_rotor(1, 0.01, 100.0).unwrap();
     m
@@ -128,9 +128,7 @@ fn gravity_can_be_set() {
     let mut data = Data::new(&model);
     let q = [0.3, -0.4, 1.2];
     let g0 = gravity_torque(&model, &mut data, &q).clone();
-    model
-        .set_gravity(Vector3::new(0.0, 0.0, -2.0 * 9.81))
-        .unwrap();
+    model.set_gravity(2.0 * DEFAULT_GRAVITY).unwrap();
     assert!(
         rel_err(
             gravity_torque(&model, &mut data, &q).as_slice(),
