@@ -567,7 +567,7 @@ fn bench_dynamics(urdf: &Path, calls: usize, rounds: usize) -> Result<(), String
         urdf.display(),
         model.nv()
     );
-    let r = oaca_dynamics::bench(&model, calls, rounds, 256);
+    let r = oaca_dynamics::timing::bench(&model, calls, rounds, 256);
     println!("rnea {:>8.3} us/call", r.rnea_us);
     println!("crba {:>8.3} us/call (full symmetric matrix)", r.crba_us);
     println!("aba  {:>8.3} us/call", r.aba_us);

@@ -2,24 +2,24 @@
 //! (`cargo bench -p oaca-dynamics`). Robots whose URDF is missing are skipped.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use oaca_dynamics::bench::random_states;
 use oaca_dynamics::{aba, crba, rnea, Data, Model};
 use std::hint::black_box;
-use std::path::PathBuf;
+
+// The tests' helpers: the URDF directory and the random states.
+#[allow(dead_code)]
+#[path = "../tests/dynamics/common.rs"]
+mod common;
 
 const STATES: usize = 256;
 
 fn robots() -> Vec<(String, Model)> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests")
-        .join("urdf");
     let mut out = Vec::new();
     for (name, file) in [
         ("two_link", "two_link.urdf"),
         ("ur5", "ur5_robot.urdf"),
         ("panda", "panda.urdf"),
     ] {
-        match Model::from_urdf_file(dir.join(file)) {
+        match Model::from_urdf_file(common::urdf_path(file)) {
             Ok(model) => out.push((name.to_owned(), model)),
             Err(e) => eprintln!("skipping {name}: {e}"),
         }
@@ -29,12 +29,15 @@ fn robots() -> Vec<(String, Model)> {
 
 fn dynamics(c: &mut Criterion) {
     for (name, model) in robots() {
-        let nv = model.nv();
-        let [qs, vs, acc, taus] = random_states(&model, STATES, 1);
         let mut data = Data::new(&model);
-        let at = |x: &[f64], s: usize| -> Vec<f64> { x[s * nv..(s + 1) * nv].to_vec() };
+        let mut rng = common::seeded(1);
+        // ABA's torques are RNEA's, so that it returns the state's acceleration.
         let states: Vec<[Vec<f64>; 4]> = (0..STATES)
-            .map(|s| [at(&qs, s), at(&vs, s), at(&acc, s), at(&taus, s)])
+            .map(|_| {
+                let (q, v, a) = common::random_state(&model, &mut rng);
+                let tau = rnea(&model, &mut data, &q, &v, &a).as_slice().to_vec();
+                [q, v, a, tau]
+            })
             .collect();
         let mut group = c.benchmark_group(name);
         let mut k = 0;

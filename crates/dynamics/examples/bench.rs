@@ -1,8 +1,8 @@
 //! `cargo run -p oaca-dynamics --release --example bench -- FILE.urdf [CALLS]`: times RNEA,
-//! CRBA and ABA with [`oaca_dynamics::bench`].
+//! CRBA and ABA with [`oaca_dynamics::timing`].
 
-use oaca_dynamics::bench::{DEFAULT_CALLS_PER_ROUND, DEFAULT_ROUNDS, DEFAULT_STATES};
-use oaca_dynamics::{bench, Model};
+use oaca_dynamics::timing::{bench, DEFAULT_CALLS_PER_ROUND, DEFAULT_ROUNDS, DEFAULT_STATES};
+use oaca_dynamics::Model;
 
 fn main() {
     let mut args = std::env::args().skip(1);

@@ -20,7 +20,8 @@
 //!
 //! Argument lengths are checked with `debug_assert!` only; [`checked`] has the same
 //! functions returning a [`SizeError`]. [`UrdfRobot`] puts a model behind the project's
-//! [`oaca_robot::Robot`] trait, and [`bench()`] times RNEA, CRBA and ABA.
+//! [`oaca_robot::Robot`] trait. [`timing`] is the harness behind `oaca bench dynamics`, not
+//! part of the dynamics API.
 //!
 //! Internally each body frame has its `z` axis along its joint axis; see [`model`].
 //!
@@ -50,7 +51,6 @@
 //! ```
 
 mod aba;
-pub mod bench;
 mod bias;
 pub mod checked;
 mod crba;
@@ -64,10 +64,10 @@ pub mod model;
 mod rnea;
 mod robot;
 pub mod spatial;
+pub mod timing;
 mod urdf;
 
 pub use aba::aba;
-pub use bench::{bench, BenchReport};
 pub use bias::{bias, coriolis, gravity_torque};
 pub use crba::crba;
 pub use data::Data;

@@ -1,7 +1,8 @@
 //! Helpers shared by the tests.
 
-use oaca_dynamics::bench::SplitMix64;
 use oaca_dynamics::Model;
+use rand_core::{RngCore, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
 use std::path::PathBuf;
 
 pub fn urdf_path(file: &str) -> PathBuf {
@@ -25,16 +26,26 @@ pub const ALL: [&str; 6] = [
     "panda.urdf",
 ];
 
+/// The tests' random number generator, from a fixed seed.
+pub fn seeded(seed: u64) -> Xoshiro256PlusPlus {
+    Xoshiro256PlusPlus::seed_from_u64(seed)
+}
+
+/// Uniform in `[lo, hi)`.
+pub fn uniform(rng: &mut impl RngCore, lo: f64, hi: f64) -> f64 {
+    lo + (hi - lo) * ((rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64))
+}
+
 /// A random state (q within limits or ±π, v, a in ±1.5).
-pub fn random_state(model: &Model, rng: &mut SplitMix64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+pub fn random_state(model: &Model, rng: &mut impl RngCore) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let mut q = Vec::new();
     for j in model.joints() {
         let l = &j.limits;
         let (lo, hi) = l.sampling_range();
-        q.push(rng.uniform(lo, hi));
+        q.push(uniform(rng, lo, hi));
     }
-    let v = (0..model.nv()).map(|_| rng.uniform(-1.5, 1.5)).collect();
-    let a = (0..model.nv()).map(|_| rng.uniform(-1.5, 1.5)).collect();
+    let v = (0..model.nv()).map(|_| uniform(rng, -1.5, 1.5)).collect();
+    let a = (0..model.nv()).map(|_| uniform(rng, -1.5, 1.5)).collect();
     (q, v, a)
 }
 

@@ -2,9 +2,8 @@
 //! CRBA columns are RNEA on unit accelerations minus the bias, the power balance
 //! vᵀ Ṁ v = 2 vᵀ C v, on every test robot, with and without rotor coupling.
 
-use crate::common::{load, random_state, rel_err, ALL};
+use crate::common::{load, random_state, rel_err, seeded, ALL};
 use nalgebra::{DMatrix, DVector};
-use oaca_dynamics::bench::SplitMix64;
 use oaca_dynamics::*;
 use proptest::prelude::*;
 
@@ -103,7 +102,7 @@ fn check_state(name: &str, model: &Model, data: &mut Data, q: &[f64], v: &[f64],
 
 #[test]
 fn algorithms_agree_on_random_states() {
-    let mut rng = SplitMix64::new(7);
+    let mut rng = seeded(7);
     for (name, model) in models() {
         let mut data = Data::new(&model);
         for _ in 0..20 {
@@ -115,7 +114,7 @@ fn algorithms_agree_on_random_states() {
 
 #[test]
 fn armature_adds_to_the_diagonal_only() {
-    let mut rng = SplitMix64::new(11);
+    let mut rng = seeded(11);
     for file in ALL {
         let model = load(file);
         let mut with = model.clone();

@@ -2,9 +2,8 @@
 //! joint damping it decreases at the dissipated power; g(q) is the gradient of the
 //! potential; ½ vᵀ M v is the kinetic energy.
 
-use crate::common::{load, random_state, rel_err, ALL};
+use crate::common::{load, random_state, rel_err, seeded, ALL};
 use nalgebra::DVector;
-use oaca_dynamics::bench::SplitMix64;
 use oaca_dynamics::*;
 
 fn energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> f64 {
@@ -44,7 +43,7 @@ fn geared(file: &str) -> Model {
 
 #[test]
 fn energy_is_conserved_without_torque() {
-    let mut rng = SplitMix64::new(3);
+    let mut rng = seeded(3);
     for (name, model) in [
         ("two_link", load("two_link.urdf")),
         ("three_dof", load("three_dof.urdf")),
@@ -75,7 +74,7 @@ fn energy_is_conserved_without_torque() {
 
 #[test]
 fn damping_dissipates_energy_at_the_damping_power() {
-    let mut rng = SplitMix64::new(5);
+    let mut rng = seeded(5);
     for file in ["three_dof.urdf", "prismatic.urdf", "branched.urdf"] {
         let model = load(file);
         let mut damping: Vec<f64> = model.joints().iter().map(|j| j.damping).collect();
@@ -109,7 +108,7 @@ fn damping_dissipates_energy_at_the_damping_power() {
 
 #[test]
 fn gravity_torque_is_the_gradient_of_the_potential() {
-    let mut rng = SplitMix64::new(9);
+    let mut rng = seeded(9);
     for file in ALL {
         let model = load(file);
         let mut data = Data::new(&model);
@@ -135,7 +134,7 @@ fn gravity_torque_is_the_gradient_of_the_potential() {
 
 #[test]
 fn kinetic_energy_is_half_v_m_v() {
-    let mut rng = SplitMix64::new(13);
+    let mut rng = seeded(13);
     for file in ALL {
         for model in [load(file), geared(file)] {
             let mut data = Data::new(&model);

@@ -1,9 +1,8 @@
 //! Kinematics against finite differences: the point Jacobian (linear and angular rows),
 //! and J̇ v against the derivative of J(q(t)) v along q̇ = v.
 
-use crate::common::{load, random_state, ALL};
+use crate::common::{load, random_state, seeded, ALL};
 use nalgebra::{Matrix3, Vector3};
-use oaca_dynamics::bench::SplitMix64;
 use oaca_dynamics::*;
 
 /// The angular velocity vector of R(t) from R(t+h) and R(t−h): skew part of Ṙ Rᵀ.
@@ -18,7 +17,7 @@ fn angular_rate(rp: &Matrix3<f64>, rm: &Matrix3<f64>, r: &Matrix3<f64>, h: f64) 
 
 #[test]
 fn jacobian_matches_finite_differences() {
-    let mut rng = SplitMix64::new(21);
+    let mut rng = seeded(21);
     for file in ALL {
         let model = load(file);
         let mut data = Data::new(&model);
@@ -56,7 +55,7 @@ fn jacobian_matches_finite_differences() {
 
 #[test]
 fn jacobian_dot_v_matches_finite_differences() {
-    let mut rng = SplitMix64::new(23);
+    let mut rng = seeded(23);
     for file in ALL {
         let model = load(file);
         let mut data = Data::new(&model);
@@ -115,7 +114,7 @@ fn link_poses_follow_the_chain() {
     for file in ALL {
         let model = load(file);
         let mut data = Data::new(&model);
-        let (q, _, _) = random_state(&model, &mut SplitMix64::new(1));
+        let (q, _, _) = random_state(&model, &mut seeded(1));
         forward_kinematics(&model, &mut data, &q);
         for l in 0..model.links().len() {
             let r = link_placement(&model, &data, l).rot;

@@ -2,6 +2,7 @@
 
 use crate::common::{load, urdf_path};
 use nalgebra::{DMatrix, Vector3};
+use oaca_dynamics::timing::bench;
 use oaca_dynamics::*;
 use oaca_robot::Robot;
 
@@ -87,16 +88,6 @@ fn bench_reports_times_per_call() {
     // Degenerate arguments are clamped, not a panic.
     let r = bench(&model, 0, 0, 0);
     assert!(r.aba_us.is_finite());
-    let ur5 = load("ur5_robot.urdf");
-    let [q, ..] = oaca_dynamics::bench::random_states(&ur5, 16, 3);
-    assert_eq!(q.len(), 16 * 6);
-    for (k, x) in q.iter().enumerate() {
-        let l = &ur5.joints()[k % 6].limits;
-        assert!(
-            l.lower <= *x && *x <= l.upper,
-            "state within the joint limits"
-        );
-    }
 }
 
 #[test]

@@ -1,9 +1,8 @@
 //! The general engine against the paper's closed-form two-link arm (`docs/paper.md` §7, Siciliano
 //! eq. 7.82), on tests/urdf/two_link.urdf. See docs/dynamics.md for the rotor coupling.
 
-use crate::common::load;
+use crate::common::{load, seeded, uniform};
 use nalgebra::{DMatrix, Vector3};
-use oaca_dynamics::bench::SplitMix64;
 use oaca_dynamics::*;
 use oaca_robot::{Robot, TwoLinkArm, TwoLinkParams};
 
@@ -26,8 +25,8 @@ fn rotor_model() -> Model {
 }
 
 fn states() -> Vec<([f64; 2], [f64; 2], [f64; 2])> {
-    let mut rng = SplitMix64::new(2);
-    let mut r = || rng.uniform(-3.0, 3.0);
+    let mut rng = seeded(2);
+    let mut r = || uniform(&mut rng, -3.0, 3.0);
     (0..50)
         .map(|_| ([r(), r()], [r(), r()], [r(), r()]))
         .collect()

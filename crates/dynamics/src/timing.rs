@@ -1,7 +1,10 @@
-//! A timing harness for `oaca bench dynamics`: RNEA, CRBA and ABA on pre-drawn random
-//! states, median over rounds.
+//! A timing harness for the CLI's `oaca bench dynamics` command (and `examples/bench.rs`),
+//! not part of the dynamics API: RNEA, CRBA and ABA on pre-drawn random states, median
+//! over rounds.
 
 use crate::{aba, crba, rnea, Data, Model};
+use rand_core::{RngCore, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -28,39 +31,14 @@ impl std::fmt::Display for BenchReport {
     }
 }
 
-/// SplitMix64 (Steele, Lea & Flood 2014): a small, fixed-seed generator.
-#[derive(Clone, Debug)]
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[0, 1)`.
-    pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform in `[lo, hi)`.
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-}
-
 /// Random joint positions within the limits (`[-π, π]` where a joint has none), velocities
 /// within the velocity limits (±1 where none), accelerations in ±1 and torques within the
 /// effort limits (±1 where none), flattened: state `s` is `[s * nv .. (s + 1) * nv]`.
-pub fn random_states(model: &Model, states: usize, seed: u64) -> [Vec<f64>; 4] {
-    let mut rng = SplitMix64::new(seed);
+fn random_states(model: &Model, states: usize, seed: u64) -> [Vec<f64>; 4] {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut uniform = |lo: f64, hi: f64| {
+        lo + (hi - lo) * ((rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64))
+    };
     let nv = model.nv();
     let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(states * nv));
     let bound = |b: f64| if b.is_finite() && b > 0.0 { b } else { 1.0 };
@@ -68,12 +46,12 @@ pub fn random_states(model: &Model, states: usize, seed: u64) -> [Vec<f64>; 4] {
         for j in model.joints() {
             let l = &j.limits;
             let (lo, hi) = l.sampling_range();
-            out[0].push(rng.uniform(lo, hi));
+            out[0].push(uniform(lo, hi));
             let v = bound(l.velocity);
-            out[1].push(rng.uniform(-v, v));
-            out[2].push(rng.uniform(-1.0, 1.0));
+            out[1].push(uniform(-v, v));
+            out[2].push(uniform(-1.0, 1.0));
             let e = bound(l.effort);
-            out[3].push(rng.uniform(-e, e));
+            out[3].push(uniform(-e, e));
         }
     }
     out
@@ -150,5 +128,25 @@ pub fn bench(model: &Model, calls_per_round: usize, rounds: usize, states: usize
         rnea_us: median(r),
         crba_us: median(c),
         aba_us: median(a),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn states_are_within_the_joint_limits() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/urdf/ur5_robot.urdf");
+        let ur5 = Model::from_urdf_file(path).unwrap();
+        let [q, ..] = random_states(&ur5, 16, 3);
+        assert_eq!(q.len(), 16 * 6);
+        for (k, x) in q.iter().enumerate() {
+            let l = &ur5.joints()[k % 6].limits;
+            assert!(
+                l.lower <= *x && *x <= l.upper,
+                "state within the joint limits"
+            );
+        }
     }
 }
