@@ -20,12 +20,13 @@
 //!
 //! Argument lengths are checked with `debug_assert!` only; [`checked`] has the same
 //! functions returning a [`SizeError`]. [`UrdfRobot`] puts a model behind the project's
-//! [`oaca_robot::Robot`] trait, and [`bench()`] times RNEA, CRBA and ABA.
+//! [`oaca_robot::Robot`] trait. [`timing`] is the harness behind `oaca bench dynamics`, not
+//! part of the dynamics API.
 //!
 //! Internally each body frame has its `z` axis along its joint axis; see [`model`].
 //!
 //! ```
-//! use oaca_dynamics::{aba, crba, rnea, Data, Model};
+//! use oaca_dynamics::{aba, crba, rnea, Data, Model, DEFAULT_GRAVITY};
 //!
 //! let urdf = r#"<robot name="pendulum">
 //!   <link name="base"/>
@@ -42,14 +43,14 @@
 //! let q = [0.5];
 //! let m = crba(&model, &mut data, &q)[(0, 0)]; // m l² = 2
 //! assert!((m - 2.0).abs() < 1e-12);
+//! let g = -DEFAULT_GRAVITY.z; // 9.81
 //! let tau = rnea(&model, &mut data, &q, &[0.0], &[0.0])[0]; // m g l sin q
-//! assert!((tau - 2.0 * 9.81 * q[0].sin()).abs() < 1e-12);
+//! assert!((tau - 2.0 * g * q[0].sin()).abs() < 1e-12);
 //! let qdd = aba(&model, &mut data, &q, &[0.0], &[0.0])[0];
-//! assert!((qdd + 9.81 * q[0].sin()).abs() < 1e-12);
+//! assert!((qdd + g * q[0].sin()).abs() < 1e-12);
 //! ```
 
 mod aba;
-pub mod bench;
 mod bias;
 pub mod checked;
 mod crba;
@@ -63,10 +64,10 @@ pub mod model;
 mod rnea;
 mod robot;
 pub mod spatial;
+pub mod timing;
 mod urdf;
 
 pub use aba::aba;
-pub use bench::{bench, BenchReport};
 pub use bias::{bias, coriolis, gravity_torque};
 pub use crba::crba;
 pub use data::Data;
