@@ -498,17 +498,18 @@ fn verify_arm(args: &VerifyArmArgs) -> Result<(), String> {
 }
 
 fn bench_dynamics(urdf: &Path, calls: usize, rounds: usize) -> Result<(), String> {
+    use oaca_dynamics::timing::DEFAULT_STATES as STATES;
     if calls == 0 || rounds == 0 {
         return Err("--calls and --rounds must be positive".into());
     }
     let model =
         Model::from_urdf_file(urdf).map_err(|e| format!("--urdf {}: {e}", urdf.display()))?;
     println!(
-        "{}: nv = {}, {calls} calls per round over 256 random states, median of {rounds} rounds",
+        "{}: nv = {}, {calls} calls per round over {STATES} random states, median of {rounds} rounds",
         urdf.display(),
         model.nv()
     );
-    let r = oaca_dynamics::timing::bench(&model, calls, rounds, 256);
+    let r = oaca_dynamics::timing::bench(&model, calls, rounds, STATES);
     println!("rnea {:>8.3} us/call", r.rnea_us);
     println!("crba {:>8.3} us/call (full symmetric matrix)", r.crba_us);
     println!("aba  {:>8.3} us/call", r.aba_us);
