@@ -25,21 +25,7 @@ fn assert_clean_failure(o: &Output, needle: &str) {
     assert!(err.contains(needle), "expected {needle:?} in: {err}");
 }
 
-const GOOD: &str = r#"
-name = "small"
-duration = 0.5
-[controller]
-kind = "oaca"
-alpha = 20.0
-[trajectory]
-kind = "circle"
-center = [1.0, 0.5]
-radius = 0.5
-period = 10.0
-[initial]
-error = [0.2]
-error_rate = [-8.0]
-"#;
+const GOOD: &str = include_str!("../../lab/tests/small.toml");
 
 fn write(dir: &Path, name: &str, text: &str) -> String {
     std::fs::write(dir.join(name), text).unwrap();

@@ -354,7 +354,6 @@ impl Experiment {
             non_negative(&format!("plant.damping[{i}]"), v)?;
         }
         self.validate_controller()?;
-        self.validate_trajectory()?;
         let i = &self.initial;
         if i.dq.is_some() && i.q.is_none() {
             return Err(ConfigError::new("initial.dq", "needs initial.q"));
@@ -525,45 +524,6 @@ impl Experiment {
         Ok(())
     }
 
-    fn validate_trajectory(&self) -> Result<(), ConfigError> {
-        match &self.trajectory {
-            TrajectoryConfig::Circle {
-                center,
-                radius,
-                period,
-                phase,
-            } => {
-                if !(2..=3).contains(&center.len()) {
-                    return Err(ConfigError::new(
-                        "trajectory.center",
-                        format!("needs 2 values (x, y) or 3 (x, y, z), got {}", center.len()),
-                    ));
-                }
-                for (i, &v) in center.iter().enumerate() {
-                    finite(&format!("trajectory.center[{i}]"), v)?;
-                }
-                positive("trajectory.radius", *radius)?;
-                positive("trajectory.period", *period)?;
-                finite("trajectory.phase", *phase)
-            }
-            TrajectoryConfig::Waypoints { points, file, .. } => match (points, file) {
-                (Some(_), Some(_)) => Err(ConfigError::new(
-                    "trajectory",
-                    "give either points or file, not both",
-                )),
-                (None, None) => Err(ConfigError::new(
-                    "trajectory",
-                    "waypoints need points or a file",
-                )),
-                (Some(p), None) if p.is_empty() => Err(ConfigError::new(
-                    "trajectory.points",
-                    "needs at least one point",
-                )),
-                _ => Ok(()),
-            },
-        }
-    }
-
     /// A per-axis list that may be given as one value for all axes, expanded.
     pub fn expand(values: &[f64], axes: usize) -> Vec<f64> {
         if values.len() == 1 {
@@ -574,7 +534,7 @@ impl Experiment {
     }
 }
 
-fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
+pub(crate) fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
     if v.is_finite() {
         Ok(())
     } else {
@@ -582,7 +542,7 @@ fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
     }
 }
 
-fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
+pub(crate) fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
@@ -649,21 +609,7 @@ fn field_at(text: &str, offset: usize) -> String {
 mod tests {
     use super::*;
 
-    const GOOD: &str = r#"
-name = "small"
-duration = 0.5
-[controller]
-kind = "oaca"
-alpha = 20.0
-[trajectory]
-kind = "circle"
-center = [1.0, 0.5]
-radius = 0.5
-period = 10.0
-[initial]
-error = [0.2]
-error_rate = [-8.0]
-"#;
+    const GOOD: &str = include_str!("../tests/small.toml");
 
     /// Parses and checks, as `oaca run` does.
     fn parse(text: &str) -> Result<Experiment, ConfigError> {

@@ -2,7 +2,9 @@
 //! against it, the limits resolved, and the reference, start, controller and plant built.
 //! The runner receives only values that are already valid.
 
-use crate::config::{ConfigError, ControllerKind, Experiment, LimitSource, TrajectoryConfig};
+use crate::config::{
+    finite, positive, ConfigError, ControllerKind, Experiment, LimitSource, TrajectoryConfig,
+};
 use crate::robot::Arm;
 use oaca_control::Oaca;
 use oaca_robot::{Elbow, Robot, TwoLinkArm};
@@ -108,32 +110,7 @@ fn check_sizes(exp: &Experiment, dof: usize, task_dim: usize) -> Result<(), Conf
     if let Some(dq) = &exp.initial.dq {
         per_axis("initial.dq", dq, dof, false)?;
     }
-    let traj_dim = dim(exp.trajectory.space());
-    match &exp.trajectory {
-        TrajectoryConfig::Circle { center, .. } if center.len() != task_dim => {
-            Err(ConfigError::new(
-                "trajectory.center",
-                format!(
-                    "needs {task_dim} values for this robot's tool, got {}",
-                    center.len()
-                ),
-            ))
-        }
-        TrajectoryConfig::Waypoints {
-            points: Some(p), ..
-        } => {
-            for (i, row) in p.iter().enumerate() {
-                if row.len() != traj_dim + 1 {
-                    return Err(ConfigError::new(
-                        format!("trajectory.points[{i}]"),
-                        format!("needs [t, {traj_dim} values], got {} values", row.len()),
-                    ));
-                }
-            }
-            Ok(())
-        }
-        _ => Ok(()),
-    }
+    Ok(())
 }
 
 fn list_len<T>(source: &Option<LimitSource<Vec<T>>>) -> Option<usize> {
@@ -208,6 +185,22 @@ fn reference(
             period,
             phase,
         } => {
+            let task_dim = model.task_dim();
+            if center.len() != task_dim {
+                return Err(ConfigError::new(
+                    "trajectory.center",
+                    format!(
+                        "needs {task_dim} values for this robot's tool (x, y[, z]), got {}",
+                        center.len()
+                    ),
+                ));
+            }
+            for (i, &v) in center.iter().enumerate() {
+                finite(&format!("trajectory.center[{i}]"), v)?;
+            }
+            positive("trajectory.radius", *radius)?;
+            positive("trajectory.period", *period)?;
+            finite("trajectory.phase", *phase)?;
             let mut u = vec![0.0; center.len()];
             let mut v = vec![0.0; center.len()];
             u[0] = *radius;
@@ -233,10 +226,35 @@ fn reference(
                 Space::Joint => model.dof(),
                 Space::Task => model.task_dim(),
             };
-            // `validate` has checked that exactly one of them is given.
-            let rows = match file {
-                Some(f) => read_waypoints(f, dim)?,
-                None => points.clone().unwrap_or_default(),
+            let rows = match (points, file) {
+                (Some(_), Some(_)) => {
+                    return Err(ConfigError::new(
+                        "trajectory",
+                        "give either points or file, not both",
+                    ))
+                }
+                (None, None) => {
+                    return Err(ConfigError::new(
+                        "trajectory",
+                        "waypoints need points or a file",
+                    ))
+                }
+                (None, Some(f)) => read_waypoints(f, dim)?,
+                (Some(p), None) => {
+                    if p.is_empty() {
+                        return Err(ConfigError::new(
+                            "trajectory.points",
+                            "needs at least one point",
+                        ));
+                    }
+                    if let Some(i) = p.iter().position(|row| row.len() != dim + 1) {
+                        return Err(ConfigError::new(
+                            format!("trajectory.points[{i}]"),
+                            format!("needs [t, {dim} values], got {} values", p[i].len()),
+                        ));
+                    }
+                    p.clone()
+                }
             };
             let times = rows.iter().map(|r| r[0]).collect();
             let values = rows.iter().flat_map(|r| r[1..].iter().copied()).collect();
