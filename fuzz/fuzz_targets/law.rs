@@ -1,4 +1,4 @@
-//! Fuzzes `Oaca` and `OacaAxis` for every finite input.
+//! Fuzzes `Oaca` and `StatefulOaca` for every finite input.
 //!
 //! Input: `alpha, period, bound, tolerance, margin, reach lower, reach upper` then up to 16
 //! states `(e, de)`, each from 8 bytes. A value is either the raw `f64` bit pattern (every finite value, subnormals,
@@ -7,7 +7,7 @@
 //! - each constructor step (`new`, `with_accel_bound`, `with_position_tolerance`)
 //!   succeeds exactly when its parameters are valid;
 //! - for every finite state, the stateless `Oaca::update` and the stateful
-//!   `OacaAxis::update` (fed the states in order) return a finite error acceleration
+//!   `StatefulOaca::update` (fed the states in order) return a finite error acceleration
 //!   with `|a| <= bound`, and never panic. Non-finite states are skipped;
 //! - with a margin and a finite reach `lower <= upper` (from torque limits, say),
 //!   `update_within` stays within both the reach and the bound, and a joint range around
@@ -15,7 +15,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use oaca_control::{JointRange, Oaca, OacaAxis, Reach, MAX_ALPHA_PERIOD, MAX_MARGIN};
+use oaca_control::{JointRange, Oaca, StatefulOaca, Reach, MAX_ALPHA_PERIOD, MAX_MARGIN};
 
 const MAX_STATES: usize = 16;
 
@@ -57,7 +57,7 @@ fuzz_target!(|data: &[u8]| {
     let reach = (lower.is_finite() && upper.is_finite() && lower <= upper)
         .then_some(Reach { lower, upper });
     if let (Ok(hedged), Some(reach)) = (hedged, reach) {
-        let mut within = OacaAxis::new(hedged);
+        let mut within = StatefulOaca::new(hedged);
         for state in states.chunks_exact(2) {
             let (e, de) = (state[0], state[1]);
             if !(e.is_finite() && de.is_finite()) {
@@ -81,7 +81,7 @@ fuzz_target!(|data: &[u8]| {
             }
         }
     }
-    let mut axis = OacaAxis::new(law);
+    let mut axis = StatefulOaca::new(law);
     for (i, state) in states.chunks_exact(2).enumerate() {
         let (e, de) = (state[0], state[1]);
         if !(e.is_finite() && de.is_finite()) {
