@@ -239,7 +239,7 @@ fn dynamics(args: &DynamicsArgs) -> Result<(), String> {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut emit = |query: &Query, robot: &mut dyn Robot| -> Result<(), String> {
-        let a = answer(robot, query)?;
+        let a = answer(robot, query).map_err(|e| e.to_string())?;
         writeln!(
             out,
             "{}",
@@ -264,8 +264,9 @@ fn dynamics(args: &DynamicsArgs) -> Result<(), String> {
             Ok(())
         }
         None => {
-            let list =
-                |flag: &str, v: &Option<String>| parse_list(flag, v.as_deref().unwrap_or_default());
+            let list = |flag: &str, v: &Option<String>| {
+                parse_list(flag, v.as_deref().unwrap_or_default()).map_err(|e| e.to_string())
+            };
             let query = Query {
                 q: list("--q", &args.q)?,
                 v: list("--v", &args.v)?,
@@ -274,7 +275,8 @@ fn dynamics(args: &DynamicsArgs) -> Result<(), String> {
                     .tau
                     .as_ref()
                     .map(|t| parse_list("--tau", t))
-                    .transpose()?,
+                    .transpose()
+                    .map_err(|e| e.to_string())?,
             };
             emit(&query, robot.as_mut())
         }
@@ -293,7 +295,8 @@ fn robot(args: &DynamicsArgs) -> Result<Box<dyn Robot>, String> {
         .gravity
         .as_ref()
         .map(|g| parse_list("--gravity", g))
-        .transpose()?;
+        .transpose()
+        .map_err(|e| e.to_string())?;
     if gravity
         .as_ref()
         .is_some_and(|g| g.len() != 3 || g.iter().any(|v| !v.is_finite()))

@@ -29,8 +29,24 @@ pub struct Answer {
     pub qdd: Option<Vec<f64>>,
 }
 
+/// A query or a flag that cannot be evaluated, by name.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum QueryError {
+    #[error("{name} needs {expected} values (joints {joints}), got {got}")]
+    Length {
+        name: &'static str,
+        expected: usize,
+        joints: String,
+        got: usize,
+    },
+    #[error("{name}[{index}] is not finite")]
+    NonFinite { name: &'static str, index: usize },
+    #[error("{flag}: {text:?} is not a number")]
+    NotANumber { flag: String, text: String },
+}
+
 /// Evaluates `query` on `robot`, after checking lengths and finiteness by name.
-pub fn answer(robot: &mut dyn Robot, query: &Query) -> Result<Answer, String> {
+pub fn answer(robot: &mut dyn Robot, query: &Query) -> Result<Answer, QueryError> {
     let n = robot.dof();
     let mut vectors = vec![("q", &query.q), ("v", &query.v), ("a", &query.a)];
     if let Some(tau) = &query.tau {
@@ -38,14 +54,15 @@ pub fn answer(robot: &mut dyn Robot, query: &Query) -> Result<Answer, String> {
     }
     for (name, v) in vectors {
         if v.len() != n {
-            return Err(format!(
-                "{name} needs {n} values (joints {}), got {}",
-                robot.joint_names().join(", "),
-                v.len()
-            ));
+            return Err(QueryError::Length {
+                name,
+                expected: n,
+                joints: robot.joint_names().join(", "),
+                got: v.len(),
+            });
         }
-        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-            return Err(format!("{name}[{i}] is not finite"));
+        if let Some(index) = v.iter().position(|x| !x.is_finite()) {
+            return Err(QueryError::NonFinite { name, index });
         }
     }
     let mut tau = vec![0.0; n];
@@ -74,12 +91,13 @@ pub fn answer(robot: &mut dyn Robot, query: &Query) -> Result<Answer, String> {
 }
 
 /// Parses a comma-separated list of numbers, naming the flag in errors.
-pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>, String> {
+pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>, QueryError> {
     text.split(',')
         .map(|s| {
-            s.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("{flag}: {:?} is not a number", s.trim()))
+            s.trim().parse::<f64>().map_err(|_| QueryError::NotANumber {
+                flag: flag.to_string(),
+                text: s.trim().to_string(),
+            })
         })
         .collect()
 }
@@ -118,14 +136,26 @@ mod tests {
             a: vec![0.5, 2.0],
             tau: None,
         };
-        assert!(answer(&mut arm, &q).unwrap_err().starts_with("q needs 2"));
+        assert!(answer(&mut arm, &q)
+            .unwrap_err()
+            .to_string()
+            .starts_with("q needs 2"));
         let q = Query {
             q: vec![0.3, f64::NAN],
             v: vec![1.0, -1.0],
             a: vec![0.5, 2.0],
             tau: None,
         };
-        assert!(answer(&mut arm, &q).unwrap_err().starts_with("q[1]"));
-        assert!(parse_list("--q", "1,x").unwrap_err().contains("--q"));
+        assert_eq!(
+            answer(&mut arm, &q).unwrap_err(),
+            QueryError::NonFinite {
+                name: "q",
+                index: 1
+            }
+        );
+        assert!(parse_list("--q", "1,x")
+            .unwrap_err()
+            .to_string()
+            .contains("--q"));
     }
 }
