@@ -289,10 +289,7 @@ impl Experiment {
     /// values are checked when the experiment becomes a [`Setup`](crate::setup::Setup).
     pub fn from_toml(text: &str, base: &Path) -> Result<Self, ConfigError> {
         let mut exp: Experiment = toml::from_str(text).map_err(|e| {
-            let field = e
-                .span()
-                .map(|s| field_at(text, s.start))
-                .unwrap_or_default();
+            let field = field_at(text, e.span().map_or(0, |s| s.start), e.message());
             ConfigError::new(
                 if field.is_empty() {
                     "config".to_string()
@@ -324,10 +321,16 @@ impl Experiment {
     /// returned with its field. The conversion into a [`Setup`](crate::setup::Setup) does
     /// it first, then checks the rest against the robot.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        if self.name.trim().is_empty() || self.name.contains(['/', '\\']) {
+        let n = self.name.trim();
+        if n.is_empty()
+            || n == "."
+            || n == ".."
+            || self.name.contains(['/', '\\'])
+            || self.name.chars().any(char::is_control)
+        {
             return Err(ConfigError::new(
                 "name",
-                "must be a non-empty file name without slashes",
+                "must be a file name: not empty, `.` or `..`, without slashes or control characters",
             ));
         }
         positive("duration", self.duration)?;
@@ -577,26 +580,39 @@ fn fixed_length(field: &str, values: &[f64], n: usize) -> Result<(), ConfigError
     }
 }
 
-/// The dotted key path of the TOML table entry that contains byte `offset`, for
-/// parse errors that only carry a position.
-fn field_at(text: &str, offset: usize) -> String {
-    let before = &text[..offset.min(text.len())];
-    let table = before
-        .lines()
-        .rev()
-        .find_map(|l| l.trim().strip_prefix('[').and_then(|r| r.split(']').next()))
-        .map(|t| t.trim().to_string());
-    let line = before.rsplit('\n').next().unwrap_or("");
-    let rest_of_line = text[offset.min(text.len())..]
-        .split('\n')
-        .next()
-        .unwrap_or("");
-    let full = format!("{line}{rest_of_line}");
-    let key = full
-        .split('=')
-        .next()
-        .map(|k| k.trim().to_string())
-        .filter(|k| !k.is_empty() && !k.starts_with('['));
+/// The dotted key path a TOML parse error is about: the key serde names (`missing field
+/// `x``, `unknown field `x``), else the key on the line at byte `offset`, in the table
+/// that line is in.
+fn field_at(text: &str, offset: usize, message: &str) -> String {
+    let offset = offset.min(text.len());
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+    let line = text[start..end].trim();
+    let header = |l: &str| {
+        l.strip_prefix('[').map(|r| {
+            r.trim_matches(|c| c == '[' || c == ']' || c == ' ')
+                .to_string()
+        })
+    };
+    let named = ["missing field `", "unknown field `"]
+        .iter()
+        .find_map(|p| message.strip_prefix(p))
+        .and_then(|r| r.split('`').next());
+    // A header line is the table itself: a key missing from it is inside it, an unknown
+    // table is a key of the table around it.
+    let table = match header(line) {
+        Some(h) if !message.starts_with("unknown field") => Some(h),
+        _ => text[..start].lines().rev().find_map(|l| header(l.trim())),
+    };
+    let key = match named {
+        Some(k) => Some(k.to_string()),
+        None if line.starts_with('#') || line.starts_with('[') => None,
+        None => line
+            .split('=')
+            .next()
+            .map(|k| k.trim().to_string())
+            .filter(|k| !k.is_empty()),
+    };
     match (table, key) {
         (Some(t), Some(k)) => format!("{t}.{k}"),
         (None, Some(k)) => k,
@@ -686,6 +702,27 @@ mod tests {
                 "initial.error_rate",
             ),
             ("name = \"small\"", "name = \"\"", "name"),
+            ("name = \"small\"", "name = \"..\"", "name"),
+            ("name = \"small\"", "name = \"a\\u0000\"", "name"),
+            // serde names a missing or unknown key; the line the error points at may be a
+            // comment or another key.
+            ("name = \"small\"\n", "", "name"),
+            ("[controller]", "[controler]", "controler"),
+            (
+                "kind = \"oaca\"\nalpha = 20.0",
+                "kind = \"ij-pd\"\nalpha = 1e-300",
+                "controller.alpha",
+            ),
+            (
+                "duration = 0.5",
+                "duration = 4e-323\nperiod = 4e-323\nsubsteps = 3",
+                "period",
+            ),
+            (
+                "duration = 0.5",
+                "duration = 1e-323\nperiod = 1e-323",
+                "period",
+            ),
             ("name = \"small\"", "name = \"small\"\ncolour = 3", "colour"),
             (
                 "[controller]",

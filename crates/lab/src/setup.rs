@@ -48,11 +48,16 @@ impl TryFrom<&Experiment> for Setup {
         let (q0, dq0) = initial_state(exp, &arm, reference.as_ref())?;
         check_start(&limits, &q0, &dq0, model.joint_names())?;
         let controller = controller(exp, model, reference.as_ref(), &q0, &limits)?;
-        let plant_error = |e: oaca_sim::SetupError| ConfigError::new("plant", e.to_string());
+        // The plant's timestep is the period over the substeps: both name `period`, which
+        // is what a too-small value is.
+        let timestep = |e: oaca_sim::SetupError| ConfigError::new("period", e.to_string());
         let mut plant = Plant::new(arm.plant(&exp.plant)?, exp.period / exp.substeps as f64)
-            .map_err(plant_error)?;
+            .map_err(timestep)?;
+        plant.substeps(exp.period).map_err(timestep)?;
         if let Some(d) = &exp.plant.damping {
-            plant = plant.with_damping(d).map_err(plant_error)?;
+            plant = plant
+                .with_damping(d)
+                .map_err(|e| ConfigError::new("plant.damping", e.to_string()))?;
         }
         let start = plant
             .state(&q0, &dq0)
@@ -369,7 +374,14 @@ fn controller(
     let space = c.space;
     let name = c.kind.name();
     let (dof, task_dim) = (model.dof(), model.task_dim());
-    let bad = |e: oaca_sim::SetupError| ConfigError::new("controller", e.to_string());
+    let bad = |e: oaca_sim::SetupError| {
+        let field = match e {
+            oaca_sim::SetupError::Value { what: "alpha", .. }
+            | oaca_sim::SetupError::Gain { .. } => "controller.alpha",
+            _ => "controller",
+        };
+        ConfigError::new(field, e.to_string())
+    };
     match c.kind {
         ControllerKind::Oaca | ControllerKind::Pd => {
             let law = if c.kind == ControllerKind::Oaca {

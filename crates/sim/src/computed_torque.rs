@@ -6,7 +6,7 @@
 //! a square Jacobian and `λ = 0`. A redundant arm adds a null-space posture term.
 
 use crate::controller::{check_finite, ControlError, Controller, Input, Output, Space};
-use crate::error::{check_period, SetupError};
+use crate::error::{check_alpha, check_period, SetupError};
 use crate::limits::{box_centre, Dynamics, Limits, TorqueBox};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use oaca_control::{pd_error_acceleration, JointRange, Law, Oaca, Reach, StatefulOaca};
@@ -120,6 +120,9 @@ impl<R: Robot> ComputedTorque<R> {
             Space::Task => task,
         };
         check_period(period)?;
+        if let ErrorLaw::Pd { alpha } = law {
+            check_alpha(alpha)?;
+        }
         if let ErrorLaw::Oaca(v) = &law {
             if v.len() != axes {
                 return Err(SetupError::Length {

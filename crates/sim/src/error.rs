@@ -22,19 +22,17 @@ pub enum LimitsError {
 /// A controller, plant or run that cannot be set up. Nothing has run.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SetupError {
-    #[error("the control period must be finite and positive, got {0}")]
+    #[error("the control period must be finite and positive, got {0:e}")]
     Period(f64),
     #[error(
-        "OACA on axis {axis} is built for a period of {law} s, the controller for {controller} s"
+        "OACA on axis {axis} is built for a period of {law:e} s, the controller for {controller:e} s"
     )]
     PeriodMismatch {
         axis: usize,
         law: f64,
         controller: f64,
     },
-    #[error(
-        "the plant's timestep {timestep} s does not divide the controller's period {period} s"
-    )]
+    #[error("the plant's timestep {timestep:e} s does not divide the controller's period {period:e} s into 1 to {max} steps", max = crate::simulator::MAX_SUBSTEPS)]
     Timestep { timestep: f64, period: f64 },
     #[error("{what} needs {expected} values, got {got}")]
     Length {
@@ -42,7 +40,7 @@ pub enum SetupError {
         expected: usize,
         got: usize,
     },
-    #[error("{what} must be finite and {sign}, got {value}")]
+    #[error("{what} must be finite and {sign}, got {value:e}")]
     Value {
         what: &'static str,
         sign: &'static str,
@@ -69,6 +67,8 @@ pub enum SetupError {
         "joint {joint} has no inertia at the start posture, so no gain can be tuned from alpha"
     )]
     NoInertia { joint: usize },
+    #[error("joint {joint}: alpha = {alpha:e} gives no usable gain (kp = {kp:e})")]
+    Gain { joint: usize, alpha: f64, kp: f64 },
     #[error("the reference has {reference} axes but the {controller} controller in {space} space has {axes}")]
     ReferenceAxes {
         reference: usize,
@@ -117,5 +117,18 @@ pub(crate) fn check_period(period: f64) -> Result<(), SetupError> {
         Ok(())
     } else {
         Err(SetupError::Period(period))
+    }
+}
+
+/// A gain α is finite and positive.
+pub(crate) fn check_alpha(alpha: f64) -> Result<(), SetupError> {
+    if alpha.is_finite() && alpha > 0.0 {
+        Ok(())
+    } else {
+        Err(SetupError::Value {
+            what: "alpha",
+            sign: "positive",
+            value: alpha,
+        })
     }
 }

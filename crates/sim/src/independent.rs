@@ -8,7 +8,7 @@
 //! places a triple pole at -α/2 (see [`Pid::critically_damped`]).
 
 use crate::controller::{check_finite, ControlError, Controller, Input, Output, Space};
-use crate::error::{check_period, SetupError};
+use crate::error::{check_alpha, check_period, SetupError};
 use nalgebra::DMatrix;
 use oaca_control::{Law, Pid};
 use oaca_robot::Robot;
@@ -39,6 +39,7 @@ impl<R: Robot> IndependentJoint<R> {
     ) -> Result<Self, SetupError> {
         let n = model.dof();
         check_period(period)?;
+        check_alpha(alpha)?;
         for (what, v) in [
             ("the nominal posture", nominal_q),
             ("the torque limits", torque_limit),
@@ -51,8 +52,18 @@ impl<R: Robot> IndependentJoint<R> {
                 });
             }
         }
+        if let Some(&value) = torque_limit.iter().find(|l| l.is_nan() || **l <= 0.0) {
+            return Err(SetupError::Value {
+                what: "a torque limit",
+                sign: "positive (or infinite)",
+                value,
+            });
+        }
         let mut b = DMatrix::zeros(n, n);
         model.mass_matrix(nominal_q, &mut b);
+        if let Some(joint) = (0..n).find(|&i| !(b[(i, i)].is_finite() && b[(i, i)] > 0.0)) {
+            return Err(SetupError::NoInertia { joint });
+        }
         let pids: Vec<Pid> = (0..n)
             .map(|i| {
                 let (m, limit) = (b[(i, i)], torque_limit[i]);
@@ -63,8 +74,16 @@ impl<R: Robot> IndependentJoint<R> {
                 }
             })
             .collect();
-        if let Some(joint) = pids.iter().position(|g| g.kp.is_nan() || g.kp <= 0.0) {
-            return Err(SetupError::NoInertia { joint });
+        if let Some((joint, g)) = pids
+            .iter()
+            .enumerate()
+            .find(|(_, g)| !(g.kp.is_finite() && g.kp > 0.0))
+        {
+            return Err(SetupError::Gain {
+                joint,
+                alpha,
+                kp: g.kp,
+            });
         }
         Ok(Self {
             name: name.into(),

@@ -1,7 +1,7 @@
 //! The sampled-data loop: the controller runs every period `h`, its torque is held over
 //! the period (zero-order hold), and the plant is integrated with RK4 substeps.
 
-use crate::controller::{Controller, Input, Output, Space};
+use crate::controller::{ControlError, Controller, Input, Output, Space};
 use crate::error::{SetupError, Stop};
 use crate::limits::{Limits, Watch};
 use crate::record::Record;
@@ -153,10 +153,13 @@ impl<R: Robot> Plant<R> {
         }
     }
 
-    /// The RK4 steps in one control period `period`: a whole number, or an error.
+    /// The RK4 steps in one control period `period`: a whole number up to
+    /// [`MAX_SUBSTEPS`], or an error.
     pub fn substeps(&self, period: f64) -> Result<usize, SetupError> {
         let n = (period / self.timestep).round();
-        if n >= 1.0 && (n * self.timestep - period).abs() <= 1e-9 * period {
+        if (1.0..=MAX_SUBSTEPS as f64).contains(&n)
+            && (n * self.timestep - period).abs() <= 1e-9 * period
+        {
             Ok(n as usize)
         } else {
             Err(SetupError::Timestep {
@@ -166,6 +169,9 @@ impl<R: Robot> Plant<R> {
         }
     }
 }
+
+/// Most RK4 steps per control period.
+pub const MAX_SUBSTEPS: usize = 1000;
 
 /// What a run records beside the plant's transition.
 #[derive(Clone, Debug)]
@@ -226,19 +232,32 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
     let space = controller.space();
     let axes = controller.axes();
     let period = controller.period();
+    if controller.dof() != dof {
+        return Err(SetupError::Length {
+            what: "the controller's model",
+            expected: dof,
+            got: controller.dof(),
+        });
+    }
+    // The record's columns follow the plant: the controller's axes must be its joints or
+    // its tool's coordinates.
+    let plant_axes = match space {
+        Space::Joint => dof,
+        Space::Task => task_dim,
+    };
+    if axes != plant_axes {
+        return Err(SetupError::Length {
+            what: "the controller's axes",
+            expected: plant_axes,
+            got: axes,
+        });
+    }
     if reference.dim() != axes {
         return Err(SetupError::ReferenceAxes {
             reference: reference.dim(),
             controller: controller.name().to_string(),
             space: space.name(),
             axes,
-        });
-    }
-    if controller.dof() != dof {
-        return Err(SetupError::Length {
-            what: "the controller's model",
-            expected: dof,
-            got: controller.dof(),
         });
     }
     let mut state = plant.state(&start.q, &start.dq)?;
@@ -282,7 +301,25 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
             ref_vel: &vel,
             ref_acc: &acc,
         };
-        if let Err(error) = controller.update(&input, &mut out) {
+        // A controller of the caller's may resize its output: the plant needs one torque
+        // per joint and the record one law per axis.
+        let shaped = |out: &Output| match (out.tau.len(), out.laws.len()) {
+            (tau, _) if tau != dof => Err(ControlError::Length {
+                what: "torque output",
+                expected: dof,
+                got: tau,
+            }),
+            (_, laws) if laws != axes => Err(ControlError::Length {
+                what: "law output",
+                expected: axes,
+                got: laws,
+            }),
+            _ => Ok(()),
+        };
+        if let Err(error) = controller
+            .update(&input, &mut out)
+            .and_then(|()| shaped(&out))
+        {
             record.truncate_to(k);
             record.violations = watch.done;
             return Ok(Run {

@@ -4,8 +4,8 @@ use oaca_control::{critically_damped_error, Law, Oaca};
 use oaca_robot::{Elbow, TwoLinkArm, TwoLinkParams};
 use oaca_sim::trajectory::{Ellipse, Interpolation, TwoLinkJointPath, Waypoints};
 use oaca_sim::{
-    simulate, ComputedTorque, Controller, ErrorLaw, Plant, Run, SetupError, SimOptions, Space,
-    State, Stop, Trajectory,
+    simulate, ComputedTorque, ControlError, Controller, ErrorLaw, Input, Output, Plant, Run,
+    SetupError, SimOptions, Space, State, Stop, Trajectory,
 };
 use proptest::prelude::*;
 
@@ -470,4 +470,157 @@ fn independent_joint_pid_records_the_pid_law() {
         ),
         "{err}"
     );
+}
+
+/// A controller of the caller's with any shape: it holds zero torque, and may resize its
+/// output.
+struct Odd {
+    space: Space,
+    dof: usize,
+    axes: usize,
+    grow: bool,
+}
+
+impl Controller for Odd {
+    fn name(&self) -> &str {
+        "odd"
+    }
+    fn space(&self) -> Space {
+        self.space
+    }
+    fn dof(&self) -> usize {
+        self.dof
+    }
+    fn axes(&self) -> usize {
+        self.axes
+    }
+    fn period(&self) -> f64 {
+        1e-3
+    }
+    fn update(&mut self, input: &Input, out: &mut Output) -> Result<(), ControlError> {
+        self.validate(input, out)?;
+        out.tau.fill(0.0);
+        if self.grow {
+            out.tau.push(0.0);
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn a_controller_whose_shape_is_not_the_plants_is_refused_or_stopped() {
+    use oaca_sim::{ControlError, Limits};
+    let arm = TwoLinkArm::default();
+    let reference =
+        |dim: usize| Waypoints::new(vec![0.0], vec![0.1; dim], dim, Interpolation::Hold).unwrap();
+    // Joint space with 1 or 3 axes on 2 joints, task space with 3 coordinates on a planar
+    // arm (a model of another tool): refused before anything runs, with or without limits.
+    for (space, axes) in [(Space::Joint, 1), (Space::Joint, 3), (Space::Task, 3)] {
+        for limits in [None, Some(Limits::none(2))] {
+            let mut ctl = Odd {
+                space,
+                dof: 2,
+                axes,
+                grow: false,
+            };
+            let mut plant = Plant::new(arm.clone(), 2.5e-4).unwrap();
+            let start = plant.state(&[0.0, 0.0], &[0.0, 0.0]).unwrap();
+            let opts = SimOptions {
+                duration: 0.01,
+                limits,
+            };
+            let err = simulate(&mut plant, &mut ctl, &reference(axes), &start, &opts).unwrap_err();
+            assert!(
+                matches!(err, SetupError::Length { what: "the controller's axes", got, .. } if got == axes),
+                "{space:?} {axes}: {err}"
+            );
+        }
+    }
+    // A controller that grows its torque output stops the run at its first period.
+    let mut ctl = Odd {
+        space: Space::Joint,
+        dof: 2,
+        axes: 2,
+        grow: true,
+    };
+    let Run { record, stop } = run(
+        &arm,
+        &mut ctl,
+        &reference(2),
+        &[0.0, 0.0],
+        &[0.0, 0.0],
+        0.01,
+    )
+    .unwrap();
+    assert_eq!(record.len(), 0);
+    assert!(
+        matches!(
+            stop,
+            Some(Stop::Control {
+                error: ControlError::Length {
+                    what: "torque output",
+                    ..
+                },
+                ..
+            })
+        ),
+        "{stop:?}"
+    );
+}
+
+#[test]
+fn a_timestep_that_needs_more_than_the_most_substeps_is_refused() {
+    let arm = TwoLinkArm::default();
+    for timestep in [1e-300, 1e-3 / 1001.0] {
+        let plant = Plant::new(arm.clone(), timestep).unwrap();
+        assert!(
+            matches!(plant.substeps(1e-3), Err(SetupError::Timestep { .. })),
+            "{timestep}"
+        );
+    }
+    let plant = Plant::new(arm, 1e-3 / oaca_sim::MAX_SUBSTEPS as f64).unwrap();
+    assert_eq!(plant.substeps(1e-3), Ok(oaca_sim::MAX_SUBSTEPS));
+}
+
+#[test]
+fn gains_and_limits_a_controller_cannot_use_are_refused() {
+    use oaca_sim::IndependentJoint;
+    let arm = TwoLinkArm::default();
+    for alpha in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let pd = ComputedTorque::new(
+            "pd",
+            arm.clone(),
+            Space::Joint,
+            ErrorLaw::Pd { alpha },
+            1e-3,
+        );
+        assert!(
+            matches!(pd.err(), Some(SetupError::Value { what: "alpha", .. })),
+            "{alpha}"
+        );
+        let ij =
+            IndependentJoint::new("ij", arm.clone(), alpha, 1e-3, true, &[0.4, 0.9], &[1e3; 2]);
+        assert!(
+            matches!(ij.err(), Some(SetupError::Value { what: "alpha", .. })),
+            "{alpha}"
+        );
+    }
+    for limit in [0.0, -1.0, f64::NAN] {
+        let ij = IndependentJoint::new(
+            "ij",
+            arm.clone(),
+            10.0,
+            1e-3,
+            true,
+            &[0.4, 0.9],
+            &[1e3, limit],
+        );
+        assert!(
+            matches!(ij.err(), Some(SetupError::Value { .. })),
+            "{limit}"
+        );
+    }
+    // A gain that underflows is α's fault, not the inertia's.
+    let ij = IndependentJoint::new("ij", arm, 1e-300, 1e-3, false, &[0.4, 0.9], &[1e3; 2]);
+    assert!(matches!(ij.err(), Some(SetupError::Gain { joint: 0, .. })));
 }
