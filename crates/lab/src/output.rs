@@ -1,28 +1,70 @@
 //! Files written by experiments: every file is written whole to a temporary name in its
 //! directory and then renamed, so a reader never sees half a file.
+//!
+//! The temporary names are `.oaca-<pid>-<random>.tmp`. A run that is killed leaves its
+//! temporary files behind; the next write into the same directory removes those whose
+//! process is gone, and never those of a run still going.
 
 use oaca_sim::Record;
 use std::io::Write;
 use std::path::Path;
 
-/// Writes `bytes` to `path` atomically, creating the parent directory.
+const TEMP_PREFIX: &str = ".oaca-";
+const TEMP_SUFFIX: &str = ".tmp";
+
+/// Writes `bytes` to `path` atomically, creating the parent directory: a temporary file in
+/// the same directory, synced, then renamed over `path`. Removes the stale temporary files
+/// of dead runs in that directory first.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)?;
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = std::fs::File::create(&tmp).and_then(|mut f| {
-        f.write_all(bytes)?;
-        f.sync_all()
-    });
-    match result.and_then(|()| std::fs::rename(&tmp, path)) {
-        Ok(()) => Ok(()),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
+    remove_stale_temps(dir);
+    let prefix = format!("{TEMP_PREFIX}{}-", std::process::id());
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(TEMP_SUFFIX);
+    // tempfile's default is 0o600; a report is as readable as any file we create.
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    // The temporary file is removed if anything below fails.
+    let mut tmp = builder.tempfile_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
+/// The pid in a temporary file name of ours, `.oaca-<pid>-<random>.tmp`.
+fn temp_pid(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix(TEMP_PREFIX)?.strip_suffix(TEMP_SUFFIX)?;
+    rest.split_once('-')?.0.parse().ok()
+}
+
+/// Whether process `pid` is running. Only Linux's `/proc` is asked; elsewhere every
+/// process counts as running, so nothing is removed.
+fn running(pid: u32) -> bool {
+    if cfg!(target_os = "linux") {
+        Path::new("/proc").join(pid.to_string()).exists()
+    } else {
+        true
+    }
+}
+
+/// Removes our temporary files in `dir` whose process is not running. Best effort: a file
+/// another run removes first, or one that cannot be removed, is left to it.
+fn remove_stale_temps(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name.to_str().and_then(temp_pid) else {
+            continue;
+        };
+        if !running(pid) {
+            let _ = std::fs::remove_file(entry.path());
         }
     }
 }
@@ -87,4 +129,52 @@ pub fn run_csv(record: &Record) -> Vec<u8> {
         out.push(b'\n');
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A pid no process can have: Linux's pids are below `pid_max`.
+    fn dead_pid() -> u32 {
+        std::fs::read_to_string("/proc/sys/kernel/pid_max")
+            .ok()
+            .and_then(|s| s.trim().parse().ok())
+            .unwrap_or(4_194_304)
+    }
+
+    #[test]
+    fn writes_whole_files_and_removes_only_dead_runs_temps() {
+        let dir = tempfile::tempdir().unwrap();
+        let stale = dir.path().join(format!(".oaca-{}-abc123.tmp", dead_pid()));
+        let live = dir
+            .path()
+            .join(format!(".oaca-{}-def456.tmp", std::process::id()));
+        let other = dir.path().join(".oaca-notes.tmp");
+        for p in [&stale, &live, &other] {
+            std::fs::write(p, b"half").unwrap();
+        }
+        let path = dir.path().join("sub").join("table.csv");
+        let bytes: Vec<u8> = (0..100_000u32).flat_map(|i| i.to_le_bytes()).collect();
+        write_atomic(&path, &bytes).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), bytes);
+        // The stale files of `sub/` only are looked at when writing there.
+        assert!(stale.exists());
+        write_atomic(&dir.path().join("a.csv"), b"a\n").unwrap();
+        if cfg!(target_os = "linux") {
+            assert!(!stale.exists(), "a dead run's temporary file is removed");
+        }
+        assert!(live.exists(), "a running process's temporary file is kept");
+        assert!(other.exists(), "a name not of ours is kept");
+        // Overwrites, and leaves no temporary file of its own.
+        write_atomic(&path, b"short").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"short");
+        let names: Vec<_> = std::fs::read_dir(path.parent().unwrap())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["table.csv"]);
+        assert_eq!(temp_pid(".oaca-42-x1Y2z3.tmp"), Some(42));
+        assert_eq!(temp_pid(".table.csv.42.tmp"), None);
+    }
 }

@@ -20,13 +20,13 @@
 //!   [`DOWNSAMPLE_TARGET`] points by min/max decimation (see [`downsample`]),
 //!   so peaks survive and SVGs stay small.
 
-use std::io::Write as _;
 use std::ops::Range;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::OnceLock;
 
+use crate::output::write_atomic;
+use image::ImageEncoder as _;
 use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::element::{Drawable, PointCollection};
@@ -306,8 +306,8 @@ pub enum PlotError {
     },
 }
 
-/// Writes `<stem>.png` and `<stem>.svg`, each atomically (write to a
-/// temporary file in the same directory, then rename), returns the two paths.
+/// Writes `<stem>.png` and `<stem>.svg`, each atomically (with
+/// [`write_atomic`]), returns the two paths.
 ///
 /// The extensions are appended to `stem` (`out/fig.v2` gives `out/fig.v2.png`).
 /// Missing parent directories are created.
@@ -320,30 +320,22 @@ pub fn render(fig: &Figure, stem: &Path) -> Result<[PathBuf; 2], PlotError> {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    std::fs::create_dir_all(&dir).map_err(|source| PlotError::Io {
-        path: dir.clone(),
-        source,
-    })?;
     let with_ext = |ext: &str| {
         let mut name = file_name.to_os_string();
         name.push(ext);
         dir.join(name)
     };
-    let png_path = with_ext(".png");
-    let svg_path = with_ext(".svg");
-
+    let write = |path: PathBuf, bytes: &[u8]| {
+        write_atomic(&path, bytes).map_err(|source| PlotError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        Ok::<_, PlotError>(path)
+    };
     // SVG first: it is cheap and validates the drawing.
-    let svg = draw_svg(&prepared)?;
-    let svg_tmp = temp_path(&dir, file_name, "svg");
-    let written = write_file_synced(&svg_tmp, svg.as_bytes());
-    commit(&svg_tmp, &svg_path, written)?;
-
-    // plotters' bitmap encoder picks the format from the extension: keep `.png`.
-    let png_tmp = temp_path(&dir, file_name, "png");
-    let written = draw_png(&prepared, &png_tmp).and_then(|()| sync_file(&png_tmp));
-    commit(&png_tmp, &png_path, written)?;
-
-    Ok([png_path, svg_path])
+    let svg = write(with_ext(".svg"), draw_svg(&prepared)?.as_bytes())?;
+    let png = write(with_ext(".png"), &draw_png(&prepared)?)?;
+    Ok([png, svg])
 }
 
 /// The SVG text only (for inlining in HTML), same drawing as [`render`].
@@ -410,45 +402,6 @@ fn ensure_fonts() -> Result<(), PlotError> {
     } else {
         Err(PlotError::Font)
     }
-}
-
-fn temp_path(dir: &Path, file_name: &std::ffi::OsStr, ext: &str) -> PathBuf {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    dir.join(format!(
-        ".{}.{}-{}.tmp.{ext}",
-        file_name.to_string_lossy(),
-        std::process::id(),
-        n
-    ))
-}
-
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PlotError + '_ {
-    move |source| PlotError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
-fn write_file_synced(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
-    let mut f = std::fs::File::create(path).map_err(io_err(path))?;
-    f.write_all(bytes).map_err(io_err(path))?;
-    f.sync_all().map_err(io_err(path))
-}
-
-fn sync_file(path: &Path) -> Result<(), PlotError> {
-    std::fs::File::open(path)
-        .and_then(|f| f.sync_all())
-        .map_err(io_err(path))
-}
-
-/// Renames `tmp` to `dest` if `written` succeeded; removes `tmp` otherwise.
-fn commit(tmp: &Path, dest: &Path, written: Result<(), PlotError>) -> Result<(), PlotError> {
-    let result = written.and_then(|()| std::fs::rename(tmp, dest).map_err(io_err(dest)));
-    if result.is_err() {
-        let _ = std::fs::remove_file(tmp);
-    }
-    result
 }
 
 // ---------------------------------------------------------------------------
@@ -1057,12 +1010,20 @@ fn draw_svg(prepared: &PreparedFigure<'_>) -> Result<String, PlotError> {
     })
 }
 
-fn draw_png(prepared: &PreparedFigure<'_>, path: &Path) -> Result<(), PlotError> {
+/// The PNG bytes: drawn into an RGB buffer, encoded with plotters' own encoder (`image`).
+fn draw_png(prepared: &PreparedFigure<'_>) -> Result<Vec<u8>, PlotError> {
+    let (w, h) = prepared.size;
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
     guarded(|| {
-        let root = BitMapBackend::new(path, prepared.size).into_drawing_area();
+        let root = BitMapBackend::with_buffer(&mut rgb, prepared.size).into_drawing_area();
         draw_figure(&root, prepared)?;
         root.present().map_err(draw_err)
-    })
+    })?;
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(&rgb, w, h, image::ColorType::Rgb8)
+        .map_err(draw_err)?;
+    Ok(png)
 }
 
 fn font(size: f64) -> FontDesc<'static> {
