@@ -14,20 +14,23 @@
 //! - non-finite points (NaN, ±inf) are skipped;
 //! - on a logarithmic axis, points with a non-positive coordinate on that
 //!   axis are skipped; if no point is left the axis falls back to linear;
+//! - a log axis shows the top 250 decades of its data at most, a linear one
+//!   values up to ±f64::MAX / 2: points beyond are skipped;
 //! - axis ranges come from the data with a small margin; degenerate ranges
 //!   (constant values, a single point, no data) are widened;
 //! - series longer than [`DOWNSAMPLE_THRESHOLD`] points are reduced to at most
 //!   [`DOWNSAMPLE_TARGET`] points by min/max decimation (see [`downsample`]),
 //!   so peaks survive and SVGs stay small.
 
-use std::ops::Range;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use crate::output::write_atomic;
 use image::ImageEncoder as _;
-use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
+use plotters::coord::combinators::{BindKeyPoints, IntoLogRange, LogCoord, WithKeyPoints};
+use plotters::coord::ranged1d::{BoldPoints, LightPoints, Ranged, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::{Drawable, PointCollection};
 use plotters::prelude::*;
@@ -480,9 +483,20 @@ fn prepare(fig: &Figure) -> Result<PreparedFigure<'_>, PlotError> {
     })
 }
 
-fn usable(v: f64, log: bool) -> bool {
-    v.is_finite() && (!log || v > 0.0)
+/// Whether `v` can be shown on an axis whose values start at `floor`: linear axes stop at
+/// ±f64::MAX / 2 (plotters' tick search never ends on an infinite span), log axes at
+/// `floor` (plotters' log coordinate needs a finite ratio of its ends).
+fn usable(v: f64, log: bool, floor: f64) -> bool {
+    if log {
+        v > 0.0 && v >= floor && v.is_finite()
+    } else {
+        v.abs() <= f64::MAX / 2.0
+    }
 }
+
+/// Log axes show at most this many decades, the top ones: with the margins, the ratio of
+/// the axis's ends stays a finite f64.
+const LOG_DECADES: i32 = 250;
 
 fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
     let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
@@ -495,6 +509,16 @@ fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
     // Fall back to linear when a log axis has nothing positive to show.
     let log_x = panel.log_x && any(&|p| p.0 > 0.0);
     let log_y = panel.log_y && any(&|p| p.1 > 0.0);
+    let floor = |log: bool, f: fn(&(f64, f64)) -> f64| {
+        let points = panel.series.iter().flat_map(|s| &s.points);
+        let top = points.filter(|p| finite(p)).map(f).fold(0.0, f64::max);
+        if log {
+            top * 10f64.powi(-LOG_DECADES)
+        } else {
+            0.0
+        }
+    };
+    let (floor_x, floor_y) = (floor(log_x, |p| p.0), floor(log_y, |p| p.1));
 
     let mut bounds = Bounds::default();
     let mut series = Vec::with_capacity(panel.series.len());
@@ -509,7 +533,7 @@ fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
             .points
             .iter()
             .copied()
-            .filter(|&(x, y)| usable(x, log_x) && usable(y, log_y))
+            .filter(|&(x, y)| usable(x, log_x, floor_x) && usable(y, log_y, floor_y))
             .collect();
         for &(x, y) in &kept {
             bounds.add(x, y);
@@ -641,341 +665,146 @@ fn legend_position(series: &[PreparedSeries<'_>], x: &Axis, y: &Axis) -> SeriesL
 }
 
 // ---------------------------------------------------------------------------
-// Axis: a linear or log10 coordinate with our own ticks and labels.
+// Axes: plotters' linear and log coordinates (`RangedCoordf64`, `LogCoord`), its
+// tick positions and its label formatter hooks; the ranges and label texts are ours.
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Axis {
-    /// Range ends in the transformed space (log10 of the values for log axes).
+    /// Range ends, in data values (both positive on log axes).
     lo: f64,
     hi: f64,
     log: bool,
-    /// Number of labelled ticks requested from the mesh.
+    /// Number of labelled ticks asked of plotters.
     n: usize,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum TickFormat {
-    /// Fixed-point with the given decimals.
-    Fixed(usize),
-    /// Scientific with the given mantissa decimals.
-    Sci(usize),
-    /// Powers of ten (log axes): plain decimals when all are in 1e-3..=1e4,
-    /// otherwise all as `1eK`.
-    Decade { plain: bool },
-    /// Up to 3 significant digits (1-2-5 ticks on log axes).
-    Significant,
-}
-
 impl Axis {
+    /// The range of `data`, widened by `margin` of its span (of its decades on log axes).
+    /// plotters takes a range as given (and maps a zero-width one to a single pixel), so
+    /// a degenerate range is widened here: by half a decade on log axes, by 10 % of the
+    /// value (±1 around zero) on linear ones. Linear ranges stay within ±f64::MAX / 2
+    /// (see [`usable`]).
     fn from_data(data: Option<(f64, f64)>, log: bool, margin: f64, n: usize) -> Self {
-        let (lo, hi) = match (data, log) {
-            (None, false) => (0.0, 1.0),
-            (None, true) => (0.0, 1.0), // 1..10
-            (Some((a, b)), false) => padded(a, b, margin, false),
-            (Some((a, b)), true) => padded(a.log10(), b.log10(), margin, true),
+        let (a, b) = match data {
+            None => (0.0, 1.0), // 1..10 on log axes
+            Some((a, b)) if log => (a.log10(), b.log10()),
+            Some(ab) => ab,
+        };
+        let scale = a.abs().max(b.abs());
+        let half_span = b / 2.0 - a / 2.0; // no overflow
+        let (lo, hi) = if half_span > 1e-12 * scale && half_span > 0.0 {
+            let m = half_span * (2.0 * margin);
+            (a - m, b + m)
+        } else {
+            let c = a / 2.0 + b / 2.0;
+            let d = match (log, c == 0.0) {
+                (true, _) => 0.5,
+                (false, true) => 1.0,
+                (false, false) => c.abs() * 0.1,
+            };
+            (c - d, c + d)
+        };
+        let (lo, hi) = if log {
+            // Subnormal ends are fine, zero and infinity are not.
+            let tiny = f64::from_bits(1);
+            (
+                10f64.powf(lo).clamp(tiny, f64::MAX),
+                10f64.powf(hi).clamp(tiny, f64::MAX),
+            )
+        } else {
+            let max = f64::MAX / 2.0;
+            (lo.clamp(-max, max), hi.clamp(-max, max))
         };
         Self { lo, hi, log, n }
     }
 
-    fn forward(&self, v: f64) -> f64 {
-        if self.log {
-            v.log10()
-        } else {
-            v
-        }
-    }
-
-    fn inverse(&self, t: f64) -> f64 {
-        if self.log {
-            10f64.powf(t)
-        } else {
-            t
-        }
-    }
-
     /// Position of `v` in `[0, 1]` over the axis range (halved to avoid overflow).
     fn unit(&self, v: f64) -> f64 {
-        let t = self.forward(v);
-        (t / 2.0 - self.lo / 2.0) / (self.hi / 2.0 - self.lo / 2.0)
+        let f = |v: f64| if self.log { v.log10() } else { v };
+        let (t, lo, hi) = (f(v), f(self.lo), f(self.hi));
+        (t / 2.0 - lo / 2.0) / (hi / 2.0 - lo / 2.0)
     }
 
-    /// Labelled ticks for at most `n` labels, and how to format them.
-    fn ticks(&self, n: usize) -> (Vec<f64>, TickFormat) {
-        if !self.log {
-            return linear_ticks(self.lo, self.hi, n);
-        }
-        let (a, b) = (self.lo, self.hi);
-        if b - a < 1.0 {
-            // Less than a decade: nice linear ticks on the values.
-            let (lo, hi) = (self.inverse(a), self.inverse(b));
-            let (t, _) = linear_ticks(lo, hi, n);
-            let t = t.into_iter().filter(|v| *v > 0.0).collect();
-            return (t, TickFormat::Significant);
-        }
-        let (k0, k1) = (a.ceil(), b.floor());
-        let decades = (k1 - k0 + 1.0).max(0.0) as usize;
-        if decades <= 2 {
-            // 1-2-5 ticks.
-            let mut t = Vec::new();
-            let mut k = k0 - 1.0;
-            while k <= k1 {
-                for m in [1.0, 2.0, 5.0] {
-                    let v = m * 10f64.powf(k);
-                    let e = v.log10();
-                    if e >= a && e <= b {
-                        t.push(v);
-                    }
-                }
-                k += 1.0;
-            }
-            if t.len() <= n.max(2) {
-                return (t, TickFormat::Significant);
-            }
-        }
-        // Every `stride`-th decade, aligned on multiples of the stride.
-        let n = n.max(1) as f64;
-        let mut stride = 1.0;
-        for s in [1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 25.0, 50.0, 100.0, 200.0] {
-            stride = s;
-            if (k1 / s).floor() - (k0 / s).ceil() + 1.0 <= n {
-                break;
-            }
-        }
-        let (j0, j1) = ((k0 / stride).ceil(), (k1 / stride).floor());
-        let exps: Vec<f64> = (0..(j1 - j0 + 1.0).max(0.0) as usize)
-            .map(|i| (j0 + i as f64) * stride)
-            .collect();
-        let plain = exps.iter().all(|k| (-3.0..=4.0).contains(k));
-        let t = exps
-            .into_iter()
-            .map(|k| 10f64.powf(k))
-            .filter(|v| v.is_finite() && *v > 0.0)
-            .collect();
-        (t, TickFormat::Decade { plain })
+    fn linear(&self) -> RangedCoordf64 {
+        (self.lo..self.hi).into()
     }
 
-    /// Unlabelled minor grid lines (log axes only).
-    fn minor_ticks(&self, n: usize) -> Vec<f64> {
-        if !self.log || self.hi - self.lo < 1.0 {
-            return Vec::new();
+    /// plotters' log coordinate with its own ticks, except on less than about a decade,
+    /// where it finds at most one (a power of ten) and an axis would have no scale: there
+    /// the labelled ticks are plotters' linear ones over the same values.
+    fn log_coord(&self) -> WithKeyPoints<LogCoord<f64>> {
+        let coord: LogCoord<f64> = (self.lo..self.hi).log_scale().into();
+        let mut bold = coord.key_points(BoldPoints(self.n));
+        if bold.len() < 2 {
+            bold = self.linear().key_points(BoldPoints(self.n));
+            bold.retain(|v| *v > 0.0);
         }
-        let (major, _) = self.ticks(n);
-        let (k0, k1) = ((self.lo.floor()), (self.hi.ceil()));
-        let decades = (k1 - k0) as usize;
-        let mut out = Vec::new();
-        let mut push = |v: f64| {
-            let e = v.log10();
-            if v > 0.0 && e >= self.lo && e <= self.hi && !major.iter().any(|t| close(*t, v)) {
-                out.push(v);
-            }
-        };
-        if decades > 100 {
-            // Too many to draw.
-        } else if decades > 12 {
-            // Unlabelled decades only.
-            for i in 0..=decades {
-                push(10f64.powf(k0 + i as f64));
-            }
-        } else {
-            for i in 0..decades {
-                let base = 10f64.powf(k0 + i as f64);
-                for m in 1..10 {
-                    push(f64::from(m) * base);
-                }
-            }
-        }
-        out
-    }
-
-    fn format_tick(&self, v: f64) -> String {
-        let (_, format) = self.ticks(self.n);
-        format_value(v, format)
+        let mut light = coord.key_points(LightPoints::new(self.n, self.n * LIGHT_LINES));
+        light.dedup_by(|a, b| close(*a, *b));
+        (self.lo..self.hi)
+            .log_scale()
+            .with_key_points(bold)
+            .with_light_points(light)
     }
 }
+
+/// Light grid lines per labelled tick on log axes (none on linear ones).
+const LIGHT_LINES: usize = 10;
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
 }
 
-/// Widens `[a, b]` by `margin` of its span. A degenerate range is widened
-/// around its centre: by half a decade on log axes (`a`, `b` are log10
-/// values), by 10 % of the value (or ±1 around zero) on linear axes.
-/// Linear ranges are clamped to finite values.
-fn padded(a: f64, b: f64, margin: f64, log: bool) -> (f64, f64) {
-    let (a, b) = (a.min(b), a.max(b));
-    let scale = a.abs().max(b.abs());
-    let half_span = b / 2.0 - a / 2.0; // no overflow
-    let (lo, hi) = if half_span > 1e-12 * scale && half_span > 0.0 {
-        let m = half_span * (2.0 * margin);
-        (a - m, b + m)
+/// The labels of an axis's `ticks`, all in one form, for plotters' label formatter
+/// hooks. plotters' own labels do not fit a report: on a log axis they are `{:?}` of the
+/// value (`1e-5`, `0.0001`, `100.0` side by side), on a linear one at most five decimals
+/// whatever the step (`0.00000` for steps of 1e-6, `20000000.0` for 2e7).
+///
+/// Powers of ten on a log axis read `0.001` … `10000`, or all `1eK` past that; other
+/// ticks get the decimals of their step, in scientific form when the largest is below
+/// 1e-4 or from 1e6 on.
+fn tick_labels(ticks: &[f64], log: bool) -> impl Fn(&f64) -> String {
+    let exponent = |v: f64| (v.abs().log10() + 1e-9).floor();
+    let scale = ticks.iter().fold(0.0_f64, |m, t| m.max(t.abs()));
+    let step = ticks
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(scale, f64::min);
+    let step = if step > 0.0 && step.is_finite() {
+        step
     } else {
-        let c = a / 2.0 + b / 2.0;
-        let d = match (log, c == 0.0) {
-            (true, _) => 0.5,
-            (false, true) => 1.0,
-            (false, false) => c.abs() * 0.1,
-        };
-        (c - d, c + d)
+        1.0
     };
-    (lo.max(-f64::MAX), hi.min(f64::MAX))
-}
-
-/// Nice 1-2-5 ticks: at most `n` (when possible) inside `[lo, hi]`.
-fn linear_ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, TickFormat) {
-    let scale = lo.abs().max(hi.abs());
-    if n == 0 || hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) || !scale.is_finite() {
-        return (Vec::new(), TickFormat::Fixed(0));
-    }
-    let span = hi / 2.0 - lo / 2.0; // half span
-    let raw = span * 2.0 / n as f64;
-    let e0 = raw.log10().floor();
-    for e in [e0 - 1.0, e0, e0 + 1.0, e0 + 2.0] {
-        for m in [1.0, 2.0, 5.0] {
-            let step = m * 10f64.powf(e);
-            if !step.is_finite() || step <= 0.0 {
-                continue;
-            }
-            let k0 = (lo / step).ceil();
-            let k1 = (hi / step).floor();
-            let count = k1 - k0 + 1.0;
-            if count >= 1.0 && count <= n as f64 {
-                let ticks = (0..count as usize)
-                    .map(|i| {
-                        // k * m / 10^-e is exact-rounded for short decimals.
-                        let km = (k0 + i as f64) * m;
-                        let v = if e < 0.0 {
-                            km / 10f64.powf(-e)
-                        } else {
-                            km * 10f64.powf(e)
-                        };
-                        if v.abs() < step * 1e-9 {
-                            0.0
-                        } else {
-                            v
-                        }
-                    })
-                    .filter(|v| v.is_finite())
-                    .collect();
-                return (ticks, tick_format(scale, step));
-            }
-        }
-    }
-    (vec![lo, hi], TickFormat::Sci(3))
-}
-
-fn tick_format(scale: f64, step: f64) -> TickFormat {
-    let step_exp = step.log10().floor();
-    if !(1e-4..1e6).contains(&scale) && scale != 0.0 {
-        let scale_exp = scale.log10().floor();
-        let d = (scale_exp - step_exp).clamp(0.0, 6.0) as usize;
-        TickFormat::Sci(d)
-    } else {
-        TickFormat::Fixed((-step_exp).clamp(0.0, 10.0) as usize)
-    }
-}
-
-fn format_value(v: f64, format: TickFormat) -> String {
-    if !v.is_finite() {
-        return String::new();
-    }
-    match format {
-        TickFormat::Fixed(d) => {
-            let s = format!("{v:.d$}");
-            // Avoid "-0.0".
-            if s.trim_start_matches('-')
-                .chars()
-                .all(|c| c == '0' || c == '.')
-            {
-                s.trim_start_matches('-').to_string()
-            } else {
-                s
-            }
-        }
-        TickFormat::Sci(d) => {
-            if v == 0.0 {
-                "0".to_string()
-            } else {
-                format!("{v:.d$e}")
-            }
-        }
-        TickFormat::Decade { plain } => {
-            let k = v.log10().round();
+    let decades = log
+        && ticks
+            .iter()
+            .all(|t| (t.log10() - t.log10().round()).abs() < 1e-9);
+    let plain = ticks.iter().all(|t| (1e-3..=1e4).contains(t));
+    let sci = scale != 0.0 && !(1e-4..1e6).contains(&scale);
+    let fixed = (-exponent(step)).clamp(0.0, 10.0) as usize;
+    let mantissa = (exponent(scale) - exponent(step)).clamp(0.0, 6.0) as usize;
+    move |&v| {
+        if !v.is_finite() {
+            String::new()
+        } else if decades {
+            let k = v.log10().round() as i32;
             if plain {
-                format_value(v, TickFormat::Fixed((-k).max(0.0) as usize))
+                format!("{v:.*}", (-k).max(0) as usize)
             } else {
-                format!("1e{}", k as i32)
+                format!("1e{k}")
             }
-        }
-        TickFormat::Significant => {
-            if v == 0.0 {
-                return "0".to_string();
-            }
-            let e = v.abs().log10().floor();
-            if (-4.0..6.0).contains(&e) {
-                let d = (2.0 - e).clamp(0.0, 10.0) as usize;
-                let s = format!("{v:.d$}");
-                if s.contains('.') {
-                    s.trim_end_matches('0').trim_end_matches('.').to_string()
-                } else {
-                    s
-                }
+        } else if v.abs() < step * 1e-9 {
+            // Zero, or a rounding residue of it ("-0.0").
+            if sci {
+                "0".into()
             } else {
-                let s = format!("{v:.2e}");
-                // Trim the mantissa's trailing zeros: "2.00e-7" -> "2e-7".
-                match s.split_once('e') {
-                    Some((m, x)) if m.contains('.') => {
-                        format!("{}e{x}", m.trim_end_matches('0').trim_end_matches('.'))
-                    }
-                    _ => s,
-                }
+                format!("{:.fixed$}", 0.0)
             }
-        }
-    }
-}
-
-impl Ranged for Axis {
-    type FormatOption = NoDefaultFormatting;
-    type ValueType = f64;
-
-    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
-        let u = self.unit(*value);
-        let px = f64::from(limit.0) + u * (f64::from(limit.1) - f64::from(limit.0));
-        if px.is_finite() {
-            // Keep far-away points representable without overflow downstream.
-            px.round().clamp(-100_000.0, 100_000.0) as i32
+        } else if sci {
+            format!("{v:.mantissa$e}")
         } else {
-            limit.0
+            format!("{v:.fixed$}")
         }
-    }
-
-    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
-        let bold = hint.bold_points();
-        if hint.weight().allow_light_points() && hint.max_num_points() > bold {
-            self.minor_ticks(bold)
-        } else {
-            self.ticks(hint.max_num_points()).0
-        }
-    }
-
-    fn range(&self) -> Range<f64> {
-        let finite = |v: f64| {
-            if self.log {
-                v.clamp(f64::from_bits(1), f64::MAX)
-            } else {
-                v.clamp(-f64::MAX, f64::MAX)
-            }
-        };
-        finite(self.inverse(self.lo))..finite(self.inverse(self.hi))
-    }
-}
-
-impl ValueFormatter<f64> for Axis {
-    fn format(value: &f64) -> String {
-        format_value(*value, TickFormat::Significant)
-    }
-
-    fn format_ext(&self, value: &f64) -> String {
-        self.format_tick(*value)
     }
 }
 
@@ -1065,49 +894,97 @@ fn draw_panel<DB: DrawingBackend>(
     p: &PreparedPanel<'_>,
 ) -> Result<(), PlotError> {
     let panel = p.panel;
+    // Margins and caption before the chart, as plotters' ChartBuilder would lay them.
+    let area = area.margin(10, 10, 10, 18);
+    let area = if panel.title.trim().is_empty() {
+        area
+    } else {
+        area.titled(panel.title.trim(), font(CAPTION_FONT_SIZE))
+            .map_err(draw_err)?
+    };
+    let (x, y) = (p.x, p.y);
+    match (x.log, y.log) {
+        (false, false) => draw_chart(&area, p, (&x, x.linear()), (&y, y.linear())),
+        (false, true) => draw_chart(&area, p, (&x, x.linear()), (&y, y.log_coord())),
+        (true, false) => draw_chart(&area, p, (&x, x.log_coord()), (&y, y.linear())),
+        (true, true) => draw_chart(&area, p, (&x, x.log_coord()), (&y, y.log_coord())),
+    }
+}
+
+/// Height of the x label area: tick labels and the axis description.
+fn x_label_area(panel: &Panel) -> u32 {
+    24 + if panel.x_label.trim().is_empty() {
+        0
+    } else {
+        22
+    }
+}
+
+/// Width of the y label area: the widest tick label and the axis description.
+fn y_label_area<R: Ranged<ValueType = f64>>(
+    panel: &Panel,
+    coord: &R,
+    axis: &Axis,
+) -> Result<u32, PlotError> {
+    let ticks = coord.key_points(BoldPoints(axis.n));
+    let label = tick_labels(&ticks, axis.log);
+    let mut width = 0;
+    for t in &ticks {
+        width = width.max(
+            font(TICK_FONT_SIZE)
+                .box_size(&label(t))
+                .map_err(draw_err)?
+                .0,
+        );
+    }
+    let desc = if panel.y_label.trim().is_empty() {
+        0
+    } else {
+        24
+    };
+    Ok(width.max(10) + 14 + desc)
+}
+
+fn draw_chart<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    p: &PreparedPanel<'_>,
+    (x, x_coord): (&Axis, X),
+    (y, y_coord): (&Axis, Y),
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let panel = p.panel;
+    let x_label = tick_labels(&x_coord.key_points(BoldPoints(x.n)), x.log);
+    let y_label = tick_labels(&y_coord.key_points(BoldPoints(y.n)), y.log);
+    let y_area = y_label_area(panel, &y_coord, y)?;
+    let mut chart = ChartBuilder::on(area)
+        .x_label_area_size(x_label_area(panel))
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x_coord, y_coord)
+        .map_err(draw_err)?;
+
     let tick_font = font(TICK_FONT_SIZE);
-    let desc_font = font(DESC_FONT_SIZE);
-
-    // Size the label areas from the actual tick labels.
-    let (y_ticks, y_fmt) = p.y.ticks(p.y.n);
-    let mut y_label_w = 0;
-    for t in &y_ticks {
-        let (w, _) = tick_font
-            .box_size(&format_value(*t, y_fmt))
-            .map_err(draw_err)?;
-        y_label_w = y_label_w.max(w);
-    }
-    let has_x_desc = !panel.x_label.trim().is_empty();
-    let has_y_desc = !panel.y_label.trim().is_empty();
-    let x_area = 24 + if has_x_desc { 22 } else { 0 };
-    let y_area = y_label_w.max(10) + 14 + if has_y_desc { 24 } else { 0 };
-
-    let mut builder = ChartBuilder::on(area);
-    builder
-        .margin(10)
-        .margin_right(18)
-        .x_label_area_size(x_area)
-        .y_label_area_size(y_area);
-    if !panel.title.trim().is_empty() {
-        builder.caption(panel.title.trim(), font(CAPTION_FONT_SIZE));
-    }
-    let mut chart = builder.build_cartesian_2d(p.x, p.y).map_err(draw_err)?;
-
     {
+        let light = |log: bool| if log { LIGHT_LINES } else { 0 };
         let mut mesh = chart.configure_mesh();
-        mesh.x_labels(p.x.n)
-            .y_labels(p.y.n)
-            .x_max_light_lines(if p.x.log { 10 } else { 0 })
-            .y_max_light_lines(if p.y.log { 10 } else { 0 })
+        mesh.x_labels(x.n)
+            .y_labels(y.n)
+            .x_label_formatter(&x_label)
+            .y_label_formatter(&y_label)
+            .x_max_light_lines(light(x.log))
+            .y_max_light_lines(light(y.log))
             .bold_line_style(BLACK.mix(0.12))
             .light_line_style(BLACK.mix(0.05))
             .axis_style(BLACK.mix(0.8))
             .label_style(tick_font.clone())
-            .axis_desc_style(desc_font);
-        if has_x_desc {
+            .axis_desc_style(font(DESC_FONT_SIZE));
+        if !panel.x_label.trim().is_empty() {
             mesh.x_desc(panel.x_label.trim());
         }
-        if has_y_desc {
+        if !panel.y_label.trim().is_empty() {
             mesh.y_desc(panel.y_label.trim());
         }
         mesh.draw().map_err(draw_err)?;
@@ -1126,7 +1003,7 @@ fn draw_panel<DB: DrawingBackend>(
     }
 
     for s in &p.series {
-        draw_series(&mut chart, s)?;
+        draw_series(&mut chart, s, &s.points, true)?;
     }
 
     if let Some(position) = &p.legend {
@@ -1144,15 +1021,20 @@ fn draw_panel<DB: DrawingBackend>(
     Ok(())
 }
 
-type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
-
-fn draw_series<'a, DB: DrawingBackend + 'a>(
-    chart: &mut Chart<'a, DB>,
+/// Draws `points` in the style of `s`, and its legend entry when `labelled`.
+fn draw_series<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     s: &PreparedSeries<'_>,
-) -> Result<(), PlotError> {
+    pts: &[(f64, f64)],
+    labelled: bool,
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
     let line = s.color.stroke_width(LINE_WIDTH);
     let fill = s.color.filled();
-    let pts = &s.points;
     let (dash, gap) = (8, 5);
     let anno = match s.series.style {
         Style::Line => chart
@@ -1178,7 +1060,7 @@ fn draw_series<'a, DB: DrawingBackend + 'a>(
                 .map_err(draw_err)?
         }
     };
-    if let Some(label) = &s.label {
+    if let (true, Some(label)) = (labelled, &s.label) {
         let glyph = LegendGlyph {
             at: (0, 0),
             style: s.series.style,
@@ -1500,33 +1382,64 @@ mod tests {
         assert!(svg.len() < 400_000, "{}", svg.len());
     }
 
+    fn labels(axis: &Axis) -> Vec<String> {
+        let ticks = if axis.log {
+            axis.log_coord().key_points(BoldPoints(axis.n))
+        } else {
+            axis.linear().key_points(BoldPoints(axis.n))
+        };
+        let label = tick_labels(&ticks, axis.log);
+        ticks.iter().map(label).collect()
+    }
+
     #[test]
-    fn ticks_and_labels() {
+    fn linear_ticks_and_labels() {
         let a = Axis::from_data(Some((0.0, 1.0)), false, 0.0, 6);
-        let (t, f) = a.ticks(6);
-        assert_eq!(t, vec![0.0, 0.2, 0.4, 0.6, 0.8, 1.0]);
-        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
-        assert_eq!(labels, ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
+        assert_eq!(labels(&a), ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
         let a = Axis::from_data(Some((-2e7, 3e7)), false, 0.0, 6);
-        let (t, f) = a.ticks(6);
-        assert_eq!(format_value(t[0], f), "-2e7");
-        let l = Axis::from_data(Some((1e-6, 1.0)), true, 0.0, 6);
-        let (t, f) = l.ticks(6);
-        assert_eq!(f, TickFormat::Decade { plain: false });
-        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
-        assert_eq!(labels, ["1e-6", "1e-4", "1e-2", "1e0"]);
-        let l = Axis::from_data(Some((1e-3, 1e2)), true, 0.0, 6);
-        let (t, f) = l.ticks(6);
-        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
-        assert_eq!(labels, ["0.001", "0.01", "0.1", "1", "10", "100"]);
-        assert!(!l.minor_ticks(6).is_empty());
-        let l = Axis::from_data(Some((1.0, 30.0)), true, 0.0, 6);
-        let (t, f) = l.ticks(6);
-        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
-        assert_eq!(labels, ["1", "2", "5", "10", "20"]);
-        // Mapping is clamped and NaN-safe.
-        assert_eq!(a.map(&f64::NAN, (0, 100)), 0);
-        assert_eq!(a.map(&1e300, (0, 100)), 100_000);
+        assert_eq!(labels(&a), ["-2e7", "-1e7", "0", "1e7", "2e7", "3e7"]);
+        let a = Axis::from_data(Some((-0.35, 0.35)), false, 0.0, 8);
+        assert_eq!(
+            labels(&a),
+            ["-0.3", "-0.2", "-0.1", "0.0", "0.1", "0.2", "0.3"]
+        );
+        let a = Axis::from_data(Some((0.0, 4e-6)), false, 0.0, 5);
+        assert_eq!(labels(&a), ["0", "1e-6", "2e-6", "3e-6", "4e-6"]);
+    }
+
+    #[test]
+    fn log_axes_over_decades_label_their_powers_of_ten() {
+        let a = Axis::from_data(Some((1e-6, 1.0)), true, 0.02, 6);
+        assert_eq!(
+            labels(&a),
+            ["1e-6", "1e-5", "1e-4", "1e-3", "1e-2", "1e-1", "1e0"]
+        );
+        let a = Axis::from_data(Some((1e-3, 1e2)), true, 0.02, 6);
+        assert_eq!(labels(&a), ["0.001", "0.01", "0.1", "1", "10", "100"]);
+        // Fig. 9's alpha axis, with its margin.
+        let a = Axis::from_data(Some((1.0, 400.0)), true, 0.02, 6);
+        assert_eq!(labels(&a), ["1", "10", "100"]);
+        // Twenty decades: every third one (plotters' stride, from the first decade).
+        let a = Axis::from_data(Some((1e-10, 1e10)), true, 0.02, 6);
+        assert_eq!(
+            labels(&a),
+            ["1e-10", "1e-7", "1e-4", "1e-1", "1e2", "1e5", "1e8"]
+        );
+        // Light grid lines at 2..9 times each power of ten, once each.
+        let light = Axis::from_data(Some((1.0, 100.0)), true, 0.02, 6)
+            .log_coord()
+            .key_points(LightPoints::new(6, 60));
+        assert!(light.iter().any(|v| close(*v, 2.0)) && light.iter().any(|v| close(*v, 90.0)));
+        assert!(light.windows(2).all(|w| !close(w[0], w[1])), "{light:?}");
+    }
+
+    #[test]
+    fn log_axes_under_a_decade_still_have_ticks() {
+        // plotters' log ticks are powers of ten: none here.
+        let a = Axis::from_data(Some((2.0, 4.5)), true, 0.02, 6);
+        assert_eq!(labels(&a), ["2.0", "2.5", "3.0", "3.5", "4.0", "4.5"]);
+        let a = Axis::from_data(Some((0.02, 0.08)), true, 0.05, 4);
+        assert_eq!(labels(&a), ["0.02", "0.04", "0.06", "0.08"]);
     }
 
     /// Writes sample figures to the temp dir and times a large render:
