@@ -124,9 +124,14 @@ pub fn desired_path(runs: &[&RunOutput]) -> Figure {
             .map(|k| (values[2 * k], values[2 * k + 1]))
             .collect()
     };
-    let mut panel = Panel::new("tip path in the x-y plane", "x (m)", "y (m)").with_series(
-        Series::new("desired", xy(&first.x_ref, first), Style::Dashed),
-    );
+    // Equal aspect: the circle is a circle.
+    let mut panel = Panel::new("tip path in the x-y plane", "x (m)", "y (m)")
+        .with_equal_aspect()
+        .with_series(Series::new(
+            "desired",
+            xy(&first.x_ref, first),
+            Style::Dashed,
+        ));
     for run in runs {
         panel.push(Series::line(
             format!("OACA, alpha = {}", run.experiment.controller.alpha),
@@ -135,7 +140,8 @@ pub fn desired_path(runs: &[&RunOutput]) -> Figure {
     }
     Figure::new("Fig. 4: the desired tip trajectory (a circle, 10 s per lap)")
         .with_panel(panel)
-        .with_panel_size(640, 560)
+        // The paths span about twice as much in y as in x.
+        .with_panel_size(640, 760)
 }
 
 /// Figs. 5-6: one tool coordinate over α.

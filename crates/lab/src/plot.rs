@@ -55,7 +55,8 @@ pub enum Style {
     /// Solid line.
     #[default]
     Line,
-    /// Dashed line. A first series named "reference"/"desired" is drawn black.
+    /// Dashed line. A series named "reference"/"desired" (a reference) is drawn black,
+    /// on top of the others.
     Dashed,
     /// Markers only.
     Markers,
@@ -104,7 +105,7 @@ impl Series {
         Self::new(name, points, Style::LineMarkers)
     }
 
-    /// A black dashed series named "reference" (put it first in the panel).
+    /// A black dashed series named "reference", drawn on top of the others.
     pub fn reference(points: Vec<(f64, f64)>) -> Self {
         Self::new("reference", points, Style::Dashed)
     }
@@ -153,7 +154,11 @@ pub struct Panel {
     pub log_x: bool,
     /// Logarithmic y axis.
     pub log_y: bool,
-    /// The series, drawn in order (later on top).
+    /// Equal aspect: a data unit spans as many pixels on both axes (a path in a plane
+    /// keeps its shape); one axis's range is widened to fit. Linear axes only.
+    pub equal_aspect: bool,
+    /// The series, drawn in order (later on top), references last; the legend lists them
+    /// in this order.
     pub series: Vec<Series>,
 }
 
@@ -182,6 +187,12 @@ impl Panel {
     pub fn with_log(mut self, log_x: bool, log_y: bool) -> Self {
         self.log_x = log_x;
         self.log_y = log_y;
+        self
+    }
+
+    /// Gives the panel an equal aspect (builder style).
+    pub fn with_equal_aspect(mut self) -> Self {
+        self.equal_aspect = true;
         self
     }
 
@@ -411,7 +422,7 @@ fn ensure_fonts() -> Result<(), PlotError> {
 // Data preparation (shared by both backends).
 
 /// Okabe-Ito palette (colour-blind friendly), black excluded: it is reserved
-/// for the reference series. Yellow is darkened for contrast on white.
+/// for references. Yellow is darkened for contrast on white.
 const PALETTE: [RGBColor; 7] = [
     RGBColor(0, 114, 178),   // blue
     RGBColor(213, 94, 0),    // vermillion
@@ -458,6 +469,8 @@ struct PreparedPanel<'a> {
 
 struct PreparedSeries<'a> {
     series: &'a Series,
+    /// Drawn black, after the other series.
+    reference: bool,
     label: Option<String>,
     color: RGBColor,
     points: Vec<(f64, f64)>,
@@ -543,7 +556,8 @@ fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
         } else {
             kept
         };
-        let color = if i == 0 && s.is_reference() {
+        let reference = s.is_reference();
+        let color = if reference {
             BLACK
         } else {
             let c = PALETTE[colour_index % PALETTE.len()];
@@ -560,6 +574,7 @@ fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
         });
         series.push(PreparedSeries {
             series: s,
+            reference,
             label,
             color,
             points,
@@ -808,6 +823,22 @@ fn tick_labels(ticks: &[f64], log: bool) -> impl Fn(&f64) -> String {
     }
 }
 
+/// Widens one of two linear ranges about its centre so that a data unit spans as many
+/// pixels on both axes of a `plot` of that many pixels (plotters has no aspect option).
+fn equal_aspect(x: (f64, f64), y: (f64, f64), plot: (u32, u32)) -> ((f64, f64), (f64, f64)) {
+    let (w, h) = (f64::from(plot.0.max(1)), f64::from(plot.1.max(1)));
+    let per_pixel = ((x.1 - x.0) / w).max((y.1 - y.0) / h);
+    let widen = |(lo, hi): (f64, f64), pixels: f64| {
+        let (c, half) = (lo / 2.0 + hi / 2.0, per_pixel * pixels / 2.0);
+        if half > (hi - lo) / 2.0 {
+            (c - half, c + half)
+        } else {
+            (lo, hi)
+        }
+    };
+    (widen(x, w), widen(y, h))
+}
+
 // ---------------------------------------------------------------------------
 // Drawing.
 
@@ -894,7 +925,8 @@ fn draw_panel<DB: DrawingBackend>(
     p: &PreparedPanel<'_>,
 ) -> Result<(), PlotError> {
     let panel = p.panel;
-    // Margins and caption before the chart, as plotters' ChartBuilder would lay them.
+    // Margins and caption before the chart (as plotters' ChartBuilder would lay them), so
+    // that the plotting area's size is known before the axes are: an equal aspect needs it.
     let area = area.margin(10, 10, 10, 18);
     let area = if panel.title.trim().is_empty() {
         area
@@ -902,7 +934,23 @@ fn draw_panel<DB: DrawingBackend>(
         area.titled(panel.title.trim(), font(CAPTION_FONT_SIZE))
             .map_err(draw_err)?
     };
-    let (x, y) = (p.x, p.y);
+    let (mut x, mut y) = (p.x, p.y);
+    if panel.equal_aspect && !x.log && !y.log {
+        let (w, h) = area.dim_in_pixel();
+        let x_area = x_label_area(panel);
+        let mut y_area = y_label_area(panel, &y.linear(), &y)?;
+        // The y labels' width depends on the range it sets: a few rounds settle it.
+        for _ in 0..3 {
+            let plot = (w.saturating_sub(y_area), h.saturating_sub(x_area));
+            let (xr, yr) = equal_aspect((p.x.lo, p.x.hi), (p.y.lo, p.y.hi), plot);
+            (x.lo, x.hi, y.lo, y.hi) = (xr.0, xr.1, yr.0, yr.1);
+            let next = y_label_area(panel, &y.linear(), &y)?;
+            if next == y_area {
+                break;
+            }
+            y_area = next;
+        }
+    }
     match (x.log, y.log) {
         (false, false) => draw_chart(&area, p, (&x, x.linear()), (&y, y.linear())),
         (false, true) => draw_chart(&area, p, (&x, x.linear()), (&y, y.log_coord())),
@@ -1002,8 +1050,14 @@ where
             .map_err(draw_err)?;
     }
 
+    // References go on top of the series they are for, but keep their place in the
+    // legend: there they are entries without points, drawn after the rest.
     for s in &p.series {
-        draw_series(&mut chart, s, &s.points, true)?;
+        let points: &[(f64, f64)] = if s.reference { &[] } else { &s.points };
+        draw_series(&mut chart, s, points, true)?;
+    }
+    for s in p.series.iter().filter(|s| s.reference) {
+        draw_series(&mut chart, s, &s.points, false)?;
     }
 
     if let Some(position) = &p.legend {
@@ -1440,6 +1494,106 @@ mod tests {
         assert_eq!(labels(&a), ["2.0", "2.5", "3.0", "3.5", "4.0", "4.5"]);
         let a = Axis::from_data(Some((0.02, 0.08)), true, 0.05, 4);
         assert_eq!(labels(&a), ["0.02", "0.04", "0.06", "0.08"]);
+    }
+
+    #[test]
+    fn equal_aspect_widens_the_narrow_axis() {
+        // 2 by 1 data units in a 400 by 400 plot: y widens to 2 units about its centre.
+        let (x, y) = equal_aspect((0.0, 2.0), (5.0, 6.0), (400, 400));
+        assert_eq!((x, y), ((0.0, 2.0), (4.5, 6.5)));
+        // A wide plot widens x instead.
+        let (x, y) = equal_aspect((0.0, 1.0), (0.0, 1.0), (600, 300));
+        assert_eq!((x, y), ((-0.5, 1.5), (0.0, 1.0)));
+        assert_eq!((x.1 - x.0) / 600.0, (y.1 - y.0) / 300.0);
+    }
+
+    /// The points of the SVG polylines drawn in `stroke`, longest first.
+    fn polylines(svg: &str, stroke: &str) -> Vec<Vec<(f64, f64)>> {
+        let mut out: Vec<Vec<(f64, f64)>> = svg
+            .split("<polyline")
+            .skip(1)
+            .filter(|e| e.contains(&format!("stroke=\"{stroke}\"")))
+            .filter_map(|e| e.split("points=\"").nth(1)?.split('"').next())
+            .map(|pts| {
+                pts.split_whitespace()
+                    .filter_map(|p| {
+                        let (x, y) = p.split_once(',')?;
+                        Some((x.parse().ok()?, y.parse().ok()?))
+                    })
+                    .collect()
+            })
+            .collect();
+        out.sort_by_key(|p| std::cmp::Reverse(p.len()));
+        out
+    }
+
+    #[test]
+    fn a_path_with_equal_aspect_keeps_its_shape() {
+        let circle: Vec<(f64, f64)> = (0..=200)
+            .map(|i| {
+                let t = i as f64 / 200.0 * std::f64::consts::TAU;
+                (1.0 + 0.5 * t.cos(), 0.5 + 0.5 * t.sin())
+            })
+            .collect();
+        // A tall path beside it, so that the circle alone does not set the ranges.
+        let tall = vec![(1.0, -1.5), (1.2, 1.0)];
+        let extent = |equal: bool| {
+            let mut panel = Panel::new("", "x", "y")
+                .with_series(Series::line("circle", circle.clone()))
+                .with_series(Series::line("tall", tall.clone()));
+            panel.equal_aspect = equal;
+            let fig = Figure::new("").with_panel(panel).with_panel_size(900, 400);
+            let svg = render_svg_string(&fig).unwrap();
+            let line = &polylines(&svg, "#0072B2")[0];
+            let span = |f: fn(&(f64, f64)) -> f64| {
+                let v: Vec<f64> = line.iter().map(f).collect();
+                v.iter().fold(f64::MIN, |a, b| a.max(*b))
+                    - v.iter().fold(f64::MAX, |a, b| a.min(*b))
+            };
+            (span(|p| p.0), span(|p| p.1))
+        };
+        let (w, h) = extent(true);
+        assert!((w / h - 1.0).abs() < 0.02, "{w} x {h} px");
+        let (w, h) = extent(false);
+        assert!(
+            w / h > 2.0,
+            "without it the circle is stretched: {w} x {h} px"
+        );
+    }
+
+    #[test]
+    fn references_are_drawn_last_and_listed_first() {
+        let fig = Figure::new("").with_panel(
+            Panel::new("", "t", "x")
+                .with_series(Series::new(
+                    "desired",
+                    vec![(0.0, 0.0), (1.0, 1.0), (2.0, 0.5)],
+                    Style::Dashed,
+                ))
+                .with_series(Series::line("a", vec![(0.0, 0.0), (1.0, 1.0), (2.0, 0.5)]))
+                .with_series(Series::line("b", vec![(0.0, 0.1), (1.0, 0.9), (2.0, 0.4)])),
+        );
+        let prepared = prepare(&fig).unwrap();
+        let refs: Vec<bool> = prepared.panels[0]
+            .series
+            .iter()
+            .map(|s| s.reference)
+            .collect();
+        assert_eq!(refs, [true, false, false]);
+        assert_eq!(prepared.panels[0].series[0].color, BLACK);
+        let svg = render_svg_string(&fig).unwrap();
+        // The reference's dashes come after both series' lines, its legend entry before theirs.
+        let b_line = svg
+            .find("stroke=\"#D55E00\" stroke-width=\"2\" points=")
+            .unwrap();
+        let first_dash = svg.find("opacity=\"1\" stroke=\"#000000\"").unwrap();
+        assert!(first_dash > b_line);
+        let (d, a, b) = (
+            svg.find("\ndesired\n").unwrap(),
+            svg.find("\na\n").unwrap(),
+            svg.find("\nb\n").unwrap(),
+        );
+        assert!(d < a && a < b);
     }
 
     /// Writes sample figures to the temp dir and times a large render:
