@@ -28,6 +28,7 @@ use std::sync::OnceLock;
 
 use crate::output::write_atomic;
 use image::ImageEncoder as _;
+use plotters::chart::SeriesAnno;
 use plotters::coord::combinators::{BindKeyPoints, IntoLogRange, LogCoord, WithKeyPoints};
 use plotters::coord::ranged1d::{BoldPoints, LightPoints, Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
@@ -863,7 +864,7 @@ fn draw_svg(prepared: &PreparedFigure<'_>) -> Result<String, PlotError> {
         let mut svg = String::new();
         {
             let root = SVGBackend::with_string(&mut svg, prepared.size).into_drawing_area();
-            draw_figure(&root, prepared)?;
+            draw_figure(&root, prepared, false)?;
             root.present().map_err(draw_err)?;
         }
         Ok(svg)
@@ -876,7 +877,7 @@ fn draw_png(prepared: &PreparedFigure<'_>) -> Result<Vec<u8>, PlotError> {
     let mut rgb = vec![0u8; w as usize * h as usize * 3];
     guarded(|| {
         let root = BitMapBackend::with_buffer(&mut rgb, prepared.size).into_drawing_area();
-        draw_figure(&root, prepared)?;
+        draw_figure(&root, prepared, true)?;
         root.present().map_err(draw_err)
     })?;
     let mut png = Vec::new();
@@ -890,9 +891,11 @@ fn font(size: f64) -> FontDesc<'static> {
     FontDesc::new(FontFamily::SansSerif, size, FontStyle::Normal)
 }
 
+/// Draws the figure; `bitmap`: for plotters' bitmap backend (see [`draw_line`]).
 fn draw_figure<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     prepared: &PreparedFigure<'_>,
+    bitmap: bool,
 ) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(draw_err)?;
     let title_h = title_height(&prepared.fig.title);
@@ -915,7 +918,7 @@ fn draw_figure<DB: DrawingBackend>(
     let (columns, rows) = prepared.grid;
     let areas = body.split_evenly((rows, columns));
     for (panel, area) in prepared.panels.iter().zip(areas.iter()) {
-        draw_panel(area, panel)?;
+        draw_panel(area, panel, bitmap)?;
     }
     Ok(())
 }
@@ -923,6 +926,7 @@ fn draw_figure<DB: DrawingBackend>(
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &PreparedPanel<'_>,
+    bitmap: bool,
 ) -> Result<(), PlotError> {
     let panel = p.panel;
     // Margins and caption before the chart (as plotters' ChartBuilder would lay them), so
@@ -952,10 +956,10 @@ fn draw_panel<DB: DrawingBackend>(
         }
     }
     match (x.log, y.log) {
-        (false, false) => draw_chart(&area, p, (&x, x.linear()), (&y, y.linear())),
-        (false, true) => draw_chart(&area, p, (&x, x.linear()), (&y, y.log_coord())),
-        (true, false) => draw_chart(&area, p, (&x, x.log_coord()), (&y, y.linear())),
-        (true, true) => draw_chart(&area, p, (&x, x.log_coord()), (&y, y.log_coord())),
+        (false, false) => draw_chart(&area, p, (&x, x.linear()), (&y, y.linear()), bitmap),
+        (false, true) => draw_chart(&area, p, (&x, x.linear()), (&y, y.log_coord()), bitmap),
+        (true, false) => draw_chart(&area, p, (&x, x.log_coord()), (&y, y.linear()), bitmap),
+        (true, true) => draw_chart(&area, p, (&x, x.log_coord()), (&y, y.log_coord()), bitmap),
     }
 }
 
@@ -998,6 +1002,7 @@ fn draw_chart<DB, X, Y>(
     p: &PreparedPanel<'_>,
     (x, x_coord): (&Axis, X),
     (y, y_coord): (&Axis, Y),
+    bitmap: bool,
 ) -> Result<(), PlotError>
 where
     DB: DrawingBackend,
@@ -1054,10 +1059,10 @@ where
     // legend: there they are entries without points, drawn after the rest.
     for s in &p.series {
         let points: &[(f64, f64)] = if s.reference { &[] } else { &s.points };
-        draw_series(&mut chart, s, points, true)?;
+        draw_series(&mut chart, s, points, true, bitmap)?;
     }
     for s in p.series.iter().filter(|s| s.reference) {
-        draw_series(&mut chart, s, &s.points, false)?;
+        draw_series(&mut chart, s, &s.points, false, bitmap)?;
     }
 
     if let Some(position) = &p.legend {
@@ -1081,6 +1086,7 @@ fn draw_series<'a, DB, X, Y>(
     s: &PreparedSeries<'_>,
     pts: &[(f64, f64)],
     labelled: bool,
+    bitmap: bool,
 ) -> Result<(), PlotError>
 where
     DB: DrawingBackend + 'a,
@@ -1091,9 +1097,7 @@ where
     let fill = s.color.filled();
     let (dash, gap) = (8, 5);
     let anno = match s.series.style {
-        Style::Line => chart
-            .draw_series(LineSeries::new(pts.iter().copied(), line))
-            .map_err(draw_err)?,
+        Style::Line => draw_line(chart, pts, line, bitmap)?,
         Style::Dashed => chart
             .draw_series(DashedLineSeries::new(pts.iter().copied(), dash, gap, line))
             .map_err(draw_err)?,
@@ -1101,9 +1105,7 @@ where
             .draw_series(pts.iter().map(|&p| Circle::new(p, MARKER_RADIUS, fill)))
             .map_err(draw_err)?,
         Style::LineMarkers => {
-            chart
-                .draw_series(LineSeries::new(pts.iter().copied(), line))
-                .map_err(draw_err)?;
+            draw_line(chart, pts, line, bitmap)?;
             let every = pts.len().div_ceil(LINE_MARKERS).max(1);
             chart
                 .draw_series(
@@ -1125,6 +1127,32 @@ where
             .legend(move |at| LegendGlyph { at, ..glyph });
     }
     Ok(())
+}
+
+/// A solid line through `pts`: one path in SVG, one path per segment in a bitmap.
+/// plotters' bitmap backend fills a thick path as one polygon whose inner corner at a
+/// hairpin turn (a jump there and back within a pixel or two) lies far away, so that
+/// spikes cross the whole figure (plotters-backend 0.3.7, `rasterizer::polygonize`).
+fn draw_line<'a, 'b, DB, X, Y>(
+    chart: &'b mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    pts: &[(f64, f64)],
+    line: ShapeStyle,
+    bitmap: bool,
+) -> Result<&'b mut SeriesAnno<'a, DB>, PlotError>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    if bitmap {
+        let segments = pts
+            .windows(2)
+            .map(|w| PathElement::new(vec![w[0], w[1]], line));
+        chart.draw_series(segments)
+    } else {
+        chart.draw_series(LineSeries::new(pts.iter().copied(), line))
+    }
+    .map_err(draw_err)
 }
 
 /// The legend sample of a series. Not generic over the backend, unlike
@@ -1594,6 +1622,38 @@ mod tests {
             svg.find("\nb\n").unwrap(),
         );
         assert!(d < a && a < b);
+    }
+
+    #[test]
+    fn hairpins_stay_inside_the_panel_in_png() {
+        // Jumps there and back within a sample, as the law panel and reference jumps have.
+        let pts: Vec<(f64, f64)> = (0..400)
+            .map(|i| {
+                let t = i as f64 * 0.01;
+                (
+                    t,
+                    if i % 37 == 0 {
+                        3.0
+                    } else {
+                        (i % 2) as f64 * 0.01
+                    },
+                )
+            })
+            .collect();
+        let fig = Figure::new("")
+            .with_panel(Panel::new("", "t", "law").with_series(Series::line("", pts)))
+            .with_panel_size(400, 300);
+        let png = draw_png(&prepare(&fig).unwrap()).unwrap();
+        let img = image::load_from_memory(&png).unwrap().to_rgb8();
+        // The margin around the panel (10 px) stays white.
+        let blue = |x: u32, y: u32| img.get_pixel(x, y).0 != [255, 255, 255];
+        let (w, h) = img.dimensions();
+        let outside = (0..w)
+            .flat_map(|x| [(x, 0), (x, 5), (x, h - 1)])
+            .chain((0..h).map(|y| (w - 1, y)))
+            .filter(|&(x, y)| blue(x, y))
+            .count();
+        assert_eq!(outside, 0);
     }
 
     /// Writes sample figures to the temp dir and times a large render:
