@@ -1,172 +1,112 @@
-//! A small document model rendered both as Markdown and as self-contained HTML, so the
-//! two reports always say the same thing.
+//! The report, written once as Markdown: `report.md` is that text, and `report.html` is
+//! pulldown-cmark's rendering of it in one self-contained page (figures embedded as
+//! base64 PNG), so the two always say the same thing.
 
 use base64::Engine as _;
+use pulldown_cmark::{CowStr, Event, Options, Parser, Tag};
 use std::path::Path;
 
-pub enum Block {
-    Heading(u8, String),
-    Paragraph(String),
-    List(Vec<String>),
-    Table {
-        header: Vec<String>,
-        rows: Vec<Vec<String>>,
-    },
-    /// A figure by file stem (`fig04_desired_path`), next to the report.
-    Figure {
-        stem: String,
-        caption: String,
-    },
-}
-
+/// A Markdown document, built block by block.
 pub struct Document {
-    pub title: String,
-    pub blocks: Vec<Block>,
+    title: String,
+    markdown: String,
 }
 
 impl Document {
     pub fn new(title: impl Into<String>) -> Self {
+        let title = title.into();
         Self {
-            title: title.into(),
-            blocks: Vec::new(),
+            markdown: format!("# {title}\n\n"),
+            title,
         }
     }
 
+    /// A heading one level below the title's per `level`.
     pub fn h(&mut self, level: u8, text: impl Into<String>) {
-        self.blocks.push(Block::Heading(level, text.into()));
+        let hashes = "#".repeat(level as usize + 1);
+        self.markdown += &format!("{hashes} {}\n\n", text.into());
     }
 
     pub fn p(&mut self, text: impl Into<String>) {
-        self.blocks.push(Block::Paragraph(text.into()));
+        self.markdown += &format!("{}\n\n", text.into());
     }
 
     pub fn list(&mut self, items: Vec<String>) {
-        self.blocks.push(Block::List(items));
+        for i in items {
+            self.markdown += &format!("- {i}\n");
+        }
+        self.markdown += "\n";
     }
 
+    /// A table; a `|` in a cell is escaped, so it stays in its cell.
     pub fn table(&mut self, header: &[&str], rows: Vec<Vec<String>>) {
-        self.blocks.push(Block::Table {
-            header: header.iter().map(|s| s.to_string()).collect(),
-            rows,
-        });
+        let row = |cells: Vec<String>| {
+            let cells: Vec<String> = cells.iter().map(|c| c.replace('|', "\\|")).collect();
+            format!("| {} |\n", cells.join(" | "))
+        };
+        self.markdown += &row(header.iter().map(|s| s.to_string()).collect());
+        self.markdown += &format!("|{}\n", "---|".repeat(header.len()));
+        for r in rows {
+            self.markdown += &row(r);
+        }
+        self.markdown += "\n";
     }
 
+    /// A figure by file stem (`fig04_desired_path`), its PNG next to the report.
     pub fn figure(&mut self, stem: impl Into<String>, caption: impl Into<String>) {
-        self.blocks.push(Block::Figure {
-            stem: stem.into(),
-            caption: caption.into(),
-        });
+        let (stem, caption) = (stem.into(), caption.into());
+        self.markdown += &format!("![{caption}]({stem}.png)\n\n*{caption}*\n\n");
     }
 
-    pub fn markdown(&self) -> String {
-        let mut s = format!("# {}\n\n", self.title);
-        for b in &self.blocks {
-            match b {
-                Block::Heading(l, t) => s += &format!("{} {t}\n\n", "#".repeat(*l as usize + 1)),
-                Block::Paragraph(t) => s += &format!("{t}\n\n"),
-                Block::List(items) => {
-                    for i in items {
-                        s += &format!("- {i}\n");
-                    }
-                    s += "\n";
-                }
-                Block::Table { header, rows } => {
-                    s += &format!(
-                        "| {} |\n|{}\n",
-                        header.join(" | "),
-                        "---|".repeat(header.len())
-                    );
-                    for r in rows {
-                        s += &format!("| {} |\n", r.join(" | "));
-                    }
-                    s += "\n";
-                }
-                Block::Figure { stem, caption } => {
-                    s += &format!("![{caption}]({stem}.png)\n\n*{caption}*\n\n")
-                }
-            }
-        }
-        s
+    /// The Markdown text (`report.md`).
+    pub fn markdown(&self) -> &str {
+        &self.markdown
     }
 
-    /// HTML with every figure inlined as a base64 PNG read from `dir`.
+    /// The HTML page (`report.html`), with the figures read from `dir`.
     pub fn html(&self, dir: &Path) -> std::io::Result<String> {
-        let mut s = format!(
-            "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title>\n<style>{}</style></head><body>\n<h1>{}</h1>\n",
-            escape(&self.title),
-            CSS,
-            escape(&self.title)
-        );
-        for b in &self.blocks {
-            match b {
-                Block::Heading(l, t) => s += &format!("<h{0}>{1}</h{0}>\n", l + 1, inline(t)),
-                Block::Paragraph(t) => s += &format!("<p>{}</p>\n", inline(t)),
-                Block::List(items) => {
-                    s += "<ul>\n";
-                    for i in items {
-                        s += &format!("<li>{}</li>\n", inline(i));
-                    }
-                    s += "</ul>\n";
-                }
-                Block::Table { header, rows } => {
-                    s += "<table><thead><tr>";
-                    for h in header {
-                        s += &format!("<th>{}</th>", inline(h));
-                    }
-                    s += "</tr></thead><tbody>\n";
-                    for r in rows {
-                        s += "<tr>";
-                        for c in r {
-                            s += &format!("<td>{}</td>", inline(c));
-                        }
-                        s += "</tr>\n";
-                    }
-                    s += "</tbody></table>\n";
-                }
-                Block::Figure { stem, caption } => {
-                    let png = std::fs::read(dir.join(format!("{stem}.png")))?;
-                    let data = base64::engine::general_purpose::STANDARD.encode(png);
-                    s += &format!(
-                        "<figure><img alt=\"{0}\" src=\"data:image/png;base64,{data}\"><figcaption>{0}</figcaption></figure>\n",
-                        escape(caption)
-                    );
-                }
-            }
-        }
-        s += "</body></html>\n";
-        Ok(s)
+        html(&self.title, &self.markdown, dir)
     }
 }
 
 const CSS: &str = "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;line-height:1.45;color:#222}\
 table{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}\
-th{background:#eee}figure{margin:1.5em 0}img{max-width:100%}figcaption{font-style:italic;color:#555}\
+th{background:#eee}img{max-width:100%}\
 code{background:#f3f3f3;padding:0 3px}pre{background:#f3f3f3;padding:0.8em;overflow-x:auto}";
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// Escapes, then renders `code` and **bold** spans.
-fn inline(s: &str) -> String {
-    let mut out = String::new();
-    for (i, part) in escape(s).split('`').enumerate() {
-        if i % 2 == 1 {
-            out += &format!("<code>{part}</code>");
-        } else {
-            for (j, bold) in part.split("**").enumerate() {
-                if j % 2 == 1 {
-                    out += &format!("<b>{bold}</b>");
-                } else {
-                    out += bold;
-                }
+/// `markdown` as a self-contained HTML page: pulldown-cmark's HTML (with tables), every
+/// image a PNG from `dir` embedded as base64, and raw HTML shown as text, so the page
+/// refers to nothing outside itself.
+pub fn html(title: &str, markdown: &str, dir: &Path) -> std::io::Result<String> {
+    let mut events = Vec::new();
+    for event in Parser::new_ext(markdown, Options::ENABLE_TABLES) {
+        events.push(match event {
+            Event::Start(Tag::Image {
+                link_type,
+                dest_url,
+                title,
+                id,
+            }) => {
+                let png = std::fs::read(dir.join(dest_url.as_ref()))?;
+                let data = base64::engine::general_purpose::STANDARD.encode(png);
+                Event::Start(Tag::Image {
+                    link_type,
+                    dest_url: CowStr::from(format!("data:image/png;base64,{data}")),
+                    title,
+                    id,
+                })
             }
-        }
+            Event::Html(text) | Event::InlineHtml(text) => Event::Text(text),
+            other => other,
+        });
     }
-    out
+    let mut s =
+        String::from("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>");
+    pulldown_cmark::html::push_html(&mut s, std::iter::once(Event::Text(title.into())));
+    s += &format!("</title>\n<style>{CSS}</style></head><body>\n");
+    pulldown_cmark::html::push_html(&mut s, events.into_iter());
+    s += "</body></html>\n";
+    Ok(s)
 }
 
 /// A number for a report table: four decimals in `[1e-3, 1e4)`, else three significant
@@ -185,19 +125,66 @@ pub fn number(v: f64) -> String {
 mod tests {
     use super::*;
 
-    #[test]
-    fn both_renderings_carry_the_content() {
-        let mut d = Document::new("T");
+    fn sample() -> Document {
+        let mut d = Document::new("T & co");
         d.h(1, "Results");
-        d.p("a `b` **c** <d>");
-        d.table(&["x", "y"], vec![vec!["1".into(), "2".into()]]);
-        let md = d.markdown();
-        assert!(md.contains("## Results") && md.contains("| 1 | 2 |"));
-        let html = d.html(Path::new(".")).unwrap();
-        assert!(
-            html.contains("<code>b</code>")
-                && html.contains("<b>c</b>")
-                && html.contains("&lt;d&gt;")
+        d.p("a `b` **c** *d* <e> & f");
+        d.list(vec!["one".into(), "`two`".into()]);
+        d.table(
+            &["x", "y"],
+            vec![
+                vec!["1".into(), "2".into()],
+                vec!["|τ|/τ_max ≤ 1".into(), "**no**".into()],
+            ],
         );
+        d.figure("fig01", "Fig. 1: one.");
+        d.p("between");
+        d.table(&["z"], vec![vec!["3".into()]]);
+        d.figure("fig02", "Fig. 2: two.");
+        d
+    }
+
+    #[test]
+    fn the_markdown_is_the_text_of_the_report() {
+        let md = sample().markdown().to_string();
+        assert!(md.starts_with("# T & co\n\n## Results\n\n"));
+        assert!(md.contains("| x | y |\n|---|---|\n| 1 | 2 |\n"));
+        assert!(md.contains("| \\|τ\\|/τ_max ≤ 1 | **no** |\n"));
+        assert!(md.contains("![Fig. 1: one.](fig01.png)\n\n*Fig. 1: one.*\n"));
+    }
+
+    #[test]
+    fn the_html_has_every_table_and_figure_and_nothing_outside() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("fig01.png"), b"\x89PNG one").unwrap();
+        std::fs::write(dir.path().join("fig02.png"), b"\x89PNG two").unwrap();
+        let html = sample().html(dir.path()).unwrap();
+        assert!(html.starts_with("<!DOCTYPE html>"));
+        assert!(html.contains("<title>T &amp; co</title>"));
+        assert!(html.contains("<h1>T &amp; co</h1>") && html.contains("<h2>Results</h2>"));
+        assert_eq!(html.matches("<table>").count(), 2);
+        // The escaped pipe stays in its cell: two cells in every row.
+        assert!(html.contains("<td>|τ|/τ_max ≤ 1</td><td><strong>no</strong></td>"));
+        assert_eq!(html.matches("<img ").count(), 2);
+        let b64 = base64::engine::general_purpose::STANDARD;
+        for (name, bytes) in [("one", &b"\x89PNG one"[..]), ("two", b"\x89PNG two")] {
+            let src = format!("src=\"data:image/png;base64,{}\"", b64.encode(bytes));
+            assert!(html.contains(&src), "{name}");
+        }
+        assert!(html.contains("<em>Fig. 2: two.</em>"));
+        assert!(html.contains("<code>b</code>") && html.contains("<strong>c</strong>"));
+        assert!(html.contains("<em>d</em>") && html.contains("&lt;e&gt; &amp; f"));
+        assert!(html.contains("<li><code>two</code></li>"));
+        // Self-contained: no reference to another file or address.
+        for attr in ["src=", "href="] {
+            for at in html.match_indices(attr) {
+                let rest = &html[at.0 + attr.len() + 1..];
+                assert!(rest.starts_with("data:"), "{}", &rest[..40.min(rest.len())]);
+            }
+        }
+        assert!(!html.contains("fig01.png"));
+        // A missing figure is an error, not a broken page.
+        std::fs::remove_file(dir.path().join("fig02.png")).unwrap();
+        assert!(sample().html(dir.path()).is_err());
     }
 }
