@@ -14,20 +14,24 @@
 //! - non-finite points (NaN, ±inf) are skipped;
 //! - on a logarithmic axis, points with a non-positive coordinate on that
 //!   axis are skipped; if no point is left the axis falls back to linear;
+//! - a log axis shows the top 250 decades of its data at most, a linear one
+//!   values up to ±f64::MAX / 2: points beyond are skipped;
 //! - axis ranges come from the data with a small margin; degenerate ranges
 //!   (constant values, a single point, no data) are widened;
 //! - series longer than [`DOWNSAMPLE_THRESHOLD`] points are reduced to at most
 //!   [`DOWNSAMPLE_TARGET`] points by min/max decimation (see [`downsample`]),
 //!   so peaks survive and SVGs stay small.
 
-use std::io::Write as _;
-use std::ops::Range;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::OnceLock;
 
-use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
+use crate::output::write_atomic;
+use image::ImageEncoder as _;
+use plotters::chart::SeriesAnno;
+use plotters::coord::combinators::{BindKeyPoints, IntoLogRange, LogCoord, WithKeyPoints};
+use plotters::coord::ranged1d::{BoldPoints, LightPoints, Ranged, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::{Drawable, PointCollection};
 use plotters::prelude::*;
@@ -52,7 +56,8 @@ pub enum Style {
     /// Solid line.
     #[default]
     Line,
-    /// Dashed line. A first series named "reference"/"desired" is drawn black.
+    /// Dashed line. A series named "reference"/"desired" (a reference) is drawn black,
+    /// on top of the others.
     Dashed,
     /// Markers only.
     Markers,
@@ -101,7 +106,7 @@ impl Series {
         Self::new(name, points, Style::LineMarkers)
     }
 
-    /// A black dashed series named "reference" (put it first in the panel).
+    /// A black dashed series named "reference", drawn on top of the others.
     pub fn reference(points: Vec<(f64, f64)>) -> Self {
         Self::new("reference", points, Style::Dashed)
     }
@@ -150,7 +155,11 @@ pub struct Panel {
     pub log_x: bool,
     /// Logarithmic y axis.
     pub log_y: bool,
-    /// The series, drawn in order (later on top).
+    /// Equal aspect: a data unit spans as many pixels on both axes (a path in a plane
+    /// keeps its shape); one axis's range is widened to fit. Linear axes only.
+    pub equal_aspect: bool,
+    /// The series, drawn in order (later on top), references last; the legend lists them
+    /// in this order.
     pub series: Vec<Series>,
 }
 
@@ -179,6 +188,12 @@ impl Panel {
     pub fn with_log(mut self, log_x: bool, log_y: bool) -> Self {
         self.log_x = log_x;
         self.log_y = log_y;
+        self
+    }
+
+    /// Gives the panel an equal aspect (builder style).
+    pub fn with_equal_aspect(mut self) -> Self {
+        self.equal_aspect = true;
         self
     }
 
@@ -306,8 +321,8 @@ pub enum PlotError {
     },
 }
 
-/// Writes `<stem>.png` and `<stem>.svg`, each atomically (write to a
-/// temporary file in the same directory, then rename), returns the two paths.
+/// Writes `<stem>.png` and `<stem>.svg`, each atomically (with
+/// [`write_atomic`]), returns the two paths.
 ///
 /// The extensions are appended to `stem` (`out/fig.v2` gives `out/fig.v2.png`).
 /// Missing parent directories are created.
@@ -320,30 +335,22 @@ pub fn render(fig: &Figure, stem: &Path) -> Result<[PathBuf; 2], PlotError> {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    std::fs::create_dir_all(&dir).map_err(|source| PlotError::Io {
-        path: dir.clone(),
-        source,
-    })?;
     let with_ext = |ext: &str| {
         let mut name = file_name.to_os_string();
         name.push(ext);
         dir.join(name)
     };
-    let png_path = with_ext(".png");
-    let svg_path = with_ext(".svg");
-
+    let write = |path: PathBuf, bytes: &[u8]| {
+        write_atomic(&path, bytes).map_err(|source| PlotError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        Ok::<_, PlotError>(path)
+    };
     // SVG first: it is cheap and validates the drawing.
-    let svg = draw_svg(&prepared)?;
-    let svg_tmp = temp_path(&dir, file_name, "svg");
-    let written = write_file_synced(&svg_tmp, svg.as_bytes());
-    commit(&svg_tmp, &svg_path, written)?;
-
-    // plotters' bitmap encoder picks the format from the extension: keep `.png`.
-    let png_tmp = temp_path(&dir, file_name, "png");
-    let written = draw_png(&prepared, &png_tmp).and_then(|()| sync_file(&png_tmp));
-    commit(&png_tmp, &png_path, written)?;
-
-    Ok([png_path, svg_path])
+    let svg = write(with_ext(".svg"), draw_svg(&prepared)?.as_bytes())?;
+    let png = write(with_ext(".png"), &draw_png(&prepared)?)?;
+    Ok([png, svg])
 }
 
 /// The SVG text only (for inlining in HTML), same drawing as [`render`].
@@ -412,50 +419,11 @@ fn ensure_fonts() -> Result<(), PlotError> {
     }
 }
 
-fn temp_path(dir: &Path, file_name: &std::ffi::OsStr, ext: &str) -> PathBuf {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    dir.join(format!(
-        ".{}.{}-{}.tmp.{ext}",
-        file_name.to_string_lossy(),
-        std::process::id(),
-        n
-    ))
-}
-
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> PlotError + '_ {
-    move |source| PlotError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
-fn write_file_synced(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
-    let mut f = std::fs::File::create(path).map_err(io_err(path))?;
-    f.write_all(bytes).map_err(io_err(path))?;
-    f.sync_all().map_err(io_err(path))
-}
-
-fn sync_file(path: &Path) -> Result<(), PlotError> {
-    std::fs::File::open(path)
-        .and_then(|f| f.sync_all())
-        .map_err(io_err(path))
-}
-
-/// Renames `tmp` to `dest` if `written` succeeded; removes `tmp` otherwise.
-fn commit(tmp: &Path, dest: &Path, written: Result<(), PlotError>) -> Result<(), PlotError> {
-    let result = written.and_then(|()| std::fs::rename(tmp, dest).map_err(io_err(dest)));
-    if result.is_err() {
-        let _ = std::fs::remove_file(tmp);
-    }
-    result
-}
-
 // ---------------------------------------------------------------------------
 // Data preparation (shared by both backends).
 
 /// Okabe-Ito palette (colour-blind friendly), black excluded: it is reserved
-/// for the reference series. Yellow is darkened for contrast on white.
+/// for references. Yellow is darkened for contrast on white.
 const PALETTE: [RGBColor; 7] = [
     RGBColor(0, 114, 178),   // blue
     RGBColor(213, 94, 0),    // vermillion
@@ -502,6 +470,8 @@ struct PreparedPanel<'a> {
 
 struct PreparedSeries<'a> {
     series: &'a Series,
+    /// Drawn black, after the other series.
+    reference: bool,
     label: Option<String>,
     color: RGBColor,
     points: Vec<(f64, f64)>,
@@ -527,9 +497,20 @@ fn prepare(fig: &Figure) -> Result<PreparedFigure<'_>, PlotError> {
     })
 }
 
-fn usable(v: f64, log: bool) -> bool {
-    v.is_finite() && (!log || v > 0.0)
+/// Whether `v` can be shown on an axis whose values start at `floor`: linear axes stop at
+/// ±f64::MAX / 2 (plotters' tick search never ends on an infinite span), log axes at
+/// `floor` (plotters' log coordinate needs a finite ratio of its ends).
+fn usable(v: f64, log: bool, floor: f64) -> bool {
+    if log {
+        v > 0.0 && v >= floor && v.is_finite()
+    } else {
+        v.abs() <= f64::MAX / 2.0
+    }
 }
+
+/// Log axes show at most this many decades, the top ones: with the margins, the ratio of
+/// the axis's ends stays a finite f64.
+const LOG_DECADES: i32 = 250;
 
 fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
     let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
@@ -542,6 +523,16 @@ fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
     // Fall back to linear when a log axis has nothing positive to show.
     let log_x = panel.log_x && any(&|p| p.0 > 0.0);
     let log_y = panel.log_y && any(&|p| p.1 > 0.0);
+    let floor = |log: bool, f: fn(&(f64, f64)) -> f64| {
+        let points = panel.series.iter().flat_map(|s| &s.points);
+        let top = points.filter(|p| finite(p)).map(f).fold(0.0, f64::max);
+        if log {
+            top * 10f64.powi(-LOG_DECADES)
+        } else {
+            0.0
+        }
+    };
+    let (floor_x, floor_y) = (floor(log_x, |p| p.0), floor(log_y, |p| p.1));
 
     let mut bounds = Bounds::default();
     let mut series = Vec::with_capacity(panel.series.len());
@@ -556,7 +547,7 @@ fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
             .points
             .iter()
             .copied()
-            .filter(|&(x, y)| usable(x, log_x) && usable(y, log_y))
+            .filter(|&(x, y)| usable(x, log_x, floor_x) && usable(y, log_y, floor_y))
             .collect();
         for &(x, y) in &kept {
             bounds.add(x, y);
@@ -566,7 +557,8 @@ fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
         } else {
             kept
         };
-        let color = if i == 0 && s.is_reference() {
+        let reference = s.is_reference();
+        let color = if reference {
             BLACK
         } else {
             let c = PALETTE[colour_index % PALETTE.len()];
@@ -583,6 +575,7 @@ fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
         });
         series.push(PreparedSeries {
             series: s,
+            reference,
             label,
             color,
             points,
@@ -688,342 +681,163 @@ fn legend_position(series: &[PreparedSeries<'_>], x: &Axis, y: &Axis) -> SeriesL
 }
 
 // ---------------------------------------------------------------------------
-// Axis: a linear or log10 coordinate with our own ticks and labels.
+// Axes: plotters' linear and log coordinates (`RangedCoordf64`, `LogCoord`), its
+// tick positions and its label formatter hooks; the ranges and label texts are ours.
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Axis {
-    /// Range ends in the transformed space (log10 of the values for log axes).
+    /// Range ends, in data values (both positive on log axes).
     lo: f64,
     hi: f64,
     log: bool,
-    /// Number of labelled ticks requested from the mesh.
+    /// Number of labelled ticks asked of plotters.
     n: usize,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum TickFormat {
-    /// Fixed-point with the given decimals.
-    Fixed(usize),
-    /// Scientific with the given mantissa decimals.
-    Sci(usize),
-    /// Powers of ten (log axes): plain decimals when all are in 1e-3..=1e4,
-    /// otherwise all as `1eK`.
-    Decade { plain: bool },
-    /// Up to 3 significant digits (1-2-5 ticks on log axes).
-    Significant,
-}
-
 impl Axis {
+    /// The range of `data`, widened by `margin` of its span (of its decades on log axes).
+    /// plotters takes a range as given (and maps a zero-width one to a single pixel), so
+    /// a degenerate range is widened here: by half a decade on log axes, by 10 % of the
+    /// value (±1 around zero) on linear ones. Linear ranges stay within ±f64::MAX / 2
+    /// (see [`usable`]).
     fn from_data(data: Option<(f64, f64)>, log: bool, margin: f64, n: usize) -> Self {
-        let (lo, hi) = match (data, log) {
-            (None, false) => (0.0, 1.0),
-            (None, true) => (0.0, 1.0), // 1..10
-            (Some((a, b)), false) => padded(a, b, margin, false),
-            (Some((a, b)), true) => padded(a.log10(), b.log10(), margin, true),
+        let (a, b) = match data {
+            None => (0.0, 1.0), // 1..10 on log axes
+            Some((a, b)) if log => (a.log10(), b.log10()),
+            Some(ab) => ab,
+        };
+        let scale = a.abs().max(b.abs());
+        let half_span = b / 2.0 - a / 2.0; // no overflow
+        let (lo, hi) = if half_span > 1e-12 * scale && half_span > 0.0 {
+            let m = half_span * (2.0 * margin);
+            (a - m, b + m)
+        } else {
+            let c = a / 2.0 + b / 2.0;
+            let d = match (log, c == 0.0) {
+                (true, _) => 0.5,
+                (false, true) => 1.0,
+                (false, false) => c.abs() * 0.1,
+            };
+            (c - d, c + d)
+        };
+        let (lo, hi) = if log {
+            // Subnormal ends are fine, zero and infinity are not.
+            let tiny = f64::from_bits(1);
+            (
+                10f64.powf(lo).clamp(tiny, f64::MAX),
+                10f64.powf(hi).clamp(tiny, f64::MAX),
+            )
+        } else {
+            let max = f64::MAX / 2.0;
+            (lo.clamp(-max, max), hi.clamp(-max, max))
         };
         Self { lo, hi, log, n }
     }
 
-    fn forward(&self, v: f64) -> f64 {
-        if self.log {
-            v.log10()
-        } else {
-            v
-        }
-    }
-
-    fn inverse(&self, t: f64) -> f64 {
-        if self.log {
-            10f64.powf(t)
-        } else {
-            t
-        }
-    }
-
     /// Position of `v` in `[0, 1]` over the axis range (halved to avoid overflow).
     fn unit(&self, v: f64) -> f64 {
-        let t = self.forward(v);
-        (t / 2.0 - self.lo / 2.0) / (self.hi / 2.0 - self.lo / 2.0)
+        let f = |v: f64| if self.log { v.log10() } else { v };
+        let (t, lo, hi) = (f(v), f(self.lo), f(self.hi));
+        (t / 2.0 - lo / 2.0) / (hi / 2.0 - lo / 2.0)
     }
 
-    /// Labelled ticks for at most `n` labels, and how to format them.
-    fn ticks(&self, n: usize) -> (Vec<f64>, TickFormat) {
-        if !self.log {
-            return linear_ticks(self.lo, self.hi, n);
-        }
-        let (a, b) = (self.lo, self.hi);
-        if b - a < 1.0 {
-            // Less than a decade: nice linear ticks on the values.
-            let (lo, hi) = (self.inverse(a), self.inverse(b));
-            let (t, _) = linear_ticks(lo, hi, n);
-            let t = t.into_iter().filter(|v| *v > 0.0).collect();
-            return (t, TickFormat::Significant);
-        }
-        let (k0, k1) = (a.ceil(), b.floor());
-        let decades = (k1 - k0 + 1.0).max(0.0) as usize;
-        if decades <= 2 {
-            // 1-2-5 ticks.
-            let mut t = Vec::new();
-            let mut k = k0 - 1.0;
-            while k <= k1 {
-                for m in [1.0, 2.0, 5.0] {
-                    let v = m * 10f64.powf(k);
-                    let e = v.log10();
-                    if e >= a && e <= b {
-                        t.push(v);
-                    }
-                }
-                k += 1.0;
-            }
-            if t.len() <= n.max(2) {
-                return (t, TickFormat::Significant);
-            }
-        }
-        // Every `stride`-th decade, aligned on multiples of the stride.
-        let n = n.max(1) as f64;
-        let mut stride = 1.0;
-        for s in [1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 25.0, 50.0, 100.0, 200.0] {
-            stride = s;
-            if (k1 / s).floor() - (k0 / s).ceil() + 1.0 <= n {
-                break;
-            }
-        }
-        let (j0, j1) = ((k0 / stride).ceil(), (k1 / stride).floor());
-        let exps: Vec<f64> = (0..(j1 - j0 + 1.0).max(0.0) as usize)
-            .map(|i| (j0 + i as f64) * stride)
-            .collect();
-        let plain = exps.iter().all(|k| (-3.0..=4.0).contains(k));
-        let t = exps
-            .into_iter()
-            .map(|k| 10f64.powf(k))
-            .filter(|v| v.is_finite() && *v > 0.0)
-            .collect();
-        (t, TickFormat::Decade { plain })
+    fn linear(&self) -> RangedCoordf64 {
+        (self.lo..self.hi).into()
     }
 
-    /// Unlabelled minor grid lines (log axes only).
-    fn minor_ticks(&self, n: usize) -> Vec<f64> {
-        if !self.log || self.hi - self.lo < 1.0 {
-            return Vec::new();
+    /// plotters' log coordinate with its own ticks, except on less than about a decade,
+    /// where it finds at most one (a power of ten) and an axis would have no scale: there
+    /// the labelled ticks are plotters' linear ones over the same values.
+    fn log_coord(&self) -> WithKeyPoints<LogCoord<f64>> {
+        let coord: LogCoord<f64> = (self.lo..self.hi).log_scale().into();
+        let mut bold = coord.key_points(BoldPoints(self.n));
+        if bold.len() < 2 {
+            bold = self.linear().key_points(BoldPoints(self.n));
+            bold.retain(|v| *v > 0.0);
         }
-        let (major, _) = self.ticks(n);
-        let (k0, k1) = ((self.lo.floor()), (self.hi.ceil()));
-        let decades = (k1 - k0) as usize;
-        let mut out = Vec::new();
-        let mut push = |v: f64| {
-            let e = v.log10();
-            if v > 0.0 && e >= self.lo && e <= self.hi && !major.iter().any(|t| close(*t, v)) {
-                out.push(v);
-            }
-        };
-        if decades > 100 {
-            // Too many to draw.
-        } else if decades > 12 {
-            // Unlabelled decades only.
-            for i in 0..=decades {
-                push(10f64.powf(k0 + i as f64));
-            }
-        } else {
-            for i in 0..decades {
-                let base = 10f64.powf(k0 + i as f64);
-                for m in 1..10 {
-                    push(f64::from(m) * base);
-                }
-            }
-        }
-        out
-    }
-
-    fn format_tick(&self, v: f64) -> String {
-        let (_, format) = self.ticks(self.n);
-        format_value(v, format)
+        let mut light = coord.key_points(LightPoints::new(self.n, self.n * LIGHT_LINES));
+        light.dedup_by(|a, b| close(*a, *b));
+        (self.lo..self.hi)
+            .log_scale()
+            .with_key_points(bold)
+            .with_light_points(light)
     }
 }
+
+/// Light grid lines per labelled tick on log axes (none on linear ones).
+const LIGHT_LINES: usize = 10;
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
 }
 
-/// Widens `[a, b]` by `margin` of its span. A degenerate range is widened
-/// around its centre: by half a decade on log axes (`a`, `b` are log10
-/// values), by 10 % of the value (or ±1 around zero) on linear axes.
-/// Linear ranges are clamped to finite values.
-fn padded(a: f64, b: f64, margin: f64, log: bool) -> (f64, f64) {
-    let (a, b) = (a.min(b), a.max(b));
-    let scale = a.abs().max(b.abs());
-    let half_span = b / 2.0 - a / 2.0; // no overflow
-    let (lo, hi) = if half_span > 1e-12 * scale && half_span > 0.0 {
-        let m = half_span * (2.0 * margin);
-        (a - m, b + m)
+/// The labels of an axis's `ticks`, all in one form, for plotters' label formatter
+/// hooks. plotters' own labels do not fit a report: on a log axis they are `{:?}` of the
+/// value (`1e-5`, `0.0001`, `100.0` side by side), on a linear one at most five decimals
+/// whatever the step (`0.00000` for steps of 1e-6, `20000000.0` for 2e7).
+///
+/// Powers of ten on a log axis read `0.001` … `10000`, or all `1eK` past that; other
+/// ticks get the decimals of their step, in scientific form when the largest is below
+/// 1e-4 or from 1e6 on.
+fn tick_labels(ticks: &[f64], log: bool) -> impl Fn(&f64) -> String {
+    let exponent = |v: f64| (v.abs().log10() + 1e-9).floor();
+    let scale = ticks.iter().fold(0.0_f64, |m, t| m.max(t.abs()));
+    let step = ticks
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(scale, f64::min);
+    let step = if step > 0.0 && step.is_finite() {
+        step
     } else {
-        let c = a / 2.0 + b / 2.0;
-        let d = match (log, c == 0.0) {
-            (true, _) => 0.5,
-            (false, true) => 1.0,
-            (false, false) => c.abs() * 0.1,
-        };
-        (c - d, c + d)
+        1.0
     };
-    (lo.max(-f64::MAX), hi.min(f64::MAX))
-}
-
-/// Nice 1-2-5 ticks: at most `n` (when possible) inside `[lo, hi]`.
-fn linear_ticks(lo: f64, hi: f64, n: usize) -> (Vec<f64>, TickFormat) {
-    let scale = lo.abs().max(hi.abs());
-    if n == 0 || hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) || !scale.is_finite() {
-        return (Vec::new(), TickFormat::Fixed(0));
-    }
-    let span = hi / 2.0 - lo / 2.0; // half span
-    let raw = span * 2.0 / n as f64;
-    let e0 = raw.log10().floor();
-    for e in [e0 - 1.0, e0, e0 + 1.0, e0 + 2.0] {
-        for m in [1.0, 2.0, 5.0] {
-            let step = m * 10f64.powf(e);
-            if !step.is_finite() || step <= 0.0 {
-                continue;
-            }
-            let k0 = (lo / step).ceil();
-            let k1 = (hi / step).floor();
-            let count = k1 - k0 + 1.0;
-            if count >= 1.0 && count <= n as f64 {
-                let ticks = (0..count as usize)
-                    .map(|i| {
-                        // k * m / 10^-e is exact-rounded for short decimals.
-                        let km = (k0 + i as f64) * m;
-                        let v = if e < 0.0 {
-                            km / 10f64.powf(-e)
-                        } else {
-                            km * 10f64.powf(e)
-                        };
-                        if v.abs() < step * 1e-9 {
-                            0.0
-                        } else {
-                            v
-                        }
-                    })
-                    .filter(|v| v.is_finite())
-                    .collect();
-                return (ticks, tick_format(scale, step));
-            }
-        }
-    }
-    (vec![lo, hi], TickFormat::Sci(3))
-}
-
-fn tick_format(scale: f64, step: f64) -> TickFormat {
-    let step_exp = step.log10().floor();
-    if !(1e-4..1e6).contains(&scale) && scale != 0.0 {
-        let scale_exp = scale.log10().floor();
-        let d = (scale_exp - step_exp).clamp(0.0, 6.0) as usize;
-        TickFormat::Sci(d)
-    } else {
-        TickFormat::Fixed((-step_exp).clamp(0.0, 10.0) as usize)
-    }
-}
-
-fn format_value(v: f64, format: TickFormat) -> String {
-    if !v.is_finite() {
-        return String::new();
-    }
-    match format {
-        TickFormat::Fixed(d) => {
-            let s = format!("{v:.d$}");
-            // Avoid "-0.0".
-            if s.trim_start_matches('-')
-                .chars()
-                .all(|c| c == '0' || c == '.')
-            {
-                s.trim_start_matches('-').to_string()
-            } else {
-                s
-            }
-        }
-        TickFormat::Sci(d) => {
-            if v == 0.0 {
-                "0".to_string()
-            } else {
-                format!("{v:.d$e}")
-            }
-        }
-        TickFormat::Decade { plain } => {
-            let k = v.log10().round();
+    let decades = log
+        && ticks
+            .iter()
+            .all(|t| (t.log10() - t.log10().round()).abs() < 1e-9);
+    let plain = ticks.iter().all(|t| (1e-3..=1e4).contains(t));
+    let sci = scale != 0.0 && !(1e-4..1e6).contains(&scale);
+    let fixed = (-exponent(step)).clamp(0.0, 10.0) as usize;
+    let mantissa = (exponent(scale) - exponent(step)).clamp(0.0, 6.0) as usize;
+    move |&v| {
+        if !v.is_finite() {
+            String::new()
+        } else if decades {
+            let k = v.log10().round() as i32;
             if plain {
-                format_value(v, TickFormat::Fixed((-k).max(0.0) as usize))
+                format!("{v:.*}", (-k).max(0) as usize)
             } else {
-                format!("1e{}", k as i32)
+                format!("1e{k}")
             }
-        }
-        TickFormat::Significant => {
-            if v == 0.0 {
-                return "0".to_string();
-            }
-            let e = v.abs().log10().floor();
-            if (-4.0..6.0).contains(&e) {
-                let d = (2.0 - e).clamp(0.0, 10.0) as usize;
-                let s = format!("{v:.d$}");
-                if s.contains('.') {
-                    s.trim_end_matches('0').trim_end_matches('.').to_string()
-                } else {
-                    s
-                }
+        } else if v.abs() < step * 1e-9 {
+            // Zero, or a rounding residue of it ("-0.0").
+            if sci {
+                "0".into()
             } else {
-                let s = format!("{v:.2e}");
-                // Trim the mantissa's trailing zeros: "2.00e-7" -> "2e-7".
-                match s.split_once('e') {
-                    Some((m, x)) if m.contains('.') => {
-                        format!("{}e{x}", m.trim_end_matches('0').trim_end_matches('.'))
-                    }
-                    _ => s,
-                }
+                format!("{:.fixed$}", 0.0)
             }
+        } else if sci {
+            format!("{v:.mantissa$e}")
+        } else {
+            format!("{v:.fixed$}")
         }
     }
 }
 
-impl Ranged for Axis {
-    type FormatOption = NoDefaultFormatting;
-    type ValueType = f64;
-
-    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
-        let u = self.unit(*value);
-        let px = f64::from(limit.0) + u * (f64::from(limit.1) - f64::from(limit.0));
-        if px.is_finite() {
-            // Keep far-away points representable without overflow downstream.
-            px.round().clamp(-100_000.0, 100_000.0) as i32
+/// Widens one of two linear ranges about its centre so that a data unit spans as many
+/// pixels on both axes of a `plot` of that many pixels (plotters has no aspect option).
+fn equal_aspect(x: (f64, f64), y: (f64, f64), plot: (u32, u32)) -> ((f64, f64), (f64, f64)) {
+    let (w, h) = (f64::from(plot.0.max(1)), f64::from(plot.1.max(1)));
+    let per_pixel = ((x.1 - x.0) / w).max((y.1 - y.0) / h);
+    let widen = |(lo, hi): (f64, f64), pixels: f64| {
+        let (c, half) = (lo / 2.0 + hi / 2.0, per_pixel * pixels / 2.0);
+        if half > (hi - lo) / 2.0 {
+            (c - half, c + half)
         } else {
-            limit.0
+            (lo, hi)
         }
-    }
-
-    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
-        let bold = hint.bold_points();
-        if hint.weight().allow_light_points() && hint.max_num_points() > bold {
-            self.minor_ticks(bold)
-        } else {
-            self.ticks(hint.max_num_points()).0
-        }
-    }
-
-    fn range(&self) -> Range<f64> {
-        let finite = |v: f64| {
-            if self.log {
-                v.clamp(f64::from_bits(1), f64::MAX)
-            } else {
-                v.clamp(-f64::MAX, f64::MAX)
-            }
-        };
-        finite(self.inverse(self.lo))..finite(self.inverse(self.hi))
-    }
-}
-
-impl ValueFormatter<f64> for Axis {
-    fn format(value: &f64) -> String {
-        format_value(*value, TickFormat::Significant)
-    }
-
-    fn format_ext(&self, value: &f64) -> String {
-        self.format_tick(*value)
-    }
+    };
+    (widen(x, w), widen(y, h))
 }
 
 // ---------------------------------------------------------------------------
@@ -1050,28 +864,38 @@ fn draw_svg(prepared: &PreparedFigure<'_>) -> Result<String, PlotError> {
         let mut svg = String::new();
         {
             let root = SVGBackend::with_string(&mut svg, prepared.size).into_drawing_area();
-            draw_figure(&root, prepared)?;
+            draw_figure(&root, prepared, false)?;
             root.present().map_err(draw_err)?;
         }
         Ok(svg)
     })
 }
 
-fn draw_png(prepared: &PreparedFigure<'_>, path: &Path) -> Result<(), PlotError> {
+/// The PNG bytes: drawn into an RGB buffer, encoded with plotters' own encoder (`image`).
+fn draw_png(prepared: &PreparedFigure<'_>) -> Result<Vec<u8>, PlotError> {
+    let (w, h) = prepared.size;
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
     guarded(|| {
-        let root = BitMapBackend::new(path, prepared.size).into_drawing_area();
-        draw_figure(&root, prepared)?;
+        let root = BitMapBackend::with_buffer(&mut rgb, prepared.size).into_drawing_area();
+        draw_figure(&root, prepared, true)?;
         root.present().map_err(draw_err)
-    })
+    })?;
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(&rgb, w, h, image::ColorType::Rgb8)
+        .map_err(draw_err)?;
+    Ok(png)
 }
 
 fn font(size: f64) -> FontDesc<'static> {
     FontDesc::new(FontFamily::SansSerif, size, FontStyle::Normal)
 }
 
+/// Draws the figure; `bitmap`: for plotters' bitmap backend (see [`draw_line`]).
 fn draw_figure<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     prepared: &PreparedFigure<'_>,
+    bitmap: bool,
 ) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(draw_err)?;
     let title_h = title_height(&prepared.fig.title);
@@ -1094,7 +918,7 @@ fn draw_figure<DB: DrawingBackend>(
     let (columns, rows) = prepared.grid;
     let areas = body.split_evenly((rows, columns));
     for (panel, area) in prepared.panels.iter().zip(areas.iter()) {
-        draw_panel(area, panel)?;
+        draw_panel(area, panel, bitmap)?;
     }
     Ok(())
 }
@@ -1102,51 +926,118 @@ fn draw_figure<DB: DrawingBackend>(
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &PreparedPanel<'_>,
+    bitmap: bool,
 ) -> Result<(), PlotError> {
     let panel = p.panel;
+    // Margins and caption before the chart (as plotters' ChartBuilder would lay them), so
+    // that the plotting area's size is known before the axes are: an equal aspect needs it.
+    let area = area.margin(10, 10, 10, 18);
+    let area = if panel.title.trim().is_empty() {
+        area
+    } else {
+        area.titled(panel.title.trim(), font(CAPTION_FONT_SIZE))
+            .map_err(draw_err)?
+    };
+    let (mut x, mut y) = (p.x, p.y);
+    if panel.equal_aspect && !x.log && !y.log {
+        let (w, h) = area.dim_in_pixel();
+        let x_area = x_label_area(panel);
+        let mut y_area = y_label_area(panel, &y.linear(), &y)?;
+        // The y labels' width depends on the range it sets: a few rounds settle it.
+        for _ in 0..3 {
+            let plot = (w.saturating_sub(y_area), h.saturating_sub(x_area));
+            let (xr, yr) = equal_aspect((p.x.lo, p.x.hi), (p.y.lo, p.y.hi), plot);
+            (x.lo, x.hi, y.lo, y.hi) = (xr.0, xr.1, yr.0, yr.1);
+            let next = y_label_area(panel, &y.linear(), &y)?;
+            if next == y_area {
+                break;
+            }
+            y_area = next;
+        }
+    }
+    match (x.log, y.log) {
+        (false, false) => draw_chart(&area, p, (&x, x.linear()), (&y, y.linear()), bitmap),
+        (false, true) => draw_chart(&area, p, (&x, x.linear()), (&y, y.log_coord()), bitmap),
+        (true, false) => draw_chart(&area, p, (&x, x.log_coord()), (&y, y.linear()), bitmap),
+        (true, true) => draw_chart(&area, p, (&x, x.log_coord()), (&y, y.log_coord()), bitmap),
+    }
+}
+
+/// Height of the x label area: tick labels and the axis description.
+fn x_label_area(panel: &Panel) -> u32 {
+    24 + if panel.x_label.trim().is_empty() {
+        0
+    } else {
+        22
+    }
+}
+
+/// Width of the y label area: the widest tick label and the axis description.
+fn y_label_area<R: Ranged<ValueType = f64>>(
+    panel: &Panel,
+    coord: &R,
+    axis: &Axis,
+) -> Result<u32, PlotError> {
+    let ticks = coord.key_points(BoldPoints(axis.n));
+    let label = tick_labels(&ticks, axis.log);
+    let mut width = 0;
+    for t in &ticks {
+        width = width.max(
+            font(TICK_FONT_SIZE)
+                .box_size(&label(t))
+                .map_err(draw_err)?
+                .0,
+        );
+    }
+    let desc = if panel.y_label.trim().is_empty() {
+        0
+    } else {
+        24
+    };
+    Ok(width.max(10) + 14 + desc)
+}
+
+fn draw_chart<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    p: &PreparedPanel<'_>,
+    (x, x_coord): (&Axis, X),
+    (y, y_coord): (&Axis, Y),
+    bitmap: bool,
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let panel = p.panel;
+    let x_label = tick_labels(&x_coord.key_points(BoldPoints(x.n)), x.log);
+    let y_label = tick_labels(&y_coord.key_points(BoldPoints(y.n)), y.log);
+    let y_area = y_label_area(panel, &y_coord, y)?;
+    let mut chart = ChartBuilder::on(area)
+        .x_label_area_size(x_label_area(panel))
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x_coord, y_coord)
+        .map_err(draw_err)?;
+
     let tick_font = font(TICK_FONT_SIZE);
-    let desc_font = font(DESC_FONT_SIZE);
-
-    // Size the label areas from the actual tick labels.
-    let (y_ticks, y_fmt) = p.y.ticks(p.y.n);
-    let mut y_label_w = 0;
-    for t in &y_ticks {
-        let (w, _) = tick_font
-            .box_size(&format_value(*t, y_fmt))
-            .map_err(draw_err)?;
-        y_label_w = y_label_w.max(w);
-    }
-    let has_x_desc = !panel.x_label.trim().is_empty();
-    let has_y_desc = !panel.y_label.trim().is_empty();
-    let x_area = 24 + if has_x_desc { 22 } else { 0 };
-    let y_area = y_label_w.max(10) + 14 + if has_y_desc { 24 } else { 0 };
-
-    let mut builder = ChartBuilder::on(area);
-    builder
-        .margin(10)
-        .margin_right(18)
-        .x_label_area_size(x_area)
-        .y_label_area_size(y_area);
-    if !panel.title.trim().is_empty() {
-        builder.caption(panel.title.trim(), font(CAPTION_FONT_SIZE));
-    }
-    let mut chart = builder.build_cartesian_2d(p.x, p.y).map_err(draw_err)?;
-
     {
+        let light = |log: bool| if log { LIGHT_LINES } else { 0 };
         let mut mesh = chart.configure_mesh();
-        mesh.x_labels(p.x.n)
-            .y_labels(p.y.n)
-            .x_max_light_lines(if p.x.log { 10 } else { 0 })
-            .y_max_light_lines(if p.y.log { 10 } else { 0 })
+        mesh.x_labels(x.n)
+            .y_labels(y.n)
+            .x_label_formatter(&x_label)
+            .y_label_formatter(&y_label)
+            .x_max_light_lines(light(x.log))
+            .y_max_light_lines(light(y.log))
             .bold_line_style(BLACK.mix(0.12))
             .light_line_style(BLACK.mix(0.05))
             .axis_style(BLACK.mix(0.8))
             .label_style(tick_font.clone())
-            .axis_desc_style(desc_font);
-        if has_x_desc {
+            .axis_desc_style(font(DESC_FONT_SIZE));
+        if !panel.x_label.trim().is_empty() {
             mesh.x_desc(panel.x_label.trim());
         }
-        if has_y_desc {
+        if !panel.y_label.trim().is_empty() {
             mesh.y_desc(panel.y_label.trim());
         }
         mesh.draw().map_err(draw_err)?;
@@ -1164,8 +1055,14 @@ fn draw_panel<DB: DrawingBackend>(
             .map_err(draw_err)?;
     }
 
+    // References go on top of the series they are for, but keep their place in the
+    // legend: there they are entries without points, drawn after the rest.
     for s in &p.series {
-        draw_series(&mut chart, s)?;
+        let points: &[(f64, f64)] = if s.reference { &[] } else { &s.points };
+        draw_series(&mut chart, s, points, true, bitmap)?;
+    }
+    for s in p.series.iter().filter(|s| s.reference) {
+        draw_series(&mut chart, s, &s.points, false, bitmap)?;
     }
 
     if let Some(position) = &p.legend {
@@ -1183,20 +1080,24 @@ fn draw_panel<DB: DrawingBackend>(
     Ok(())
 }
 
-type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
-
-fn draw_series<'a, DB: DrawingBackend + 'a>(
-    chart: &mut Chart<'a, DB>,
+/// Draws `points` in the style of `s`, and its legend entry when `labelled`.
+fn draw_series<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     s: &PreparedSeries<'_>,
-) -> Result<(), PlotError> {
+    pts: &[(f64, f64)],
+    labelled: bool,
+    bitmap: bool,
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
     let line = s.color.stroke_width(LINE_WIDTH);
     let fill = s.color.filled();
-    let pts = &s.points;
     let (dash, gap) = (8, 5);
     let anno = match s.series.style {
-        Style::Line => chart
-            .draw_series(LineSeries::new(pts.iter().copied(), line))
-            .map_err(draw_err)?,
+        Style::Line => draw_line(chart, pts, line, bitmap)?,
         Style::Dashed => chart
             .draw_series(DashedLineSeries::new(pts.iter().copied(), dash, gap, line))
             .map_err(draw_err)?,
@@ -1204,9 +1105,7 @@ fn draw_series<'a, DB: DrawingBackend + 'a>(
             .draw_series(pts.iter().map(|&p| Circle::new(p, MARKER_RADIUS, fill)))
             .map_err(draw_err)?,
         Style::LineMarkers => {
-            chart
-                .draw_series(LineSeries::new(pts.iter().copied(), line))
-                .map_err(draw_err)?;
+            draw_line(chart, pts, line, bitmap)?;
             let every = pts.len().div_ceil(LINE_MARKERS).max(1);
             chart
                 .draw_series(
@@ -1217,7 +1116,7 @@ fn draw_series<'a, DB: DrawingBackend + 'a>(
                 .map_err(draw_err)?
         }
     };
-    if let Some(label) = &s.label {
+    if let (true, Some(label)) = (labelled, &s.label) {
         let glyph = LegendGlyph {
             at: (0, 0),
             style: s.series.style,
@@ -1228,6 +1127,32 @@ fn draw_series<'a, DB: DrawingBackend + 'a>(
             .legend(move |at| LegendGlyph { at, ..glyph });
     }
     Ok(())
+}
+
+/// A solid line through `pts`: one path in SVG, one path per segment in a bitmap.
+/// plotters' bitmap backend fills a thick path as one polygon whose inner corner at a
+/// hairpin turn (a jump there and back within a pixel or two) lies far away, so that
+/// spikes cross the whole figure (plotters-backend 0.3.7, `rasterizer::polygonize`).
+fn draw_line<'a, 'b, DB, X, Y>(
+    chart: &'b mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    pts: &[(f64, f64)],
+    line: ShapeStyle,
+    bitmap: bool,
+) -> Result<&'b mut SeriesAnno<'a, DB>, PlotError>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    if bitmap {
+        let segments = pts
+            .windows(2)
+            .map(|w| PathElement::new(vec![w[0], w[1]], line));
+        chart.draw_series(segments)
+    } else {
+        chart.draw_series(LineSeries::new(pts.iter().copied(), line))
+    }
+    .map_err(draw_err)
 }
 
 /// The legend sample of a series. Not generic over the backend, unlike
@@ -1539,33 +1464,196 @@ mod tests {
         assert!(svg.len() < 400_000, "{}", svg.len());
     }
 
+    fn labels(axis: &Axis) -> Vec<String> {
+        let ticks = if axis.log {
+            axis.log_coord().key_points(BoldPoints(axis.n))
+        } else {
+            axis.linear().key_points(BoldPoints(axis.n))
+        };
+        let label = tick_labels(&ticks, axis.log);
+        ticks.iter().map(label).collect()
+    }
+
     #[test]
-    fn ticks_and_labels() {
+    fn linear_ticks_and_labels() {
         let a = Axis::from_data(Some((0.0, 1.0)), false, 0.0, 6);
-        let (t, f) = a.ticks(6);
-        assert_eq!(t, vec![0.0, 0.2, 0.4, 0.6, 0.8, 1.0]);
-        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
-        assert_eq!(labels, ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
+        assert_eq!(labels(&a), ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
         let a = Axis::from_data(Some((-2e7, 3e7)), false, 0.0, 6);
-        let (t, f) = a.ticks(6);
-        assert_eq!(format_value(t[0], f), "-2e7");
-        let l = Axis::from_data(Some((1e-6, 1.0)), true, 0.0, 6);
-        let (t, f) = l.ticks(6);
-        assert_eq!(f, TickFormat::Decade { plain: false });
-        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
-        assert_eq!(labels, ["1e-6", "1e-4", "1e-2", "1e0"]);
-        let l = Axis::from_data(Some((1e-3, 1e2)), true, 0.0, 6);
-        let (t, f) = l.ticks(6);
-        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
-        assert_eq!(labels, ["0.001", "0.01", "0.1", "1", "10", "100"]);
-        assert!(!l.minor_ticks(6).is_empty());
-        let l = Axis::from_data(Some((1.0, 30.0)), true, 0.0, 6);
-        let (t, f) = l.ticks(6);
-        let labels: Vec<_> = t.iter().map(|v| format_value(*v, f)).collect();
-        assert_eq!(labels, ["1", "2", "5", "10", "20"]);
-        // Mapping is clamped and NaN-safe.
-        assert_eq!(a.map(&f64::NAN, (0, 100)), 0);
-        assert_eq!(a.map(&1e300, (0, 100)), 100_000);
+        assert_eq!(labels(&a), ["-2e7", "-1e7", "0", "1e7", "2e7", "3e7"]);
+        let a = Axis::from_data(Some((-0.35, 0.35)), false, 0.0, 8);
+        assert_eq!(
+            labels(&a),
+            ["-0.3", "-0.2", "-0.1", "0.0", "0.1", "0.2", "0.3"]
+        );
+        let a = Axis::from_data(Some((0.0, 4e-6)), false, 0.0, 5);
+        assert_eq!(labels(&a), ["0", "1e-6", "2e-6", "3e-6", "4e-6"]);
+    }
+
+    #[test]
+    fn log_axes_over_decades_label_their_powers_of_ten() {
+        let a = Axis::from_data(Some((1e-6, 1.0)), true, 0.02, 6);
+        assert_eq!(
+            labels(&a),
+            ["1e-6", "1e-5", "1e-4", "1e-3", "1e-2", "1e-1", "1e0"]
+        );
+        let a = Axis::from_data(Some((1e-3, 1e2)), true, 0.02, 6);
+        assert_eq!(labels(&a), ["0.001", "0.01", "0.1", "1", "10", "100"]);
+        // Fig. 9's alpha axis, with its margin.
+        let a = Axis::from_data(Some((1.0, 400.0)), true, 0.02, 6);
+        assert_eq!(labels(&a), ["1", "10", "100"]);
+        // Twenty decades: every third one (plotters' stride, from the first decade).
+        let a = Axis::from_data(Some((1e-10, 1e10)), true, 0.02, 6);
+        assert_eq!(
+            labels(&a),
+            ["1e-10", "1e-7", "1e-4", "1e-1", "1e2", "1e5", "1e8"]
+        );
+        // Light grid lines at 2..9 times each power of ten, once each.
+        let light = Axis::from_data(Some((1.0, 100.0)), true, 0.02, 6)
+            .log_coord()
+            .key_points(LightPoints::new(6, 60));
+        assert!(light.iter().any(|v| close(*v, 2.0)) && light.iter().any(|v| close(*v, 90.0)));
+        assert!(light.windows(2).all(|w| !close(w[0], w[1])), "{light:?}");
+    }
+
+    #[test]
+    fn log_axes_under_a_decade_still_have_ticks() {
+        // plotters' log ticks are powers of ten: none here.
+        let a = Axis::from_data(Some((2.0, 4.5)), true, 0.02, 6);
+        assert_eq!(labels(&a), ["2.0", "2.5", "3.0", "3.5", "4.0", "4.5"]);
+        let a = Axis::from_data(Some((0.02, 0.08)), true, 0.05, 4);
+        assert_eq!(labels(&a), ["0.02", "0.04", "0.06", "0.08"]);
+    }
+
+    #[test]
+    fn equal_aspect_widens_the_narrow_axis() {
+        // 2 by 1 data units in a 400 by 400 plot: y widens to 2 units about its centre.
+        let (x, y) = equal_aspect((0.0, 2.0), (5.0, 6.0), (400, 400));
+        assert_eq!((x, y), ((0.0, 2.0), (4.5, 6.5)));
+        // A wide plot widens x instead.
+        let (x, y) = equal_aspect((0.0, 1.0), (0.0, 1.0), (600, 300));
+        assert_eq!((x, y), ((-0.5, 1.5), (0.0, 1.0)));
+        assert_eq!((x.1 - x.0) / 600.0, (y.1 - y.0) / 300.0);
+    }
+
+    /// The points of the SVG polylines drawn in `stroke`, longest first.
+    fn polylines(svg: &str, stroke: &str) -> Vec<Vec<(f64, f64)>> {
+        let mut out: Vec<Vec<(f64, f64)>> = svg
+            .split("<polyline")
+            .skip(1)
+            .filter(|e| e.contains(&format!("stroke=\"{stroke}\"")))
+            .filter_map(|e| e.split("points=\"").nth(1)?.split('"').next())
+            .map(|pts| {
+                pts.split_whitespace()
+                    .filter_map(|p| {
+                        let (x, y) = p.split_once(',')?;
+                        Some((x.parse().ok()?, y.parse().ok()?))
+                    })
+                    .collect()
+            })
+            .collect();
+        out.sort_by_key(|p| std::cmp::Reverse(p.len()));
+        out
+    }
+
+    #[test]
+    fn a_path_with_equal_aspect_keeps_its_shape() {
+        let circle: Vec<(f64, f64)> = (0..=200)
+            .map(|i| {
+                let t = i as f64 / 200.0 * std::f64::consts::TAU;
+                (1.0 + 0.5 * t.cos(), 0.5 + 0.5 * t.sin())
+            })
+            .collect();
+        // A tall path beside it, so that the circle alone does not set the ranges.
+        let tall = vec![(1.0, -1.5), (1.2, 1.0)];
+        let extent = |equal: bool| {
+            let mut panel = Panel::new("", "x", "y")
+                .with_series(Series::line("circle", circle.clone()))
+                .with_series(Series::line("tall", tall.clone()));
+            panel.equal_aspect = equal;
+            let fig = Figure::new("").with_panel(panel).with_panel_size(900, 400);
+            let svg = render_svg_string(&fig).unwrap();
+            let line = &polylines(&svg, "#0072B2")[0];
+            let span = |f: fn(&(f64, f64)) -> f64| {
+                let v: Vec<f64> = line.iter().map(f).collect();
+                v.iter().fold(f64::MIN, |a, b| a.max(*b))
+                    - v.iter().fold(f64::MAX, |a, b| a.min(*b))
+            };
+            (span(|p| p.0), span(|p| p.1))
+        };
+        let (w, h) = extent(true);
+        assert!((w / h - 1.0).abs() < 0.02, "{w} x {h} px");
+        let (w, h) = extent(false);
+        assert!(
+            w / h > 2.0,
+            "without it the circle is stretched: {w} x {h} px"
+        );
+    }
+
+    #[test]
+    fn references_are_drawn_last_and_listed_first() {
+        let fig = Figure::new("").with_panel(
+            Panel::new("", "t", "x")
+                .with_series(Series::new(
+                    "desired",
+                    vec![(0.0, 0.0), (1.0, 1.0), (2.0, 0.5)],
+                    Style::Dashed,
+                ))
+                .with_series(Series::line("a", vec![(0.0, 0.0), (1.0, 1.0), (2.0, 0.5)]))
+                .with_series(Series::line("b", vec![(0.0, 0.1), (1.0, 0.9), (2.0, 0.4)])),
+        );
+        let prepared = prepare(&fig).unwrap();
+        let refs: Vec<bool> = prepared.panels[0]
+            .series
+            .iter()
+            .map(|s| s.reference)
+            .collect();
+        assert_eq!(refs, [true, false, false]);
+        assert_eq!(prepared.panels[0].series[0].color, BLACK);
+        let svg = render_svg_string(&fig).unwrap();
+        // The reference's dashes come after both series' lines, its legend entry before theirs.
+        let b_line = svg
+            .find("stroke=\"#D55E00\" stroke-width=\"2\" points=")
+            .unwrap();
+        let first_dash = svg.find("opacity=\"1\" stroke=\"#000000\"").unwrap();
+        assert!(first_dash > b_line);
+        let (d, a, b) = (
+            svg.find("\ndesired\n").unwrap(),
+            svg.find("\na\n").unwrap(),
+            svg.find("\nb\n").unwrap(),
+        );
+        assert!(d < a && a < b);
+    }
+
+    #[test]
+    fn hairpins_stay_inside_the_panel_in_png() {
+        // Jumps there and back within a sample, as the law panel and reference jumps have.
+        let pts: Vec<(f64, f64)> = (0..400)
+            .map(|i| {
+                let t = i as f64 * 0.01;
+                (
+                    t,
+                    if i % 37 == 0 {
+                        3.0
+                    } else {
+                        (i % 2) as f64 * 0.01
+                    },
+                )
+            })
+            .collect();
+        let fig = Figure::new("")
+            .with_panel(Panel::new("", "t", "law").with_series(Series::line("", pts)))
+            .with_panel_size(400, 300);
+        let png = draw_png(&prepare(&fig).unwrap()).unwrap();
+        let img = image::load_from_memory(&png).unwrap().to_rgb8();
+        // The margin around the panel (10 px) stays white.
+        let blue = |x: u32, y: u32| img.get_pixel(x, y).0 != [255, 255, 255];
+        let (w, h) = img.dimensions();
+        let outside = (0..w)
+            .flat_map(|x| [(x, 0), (x, 5), (x, h - 1)])
+            .chain((0..h).map(|y| (w - 1, y)))
+            .filter(|&(x, y)| blue(x, y))
+            .count();
+        assert_eq!(outside, 0);
     }
 
     /// Writes sample figures to the temp dir and times a large render:
