@@ -1,14 +1,10 @@
-//! Experiments, metrics, configs, plots and reports.
+//! Experiments: configs, their one conversion into what runs, the runner, metrics and
+//! the run's files. Figures and reports are `oaca-report`'s.
 
-pub mod beyond;
 pub mod config;
-pub mod figures;
 pub mod metrics;
 pub mod output;
-pub mod paper;
-pub mod plot;
 pub mod query;
-pub mod report;
 pub mod robot;
 pub mod run;
 pub mod setup;

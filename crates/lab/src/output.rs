@@ -5,15 +5,13 @@
 //! temporary files behind; the next write into the same directory removes those whose
 //! process is gone, and never those of a run still going.
 
-use crate::figures::run_figure;
-use crate::plot::{render, PlotError};
 use crate::run::RunOutput;
 use oaca_control::Law;
 use oaca_sim::Record;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const TEMP_PREFIX: &str = ".oaca-";
 const TEMP_SUFFIX: &str = ".tmp";
@@ -238,31 +236,6 @@ impl Summary {
             stopped: run.stop.as_ref().map(|s| s.to_string()),
         }
     }
-}
-
-/// The files of one run in `dir`: `run.csv`, `summary.json` and the `tracking` figure.
-/// Returns the summary's JSON text.
-pub fn write_run(run: &RunOutput, dir: &Path) -> Result<String, WriteError> {
-    let csv = dir.join("run.csv");
-    write_atomic(&csv, &run_csv(&run.record))
-        .map_err(|error| WriteError::Io { path: csv, error })?;
-    let path = dir.join("summary.json");
-    let json = serde_json::to_string_pretty(&Summary::of(run)).expect("a summary serialises");
-    write_atomic(&path, json.as_bytes()).map_err(|error| WriteError::Io { path, error })?;
-    render(&run_figure(run), &dir.join("tracking"))?;
-    Ok(json)
-}
-
-/// A run's file that could not be written.
-#[derive(Debug, thiserror::Error)]
-pub enum WriteError {
-    #[error("writing {}: {error}", path.display())]
-    Io {
-        path: PathBuf,
-        error: std::io::Error,
-    },
-    #[error("figure: {0}")]
-    Figure(#[from] PlotError),
 }
 
 #[cfg(test)]

@@ -2,9 +2,9 @@
 //! plant the model does not know, on the two-link arm, the UR5 and the Panda, with OACA,
 //! computed-torque PD and the independent-joint PID.
 
-use crate::config::{ConfigError, ControllerKind, Experiment, LimitSource, TrajectoryConfig};
 use crate::report::{number as f, Document};
-use crate::run::{posture_gravity, RunOutput};
+use oaca_lab::config::{ConfigError, ControllerKind, Experiment, LimitSource, TrajectoryConfig};
+use oaca_lab::run::{posture_gravity, RunOutput};
 use std::path::Path;
 
 /// One arm of the study.
@@ -336,7 +336,7 @@ pub fn report(d: &mut Document, planned: &[Planned], results: &[RunOutput]) {
         find("ur5", &Case::Nominal, ControllerKind::Oaca),
         find("ur5", &Case::Nominal, ControllerKind::Pd),
     ) {
-        let mean = |m: &crate::metrics::RunMetrics| {
+        let mean = |m: &oaca_lab::metrics::RunMetrics| {
             m.joint.mae.iter().sum::<f64>() / m.joint.mae.len() as f64
         };
         d.p(format!(
@@ -395,5 +395,5 @@ pub fn report(d: &mut Document, planned: &[Planned], results: &[RunOutput]) {
             rows,
         );
     }
-    d.p(format!("Overshoot and growth are the worst joint's, after each stretch of the reference starts (growth: the largest rise of |e| after the error first heads for zero). Violations are the largest distance beyond a position or velocity limit at any integration step. Peak τ_cmd / τ_max is the controller's command before the plant clips it (0: no torque limit). *To 1e-3 rad* is the longest any step took to bring every joint within {} rad for good (never: some step did not). Each run's samples, with `tau` (applied) and `tau_cmd` (commanded), are in `runs/`.", crate::metrics::WITHIN));
+    d.p(format!("Overshoot and growth are the worst joint's, after each stretch of the reference starts (growth: the largest rise of |e| after the error first heads for zero). Violations are the largest distance beyond a position or velocity limit at any integration step. Peak τ_cmd / τ_max is the controller's command before the plant clips it (0: no torque limit). *To 1e-3 rad* is the longest any step took to bring every joint within {} rad for good (never: some step did not). Each run's samples, with `tau` (applied) and `tau_cmd` (commanded), are in `runs/`.", oaca_lab::metrics::WITHIN));
 }

@@ -26,8 +26,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use crate::output::write_atomic;
 use image::ImageEncoder as _;
+use oaca_lab::output::write_atomic;
 use plotters::chart::SeriesAnno;
 use plotters::coord::combinators::{BindKeyPoints, IntoLogRange, LogCoord, WithKeyPoints};
 use plotters::coord::ranged1d::{BoldPoints, LightPoints, Ranged, ValueFormatter};

@@ -1,8 +1,8 @@
 //! The figures of the paper (its Figs. 4-11) and of single runs, built from records.
 
 use crate::plot::{Figure, Panel, Series, Style};
-use crate::run::RunOutput;
 use oaca_control::Law;
+use oaca_lab::run::RunOutput;
 use oaca_sim::{Record, Space};
 
 /// Time series of column `i` of a flat per-sample array of width `width`.

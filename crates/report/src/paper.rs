@@ -2,12 +2,12 @@
 //! report that holds our numbers against the paper's claims.
 
 use crate::beyond;
-use crate::config::{ConfigError, ControllerKind, Experiment};
 use crate::figures;
-use crate::output::{run_csv, write_atomic};
 use crate::plot::{render, Figure};
 use crate::report::{number as f, Document};
-use crate::run::{run, RunOutput};
+use oaca_lab::config::{ConfigError, ControllerKind, Experiment};
+use oaca_lab::output::{run_csv, write_atomic};
+use oaca_lab::run::{run, RunOutput};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -358,7 +358,7 @@ fn shares_heading() -> String {
 }
 
 /// The share of samples under each law, in the order of `Law::ALL`.
-fn shares(m: &crate::metrics::RunMetrics) -> String {
+fn shares(m: &oaca_lab::metrics::RunMetrics) -> String {
     m.law_share
         .iter()
         .map(|s| pct(*s))
@@ -667,7 +667,7 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
         rows,
     );
     let (o, p) = (&fig11[0].metrics.joint, &fig11[1].metrics.joint);
-    let settle = |m: &crate::metrics::AxisMetrics| {
+    let settle = |m: &oaca_lab::metrics::AxisMetrics| {
         m.settling_time[0]
             .map(|s| format!("{s:.2} s"))
             .unwrap_or("never".into())

@@ -1,9 +1,9 @@
 //! Limits on real arms: the UR5 at a quarter of PD's torque, and references beyond a
 //! position limit.
 
-use oaca_lab::beyond::{calibration, plan, Case, FLOOR};
 use oaca_lab::config::{ControllerKind, Experiment, LimitSource};
 use oaca_lab::run::run;
+use oaca_report::beyond::{calibration, plan, Case, FLOOR};
 use std::path::Path;
 
 fn worst(v: &[f64]) -> f64 {
