@@ -42,6 +42,11 @@ fn hold(point: [f64; 2]) -> Waypoints {
     Waypoints::new(vec![0.0], point.to_vec(), 2, Interpolation::Hold).unwrap()
 }
 
+/// Computed torque with the critically damped PD at the period `h`.
+fn pd(arm: TwoLinkArm, alpha: f64, h: f64) -> ComputedTorque<TwoLinkArm> {
+    ComputedTorque::new("pd", arm, Space::Joint, ErrorLaw::Pd { alpha }, h).unwrap()
+}
+
 fn oaca(alpha: f64, h: f64, axes: usize) -> ErrorLaw {
     ErrorLaw::oaca(vec![Oaca::new(alpha, h).unwrap(); axes])
 }
@@ -75,8 +80,7 @@ fn computed_torque_pd_follows_the_closed_form_error() {
     let (alpha, h, e0, de0) = (10.0, 1e-4, 1.0, 0.1);
     let arm = TwoLinkArm::default();
     let target = [0.4, 0.9];
-    let mut ctl =
-        ComputedTorque::new("pd", arm.clone(), Space::Joint, ErrorLaw::Pd { alpha }, h).unwrap();
+    let mut ctl = pd(arm.clone(), alpha, h);
     let (q0, dq0) = ([target[0] - e0, target[1] - e0], [-de0, -de0]);
     let Run {
         record: rec,
@@ -181,8 +185,7 @@ fn an_unstable_sampling_rate_is_reported_as_divergence() {
     // α h = 3 > 2: the sampled PD loop is unstable (`docs/paper.md` §5).
     let (alpha, h) = (300.0, 1e-2);
     let arm = TwoLinkArm::default();
-    let mut ctl =
-        ComputedTorque::new("pd", arm.clone(), Space::Joint, ErrorLaw::Pd { alpha }, h).unwrap();
+    let mut ctl = pd(arm.clone(), alpha, h);
     let Run {
         record: rec,
         stop: failure,
@@ -204,14 +207,7 @@ fn an_unstable_sampling_rate_is_reported_as_divergence() {
 #[test]
 fn mismatched_reference_is_an_error() {
     let arm = TwoLinkArm::default();
-    let mut ctl = ComputedTorque::new(
-        "pd",
-        arm.clone(),
-        Space::Joint,
-        ErrorLaw::Pd { alpha: 1.0 },
-        1e-3,
-    )
-    .unwrap();
+    let mut ctl = pd(arm.clone(), 1.0, 1e-3);
     let one_d = Waypoints::new(vec![0.0], vec![1.0], 1, Interpolation::Hold).unwrap();
     let err = run(&arm, &mut ctl, &one_d, &[0.0, 0.0], &[0.0, 0.0], 1.0).unwrap_err();
     assert!(
@@ -330,14 +326,7 @@ fn a_period_given_twice_must_agree() {
         "{err}"
     );
     // A plant whose timestep does not divide the controller's period.
-    let mut ctl = ComputedTorque::new(
-        "pd",
-        arm.clone(),
-        Space::Joint,
-        ErrorLaw::Pd { alpha: 1.0 },
-        1e-3,
-    )
-    .unwrap();
+    let mut ctl = pd(arm.clone(), 1.0, 1e-3);
     let mut plant = Plant::new(arm, 0.3e-3).unwrap();
     let start = plant.state(&[0.0, 0.0], &[0.0, 0.0]).unwrap();
     let opts = SimOptions {
