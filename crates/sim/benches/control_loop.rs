@@ -84,13 +84,13 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("two-link plant");
     g.bench_function("one RK4 step", |b| {
         let mut state = start.clone();
-        b.iter(|| plant.step(&mut state, black_box(&[100.0, 20.0])))
+        b.iter(|| plant.step(&mut state, black_box(&[100.0, 20.0])).unwrap())
     });
     g.bench_function("one control period (4 RK4 substeps)", |b| {
         let mut state = start.clone();
         b.iter(|| {
             for _ in 0..4 {
-                plant.step(&mut state, black_box(&[100.0, 20.0]));
+                plant.step(&mut state, black_box(&[100.0, 20.0])).unwrap();
             }
         })
     });
@@ -146,7 +146,7 @@ fn benches(c: &mut Criterion) {
         let mut state = plant.state(&q, &dq).unwrap();
         b.iter(|| {
             for _ in 0..8 {
-                plant.step(&mut state, black_box(&out.tau));
+                plant.step(&mut state, black_box(&out.tau)).unwrap();
             }
         })
     });

@@ -117,12 +117,25 @@ impl<R: Robot> Plant<R> {
     }
 
     /// One classical RK4 step of the timestep with the torque `tau` held: the plant's
-    /// transition, and nothing else. `state` and `tau` have one value per joint (a state
-    /// from [`Plant::state`] has).
-    pub fn step(&mut self, state: &mut State, tau: &[f64]) {
+    /// transition, and nothing else. `state` and `tau` need one value per joint (a state
+    /// from [`Plant::state`] has); otherwise nothing moves and the error says which.
+    pub fn step(&mut self, state: &mut State, tau: &[f64]) -> Result<(), SetupError> {
+        let n = self.damping.len();
+        for (what, got) in [
+            ("the state's q", state.q.len()),
+            ("the state's q̇", state.dq.len()),
+            ("the torque", tau.len()),
+        ] {
+            if got != n {
+                return Err(SetupError::Length {
+                    what,
+                    expected: n,
+                    got,
+                });
+            }
+        }
         let dt = self.timestep;
         let (q, dq) = (&mut state.q, &mut state.dq);
-        let n = q.len();
         for (stage, frac) in [(0, 0.0), (1, 0.5), (2, 0.5), (3, 1.0)] {
             for i in 0..n {
                 let (kq, kdq) = if stage == 0 {
@@ -151,6 +164,7 @@ impl<R: Robot> Plant<R> {
             ];
             dq[i] += dt / 6.0 * (a + 2.0 * b + 2.0 * c + d);
         }
+        Ok(())
     }
 
     /// The RK4 steps in one control period `period`: a whole number up to
@@ -339,7 +353,8 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
             break;
         }
         for s in 0..substeps {
-            plant.step(&mut state, &out.tau);
+            // The state comes from `Plant::state` and the torque was checked: no error here.
+            plant.step(&mut state, &out.tau)?;
             if let Some(limits) = limits {
                 watch.observe(t + (s + 1) as f64 * dt, &state.q, &state.dq, limits);
             }

@@ -66,7 +66,7 @@ fn energy_is_conserved_without_torque() {
         let e0 = arm.energy(&state.q, &state.dq);
         let mut worst = 0.0_f64;
         for _ in 0..10_000 {
-            plant.step(&mut state, &[0.0, 0.0]);
+            plant.step(&mut state, &[0.0, 0.0]).unwrap();
             worst = worst.max((arm.energy(&state.q, &state.dq) - e0).abs() / e0.abs());
         }
         assert!(worst < 1e-8, "g = {g}: relative energy drift {worst:e}");
@@ -612,4 +612,25 @@ fn gains_and_limits_a_controller_cannot_use_are_refused() {
     // A gain that underflows is α's fault, not the inertia's.
     let ij = IndependentJoint::new("ij", arm, 1e-300, 1e-3, false, &[0.4, 0.9], &[1e3; 2]);
     assert!(matches!(ij.err(), Some(SetupError::Gain { joint: 0, .. })));
+}
+
+#[test]
+fn a_step_with_the_wrong_lengths_moves_nothing_and_says_which() {
+    let mut plant = Plant::new(TwoLinkArm::default(), 1e-3).unwrap();
+    let mut state = plant.state(&[0.1, 0.2], &[0.0, 0.0]).unwrap();
+    let err = plant.step(&mut state, &[1.0]).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            SetupError::Length {
+                what: "the torque",
+                expected: 2,
+                got: 1
+            }
+        ),
+        "{err}"
+    );
+    assert_eq!(state, plant.state(&[0.1, 0.2], &[0.0, 0.0]).unwrap());
+    state.dq.push(0.0);
+    assert!(plant.step(&mut state, &[1.0, 1.0]).is_err());
 }

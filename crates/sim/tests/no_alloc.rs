@@ -74,7 +74,7 @@ fn oaca_with_its_limits_does_not_allocate() {
                 ref_acc,
             };
             ctl.update(&input, &mut out).unwrap();
-            plant.step(&mut state, &out.tau);
+            plant.step(&mut state, &out.tau).unwrap();
         }
         assert_eq!(allocations() - before, 0, "{space:?}, limits {with_limits}");
     }

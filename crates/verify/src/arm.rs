@@ -271,7 +271,9 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
             for i in 0..n {
                 before[i] = target[i] - state.q[i];
             }
-            plant.step(&mut state, &out.tau);
+            plant
+                .step(&mut state, &out.tau)
+                .expect("one torque per joint");
             for i in 0..n {
                 tracks[i].piece(before[i], target[i] - state.q[i]);
             }
