@@ -235,7 +235,7 @@ fn run_one(config: &Path, out: Option<PathBuf>) -> Result<(), String> {
 }
 
 fn dynamics(args: &DynamicsArgs) -> Result<(), String> {
-    let mut robot = robot(args)?;
+    let mut robot = arm(&args.robot, &args.urdf, &args.gravity)?.model();
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut emit = |query: &Query, robot: &mut dyn Robot| -> Result<(), String> {
@@ -283,16 +283,13 @@ fn dynamics(args: &DynamicsArgs) -> Result<(), String> {
     }
 }
 
-/// The robot of `oaca dynamics`, loaded as a config's `[robot]` is; errors name the flag.
-fn robot(args: &DynamicsArgs) -> Result<Box<dyn Robot>, String> {
-    if args.urdf.is_none() && args.robot != "two-link" {
-        return Err(format!(
-            "--robot: unknown robot {:?} (known: two-link)",
-            args.robot
-        ));
+/// The robot `--robot`/`--urdf`/`--gravity` name, loaded as a config's `[robot]` is;
+/// errors name the flag.
+fn arm(robot: &str, urdf: &Option<PathBuf>, gravity: &Option<String>) -> Result<Arm, String> {
+    if urdf.is_none() && robot != "two-link" {
+        return Err(format!("--robot: unknown robot {robot:?} (known: two-link)"));
     }
-    let gravity = args
-        .gravity
+    let gravity = gravity
         .as_ref()
         .map(|g| parse_list("--gravity", g))
         .transpose()
@@ -304,15 +301,14 @@ fn robot(args: &DynamicsArgs) -> Result<Box<dyn Robot>, String> {
         return Err("--gravity needs three finite numbers GX,GY,GZ".into());
     }
     let config = RobotConfig {
-        urdf: args.urdf.clone(),
+        urdf: urdf.clone(),
         gravity,
         ..RobotConfig::default()
     };
-    let arm = Arm::load(&config).map_err(|e| {
+    Arm::load(&config).map_err(|e| {
         let flag = e.field.trim_start_matches("robot.");
         format!("--{flag} {}", e.message)
-    })?;
-    Ok(arm.model())
+    })
 }
 
 /// The most periods `oaca axis` runs.
@@ -434,20 +430,14 @@ fn verify_arm(args: &VerifyArmArgs) -> Result<(), String> {
     if args.runs == 0 {
         return Err("--runs must be positive".into());
     }
-    let (robot, name) = match &args.urdf {
-        Some(path) => {
-            let model = Model::from_urdf_file(path)
-                .map_err(|e| format!("--urdf {}: {e}", path.display()))?;
-            (ArmRobot::Urdf(Box::new(model)), path.display().to_string())
-        }
-        None if args.robot == "two-link" => (ArmRobot::TwoLink, "two-link".to_string()),
-        None => {
-            return Err(format!(
-                "--robot: unknown robot {:?} (known: two-link)",
-                args.robot
-            ))
-        }
+    let robot = match arm(&args.robot, &args.urdf, &None)? {
+        Arm::TwoLink(_) => ArmRobot::TwoLink,
+        Arm::Urdf(r) => ArmRobot::Urdf(Box::new(r.model().clone())),
     };
+    let name = args
+        .urdf
+        .as_ref()
+        .map_or(args.robot.clone(), |p| p.display().to_string());
     let bar = indicatif::ProgressBar::new(args.runs);
     let report = campaign(&robot, args.runs, args.seed, &|n| bar.inc(n));
     bar.finish_and_clear();
