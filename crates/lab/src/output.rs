@@ -1,9 +1,10 @@
 //! Files written by experiments: every file is written whole to a temporary name in its
 //! directory and then renamed, so a reader never sees half a file.
 //!
-//! The temporary names are `.oaca-<pid>-<random>.tmp`. A run that is killed leaves its
-//! temporary files behind; the next write into the same directory removes those whose
-//! process is gone, and never those of a run still going.
+//! The temporary names are `.oaca-<pid>-<random>.tmp` (and were `.<name>.<pid>.tmp` before
+//! this writer). A run that is killed leaves its temporary files behind; the next write into
+//! the same directory removes those whose process is gone, and never those of a run still
+//! going.
 
 use crate::run::RunOutput;
 use oaca_control::Law;
@@ -40,10 +41,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     Ok(())
 }
 
-/// The pid in a temporary file name of ours, `.oaca-<pid>-<random>.tmp`.
+/// The pid in a temporary file name of ours: `.oaca-<pid>-<random>.tmp`, or the earlier
+/// writer's `.<name>.<pid>.tmp`.
 fn temp_pid(name: &str) -> Option<u32> {
-    let rest = name.strip_prefix(TEMP_PREFIX)?.strip_suffix(TEMP_SUFFIX)?;
-    rest.split_once('-')?.0.parse().ok()
+    let rest = name.strip_suffix(TEMP_SUFFIX)?;
+    match rest.strip_prefix(TEMP_PREFIX) {
+        Some(ours) => ours.split_once('-')?.0.parse().ok(),
+        None => {
+            let (file, pid) = rest.strip_prefix('.')?.rsplit_once('.')?;
+            (!file.is_empty()).then_some(())?;
+            pid.parse().ok()
+        }
+    }
 }
 
 /// Whether process `pid` is running. Only Linux's `/proc` is asked; elsewhere every
@@ -257,8 +266,9 @@ mod tests {
         let live = dir
             .path()
             .join(format!(".oaca-{}-def456.tmp", std::process::id()));
+        let legacy = dir.path().join(format!(".run.csv.{}.tmp", dead_pid()));
         let other = dir.path().join(".oaca-notes.tmp");
-        for p in [&stale, &live, &other] {
+        for p in [&stale, &legacy, &live, &other] {
             std::fs::write(p, b"half").unwrap();
         }
         let path = dir.path().join("sub").join("table.csv");
@@ -270,6 +280,7 @@ mod tests {
         write_atomic(&dir.path().join("a.csv"), b"a\n").unwrap();
         if cfg!(target_os = "linux") {
             assert!(!stale.exists(), "a dead run's temporary file is removed");
+            assert!(!legacy.exists(), "and the earlier writer's");
         }
         assert!(live.exists(), "a running process's temporary file is kept");
         assert!(other.exists(), "a name not of ours is kept");
@@ -282,6 +293,9 @@ mod tests {
             .collect();
         assert_eq!(names, ["table.csv"]);
         assert_eq!(temp_pid(".oaca-42-x1Y2z3.tmp"), Some(42));
-        assert_eq!(temp_pid(".table.csv.42.tmp"), None);
+        assert_eq!(temp_pid(".table.csv.42.tmp"), Some(42), "the earlier writer's");
+        for other in [".42.tmp", "table.csv.42.tmp", ".table.csv.tmp", ".oaca-x-1.tmp"] {
+            assert_eq!(temp_pid(other), None, "{other}");
+        }
     }
 }
