@@ -1,6 +1,24 @@
 //! `oaca`: wires the library layers to the command line. All the work is in oaca-lab.
 
 use clap::{Parser, Subcommand};
+
+/// `println!` that cannot panic: what the commands print reports work that is already in
+/// files (or is `oaca verify`'s verdict, also in the exit code), so a closed pipe (`| head`)
+/// or a full disk loses lines, never the run.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+/// `print!` likewise.
+macro_rules! say_raw {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+}
 use oaca_control::{Oaca, StatefulOaca};
 use oaca_dynamics::Model;
 use oaca_lab::config::{Experiment, RobotConfig};
@@ -192,9 +210,9 @@ fn main() -> ExitCode {
 
 fn paper(out: &Path) -> Result<(), String> {
     let start = std::time::Instant::now();
-    let summary = run_paper(out, &mut |line| println!("{line}")).map_err(|e| e.to_string())?;
-    println!("\n{}", summary.table3);
-    println!(
+    let summary = run_paper(out, &mut |line| say!("{line}")).map_err(|e| e.to_string())?;
+    say!("\n{}", summary.table3);
+    say!(
         "wrote {} (report.html, report.md, table3.csv, runs/, fig04..fig11) in {:.2} s",
         summary.out.display(),
         start.elapsed().as_secs_f64()
@@ -220,8 +238,8 @@ fn run_one(config: &Path, out: Option<PathBuf>) -> Result<(), String> {
         .unwrap_or_else(|| Path::new("results").join(&exp.name));
     let result = run(&exp).map_err(|e| format!("{}: {e}", config.display()))?;
     let summary = write_run(&result, &dir).map_err(|e| e.to_string())?;
-    println!("{summary}");
-    println!(
+    say!("{summary}");
+    say!(
         "wrote {} (run.csv, summary.json, tracking.png/svg)",
         dir.display()
     );
@@ -287,7 +305,9 @@ fn dynamics(args: &DynamicsArgs) -> Result<(), String> {
 /// errors name the flag.
 fn arm(robot: &str, urdf: &Option<PathBuf>, gravity: &Option<String>) -> Result<Arm, String> {
     if urdf.is_none() && robot != "two-link" {
-        return Err(format!("--robot: unknown robot {robot:?} (known: two-link)"));
+        return Err(format!(
+            "--robot: unknown robot {robot:?} (known: two-link)"
+        ));
     }
     let gravity = gravity
         .as_ref()
@@ -362,15 +382,21 @@ fn verify_margin(starts: usize, seed: u64) -> Result<(), String> {
         return Err("--starts must be at least 1".into());
     }
     let rows = oaca_verify::margin::study(starts, seed);
-    println!("oaca verify margin: {starts} starts per row, seed {seed}; a plant that realises (1 - rho) of the command");
-    println!("  worst crossing / e0 over all starts and over those the margin can plan, and delta / e0 = 2 rho A h^2 / e0 where the margin covers rho");
-    println!("  last column: over starts of any bound and rate the margin can plan, the worst crossing / delta");
-    println!(
+    say!("oaca verify margin: {starts} starts per row, seed {seed}; a plant that realises (1 - rho) of the command");
+    say!("  worst crossing / e0 over all starts and over those the margin can plan, and delta / e0 = 2 rho A h^2 / e0 where the margin covers rho");
+    say!("  last column: over starts of any bound and rate the margin can plan, the worst crossing / delta");
+    say!(
         "  {:>7} {:>6} {:>6} {:>12} {:>12} {:>12} {:>10}",
-        "alpha h", "margin", "rho", "all", "planned", "delta", "any / delta"
+        "alpha h",
+        "margin",
+        "rho",
+        "all",
+        "planned",
+        "delta",
+        "any / delta"
     );
     for r in &rows {
-        println!(
+        say!(
             "  {:>7} {:>6} {:>6} {:>12.3e} {:>12.3e} {:>12} {:>10}{}",
             r.alpha_period,
             r.margin,
@@ -386,7 +412,7 @@ fn verify_margin(starts: usize, seed: u64) -> Result<(), String> {
     }
     let over = rows.iter().filter(|r| !r.within()).count();
     if over == 0 {
-        println!("every row the margin covers is within delta");
+        say!("every row the margin covers is within delta");
         Ok(())
     } else {
         Err(format!("{over} rows over delta"))
@@ -407,7 +433,7 @@ fn verify_axis(campaign: Campaign) -> Result<(), String> {
     let report = oaca_verify::campaign::run(campaign, &|n| bar.inc(n));
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
-    println!(
+    say!(
         "oaca verify axis: {} cases, {} runs and {} runs with joint limits, seed {}, {} threads, {seconds:.1} s",
         campaign.cases,
         campaign.runs,
@@ -415,10 +441,10 @@ fn verify_axis(campaign: Campaign) -> Result<(), String> {
         campaign.seed,
         rayon::current_num_threads(),
     );
-    print!("{report}");
+    say_raw!("{report}");
     match report.violations() {
         0 => {
-            println!("0 violations");
+            say!("0 violations");
             Ok(())
         }
         n => Err(format!("{n} violations of the guarantee")),
@@ -447,7 +473,7 @@ fn verify_arm(args: &VerifyArmArgs) -> Result<(), String> {
             b.crossing.0, b.crossing.1, b.growth.0, b.growth.1
         )
     };
-    println!(
+    say!(
         "oaca verify arm {name}: {} runs, seed {}, {:.1} s\n  stated: {}\n  goal:   {}",
         report.runs,
         args.seed,
@@ -455,16 +481,22 @@ fn verify_arm(args: &VerifyArmArgs) -> Result<(), String> {
         bounds(Bounds::STATED),
         bounds(Bounds::GOAL)
     );
-    println!(
+    say!(
         "  {:<11} {:>9} {:>6} {:>24} {:>24} {:>9} {:>7}  worst joint",
-        "start", "alpha", "runs", "worst crossing", "worst growth", "over goal", "stated"
+        "start",
+        "alpha",
+        "runs",
+        "worst crossing",
+        "worst growth",
+        "over goal",
+        "stated"
     );
     for row in &report.rows {
         let kind = match row.start {
             Start::InRegion => "in-region",
             Start::StepAhead => "step-ahead",
         };
-        println!(
+        say!(
             "  {kind:<11} {:>4}-{:<4} {:>6} {:>9.2e} rad {:>9.2e} e_s {:>9.2e} rad {:>9.2e} e_s {:>9} {:>7}  {}",
             row.alpha.0,
             row.alpha.1,
@@ -480,7 +512,7 @@ fn verify_arm(args: &VerifyArmArgs) -> Result<(), String> {
     }
     match report.first_over {
         None => {
-            println!("0 runs over the stated bounds");
+            say!("0 runs over the stated bounds");
             Ok(())
         }
         Some((case, outcome)) => Err(format!(
@@ -497,16 +529,16 @@ fn bench_dynamics(urdf: &Path, calls: usize, rounds: usize) -> Result<(), String
     }
     let model =
         Model::from_urdf_file(urdf).map_err(|e| format!("--urdf {}: {e}", urdf.display()))?;
-    println!(
+    say!(
         "{}: nv = {}, {calls} calls per round over {STATES} random states, median of {rounds} rounds",
         urdf.display(),
         model.nv()
     );
     let r = oaca_dynamics::timing::bench(&model, calls, rounds, STATES);
-    println!("rnea {:>8.3} us/call", r.rnea_us);
-    println!("crba {:>8.3} us/call (full symmetric matrix)", r.crba_us);
-    println!("aba  {:>8.3} us/call", r.aba_us);
-    println!(
+    say!("rnea {:>8.3} us/call", r.rnea_us);
+    say!("crba {:>8.3} us/call (full symmetric matrix)", r.crba_us);
+    say!("aba  {:>8.3} us/call", r.aba_us);
+    say!(
         "{}",
         serde_json::json!({"rnea_us": r.rnea_us, "crba_us": r.crba_us, "aba_us": r.aba_us})
     );

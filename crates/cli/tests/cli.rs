@@ -656,3 +656,25 @@ fn verify_arm_reports_both_starts_and_checks_its_arguments() {
         "--robot",
     );
 }
+
+/// A reader that goes away (`| head`, `| true`) or a full disk loses printed lines, never
+/// the run: no panic, and the files are written.
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    use std::process::{Command, Stdio};
+    let dir = tempfile::tempdir().unwrap();
+    let config = concat!(env!("CARGO_MANIFEST_DIR"), "/../lab/tests/small.toml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_oaca"))
+        .args(["run", config, "--out"])
+        .arg(dir.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let result = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(result.status.success(), "{stderr}");
+    assert!(dir.path().join("summary.json").exists());
+}

@@ -288,16 +288,28 @@ impl Experiment {
     /// Parses TOML; relative trajectory and URDF files are resolved against `base`. The
     /// values are checked when the experiment becomes a [`Setup`](crate::setup::Setup).
     pub fn from_toml(text: &str, base: &Path) -> Result<Self, ConfigError> {
-        let mut exp: Experiment = toml::from_str(text).map_err(|e| {
+        let syntax = |e: toml::de::Error| {
             let field = field_at(text, e.span().map_or(0, |s| s.start), e.message());
-            ConfigError::new(
-                if field.is_empty() {
-                    "config".to_string()
-                } else {
-                    field
-                },
-                e.message().to_string(),
-            )
+            ConfigError::new(or_config(field), e.message().to_string())
+        };
+        let de = toml::Deserializer::parse(text).map_err(syntax)?;
+        // serde_path_to_error tracks where in the config a value failed; serde names a key
+        // that is missing or unknown itself.
+        let mut exp: Experiment = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let e = e.into_inner();
+            let message = e.message().to_string();
+            // The path ends at an unknown key, and at the table a missing one belongs to.
+            let missing = message
+                .strip_prefix("missing field `")
+                .and_then(|r| r.split('`').next());
+            let field = match (path.as_str(), missing) {
+                (".", Some(k)) => k.to_string(),
+                (".", None) => field_at(text, e.span().map_or(0, |s| s.start), &message),
+                (p, Some(k)) => format!("{p}.{k}"),
+                (p, None) => p.to_string(),
+            };
+            ConfigError::new(or_config(field), message)
         })?;
         if let TrajectoryConfig::Waypoints { file: Some(f), .. } = &mut exp.trajectory {
             if f.is_relative() {
@@ -322,7 +334,9 @@ impl Experiment {
     /// it first, then checks the rest against the robot.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let n = self.name.trim();
+        // It names a directory: at most 255 bytes, as file systems allow.
         if n.is_empty()
+            || self.name.len() > 255
             || n == "."
             || n == ".."
             || self.name.contains(['/', '\\'])
@@ -330,7 +344,7 @@ impl Experiment {
         {
             return Err(ConfigError::new(
                 "name",
-                "must be a file name: not empty, `.` or `..`, without slashes or control characters",
+                "must be a file name: not empty, `.` or `..`, at most 255 bytes, without slashes or control characters",
             ));
         }
         positive("duration", self.duration)?;
@@ -580,6 +594,14 @@ fn fixed_length(field: &str, values: &[f64], n: usize) -> Result<(), ConfigError
     }
 }
 
+fn or_config(field: String) -> String {
+    if field.is_empty() {
+        "config".to_string()
+    } else {
+        field
+    }
+}
+
 /// The dotted key path a TOML parse error is about: the key serde names (`missing field
 /// `x``, `unknown field `x``), else the key on the line at byte `offset`, in the table
 /// that line is in.
@@ -608,7 +630,7 @@ fn field_at(text: &str, offset: usize, message: &str) -> String {
         Some(k) => Some(k.to_string()),
         None if line.starts_with('#') || line.starts_with('[') => None,
         None => line
-            .split('=')
+            .split(['=', ' ', '\t'])
             .next()
             .map(|k| k.trim().to_string())
             .filter(|k| !k.is_empty()),

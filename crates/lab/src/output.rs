@@ -3,8 +3,11 @@
 //!
 //! The temporary names are `.oaca-<pid>-<random>.tmp` (and were `.<name>.<pid>.tmp` before
 //! this writer). A run that is killed leaves its temporary files behind; the next write into
-//! the same directory removes those whose process is gone, and never those of a run still
-//! going.
+//! the same directory removes those that are stale, and never those of a run still going:
+//! a writer holds an exclusive lock on its temporary file until the rename, which the
+//! system releases when the process dies, in any PID namespace. A file counts as stale when
+//! no one holds its lock, its pid is not running here, and it is older than [`STALE_AGE`]
+//! (the moment between creating a file and locking it).
 
 use crate::run::RunOutput;
 use oaca_control::Law;
@@ -16,6 +19,10 @@ use std::path::Path;
 
 const TEMP_PREFIX: &str = ".oaca-";
 const TEMP_SUFFIX: &str = ".tmp";
+/// tempfile's random part: this many ASCII letters and digits.
+const TEMP_RANDOM: usize = 6;
+/// A temporary file younger than this is never removed.
+pub const STALE_AGE: std::time::Duration = std::time::Duration::from_secs(1);
 
 /// Writes `bytes` to `path` atomically, creating the parent directory: a temporary file in
 /// the same directory, synced, then renamed over `path`. Removes the stale temporary files
@@ -29,28 +36,42 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     remove_stale_temps(dir);
     let prefix = format!("{TEMP_PREFIX}{}-", std::process::id());
     let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(TEMP_SUFFIX);
+    builder
+        .prefix(&prefix)
+        .suffix(TEMP_SUFFIX)
+        .rand_bytes(TEMP_RANDOM);
     // tempfile's default is 0o600; a report is as readable as any file we create.
     #[cfg(unix)]
     builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
     // The temporary file is removed if anything below fails.
     let mut tmp = builder.tempfile_in(dir)?;
+    tmp.as_file().lock()?;
     tmp.write_all(bytes)?;
     tmp.as_file().sync_all()?;
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
 }
 
-/// The pid in a temporary file name of ours: `.oaca-<pid>-<random>.tmp`, or the earlier
-/// writer's `.<name>.<pid>.tmp`.
+/// The pid in a temporary file name of ours: `.oaca-<pid>-<6 letters or digits>.tmp`, or
+/// the earlier writer's `.<name>.<pid>.tmp`. A pid is digits without a leading zero.
 fn temp_pid(name: &str) -> Option<u32> {
+    let pid = |digits: &str| {
+        let plain = !digits.is_empty()
+            && !digits.starts_with('0')
+            && digits.bytes().all(|b| b.is_ascii_digit());
+        plain.then(|| digits.parse().ok()).flatten()
+    };
     let rest = name.strip_suffix(TEMP_SUFFIX)?;
     match rest.strip_prefix(TEMP_PREFIX) {
-        Some(ours) => ours.split_once('-')?.0.parse().ok(),
+        Some(ours) => {
+            let (digits, random) = ours.split_once('-')?;
+            let random_part =
+                random.len() == TEMP_RANDOM && random.bytes().all(|b| b.is_ascii_alphanumeric());
+            random_part.then(|| pid(digits)).flatten()
+        }
         None => {
-            let (file, pid) = rest.strip_prefix('.')?.rsplit_once('.')?;
-            (!file.is_empty()).then_some(())?;
-            pid.parse().ok()
+            let (file, digits) = rest.strip_prefix('.')?.rsplit_once('.')?;
+            (!file.is_empty()).then(|| pid(digits)).flatten()
         }
     }
 }
@@ -65,7 +86,7 @@ fn running(pid: u32) -> bool {
     }
 }
 
-/// Removes our temporary files in `dir` whose process is not running. Best effort: a file
+/// Removes our stale temporary files in `dir` (see the module's header). Best effort: a file
 /// another run removes first, or one that cannot be removed, is left to it.
 fn remove_stale_temps(dir: &Path) {
     let Ok(entries) = std::fs::read_dir(dir) else {
@@ -76,8 +97,24 @@ fn remove_stale_temps(dir: &Path) {
         let Some(pid) = name.to_str().and_then(temp_pid) else {
             continue;
         };
-        if !running(pid) {
-            let _ = std::fs::remove_file(entry.path());
+        let path = entry.path();
+        // Regular files only, never through a link.
+        let Ok(meta) = std::fs::symlink_metadata(&path) else {
+            continue;
+        };
+        let old = meta
+            .modified()
+            .ok()
+            .and_then(|m| m.elapsed().ok())
+            .is_some_and(|age| age >= STALE_AGE);
+        if !meta.file_type().is_file() || !old || running(pid) {
+            continue;
+        }
+        // Unlocked: its writer is gone. Removed while we hold the lock.
+        if let Ok(file) = std::fs::File::open(&path) {
+            if file.try_lock().is_ok() {
+                let _ = std::fs::remove_file(&path);
+            }
         }
     }
 }
@@ -259,18 +296,43 @@ mod tests {
             .unwrap_or(4_194_304)
     }
 
+    /// Writes `path` as a temporary file some time ago.
+    fn leave(path: &Path, seconds_ago: u64) {
+        std::fs::write(path, b"half").unwrap();
+        let then = std::time::SystemTime::now() - std::time::Duration::from_secs(seconds_ago);
+        std::fs::File::options()
+            .write(true)
+            .open(path)
+            .unwrap()
+            .set_modified(then)
+            .unwrap();
+    }
+
     #[test]
     fn writes_whole_files_and_removes_only_dead_runs_temps() {
         let dir = tempfile::tempdir().unwrap();
-        let stale = dir.path().join(format!(".oaca-{}-abc123.tmp", dead_pid()));
-        let live = dir
-            .path()
-            .join(format!(".oaca-{}-def456.tmp", std::process::id()));
-        let legacy = dir.path().join(format!(".run.csv.{}.tmp", dead_pid()));
-        let other = dir.path().join(".oaca-notes.tmp");
-        for p in [&stale, &legacy, &live, &other] {
-            std::fs::write(p, b"half").unwrap();
+        let d = |name: String| dir.path().join(name);
+        let dead = dead_pid();
+        let stale = d(format!(".oaca-{dead}-abc123.tmp"));
+        let legacy = d(format!(".run.csv.{dead}.tmp"));
+        let live = d(format!(".oaca-{}-def456.tmp", std::process::id()));
+        // A writer in another PID namespace: its pid is not running here, but it holds the lock.
+        let locked = d(format!(".oaca-{dead}-ghi789.tmp"));
+        // Just created: its writer may not have locked it yet.
+        let young = d(format!(".oaca-{dead}-jkl012.tmp"));
+        let other = d(".oaca-notes.tmp".into());
+        for p in [&stale, &legacy, &live, &locked, &other] {
+            leave(p, 10);
         }
+        leave(&young, 0);
+        let holder = std::fs::File::open(&locked).unwrap();
+        holder.lock().unwrap();
+        #[cfg(unix)]
+        let link = {
+            let link = d(format!(".oaca-{dead}-mno345.tmp"));
+            std::os::unix::fs::symlink(&other, &link).unwrap();
+            link
+        };
         let path = dir.path().join("sub").join("table.csv");
         let bytes: Vec<u8> = (0..100_000u32).flat_map(|i| i.to_le_bytes()).collect();
         write_atomic(&path, &bytes).unwrap();
@@ -283,7 +345,15 @@ mod tests {
             assert!(!legacy.exists(), "and the earlier writer's");
         }
         assert!(live.exists(), "a running process's temporary file is kept");
+        assert!(locked.exists(), "a locked one is kept, whatever its pid");
+        assert!(young.exists(), "a young one is kept");
         assert!(other.exists(), "a name not of ours is kept");
+        #[cfg(unix)]
+        assert!(
+            link.symlink_metadata().is_ok(),
+            "a link is not followed or removed"
+        );
+        drop(holder);
         // Overwrites, and leaves no temporary file of its own.
         write_atomic(&path, b"short").unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"short");
@@ -293,8 +363,23 @@ mod tests {
             .collect();
         assert_eq!(names, ["table.csv"]);
         assert_eq!(temp_pid(".oaca-42-x1Y2z3.tmp"), Some(42));
-        assert_eq!(temp_pid(".table.csv.42.tmp"), Some(42), "the earlier writer's");
-        for other in [".42.tmp", "table.csv.42.tmp", ".table.csv.tmp", ".oaca-x-1.tmp"] {
+        assert_eq!(
+            temp_pid(".table.csv.42.tmp"),
+            Some(42),
+            "the earlier writer's"
+        );
+        for other in [
+            ".42.tmp",
+            "table.csv.42.tmp",
+            ".table.csv.tmp",
+            ".oaca-x-1.tmp",
+            ".oaca-+30001-abcdef.tmp",
+            ".oaca-030001-abcdef.tmp",
+            ".oaca-30001-my-notes-for-tomorrow.tmp",
+            ".oaca-30001-.tmp",
+            ".oaca-30001-abc def.tmp",
+            ".run.csv.+42.tmp",
+        ] {
             assert_eq!(temp_pid(other), None, "{other}");
         }
     }

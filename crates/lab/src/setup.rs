@@ -8,7 +8,7 @@ use crate::config::{
 use crate::robot::Arm;
 use oaca_control::Oaca;
 use oaca_robot::{Elbow, Robot, TwoLinkArm};
-use oaca_sim::trajectory::{Ellipse, TwoLinkJointPath, Waypoints};
+use oaca_sim::trajectory::{Ellipse, TrajectoryError, TwoLinkJointPath, Waypoints};
 use oaca_sim::{
     ComputedTorque, Controller, ErrorLaw, IndependentJoint, Limits, Plant, Posture, Record,
     SimOptions, Space, State, Trajectory,
@@ -263,8 +263,21 @@ fn reference(
             };
             let times = rows.iter().map(|r| r[0]).collect();
             let values = rows.iter().flat_map(|r| r[1..].iter().copied()).collect();
-            let w = Waypoints::new(times, values, dim, *interpolation)
-                .map_err(|e| ConfigError::new("trajectory.points", e.to_string()))?;
+            let w = Waypoints::new(times, values, dim, *interpolation).map_err(|e| {
+                // A point's problem names the point, in the file or the list.
+                let point = match e {
+                    TrajectoryError::NonFiniteTime { point }
+                    | TrajectoryError::NonFiniteValue { point }
+                    | TrajectoryError::NotIncreasing { point, .. } => Some(point - 1),
+                    _ => None,
+                };
+                let field = match (file, point) {
+                    (Some(_), _) => "trajectory.file".to_string(),
+                    (None, Some(i)) => format!("trajectory.points[{i}]"),
+                    (None, None) => "trajectory.points".to_string(),
+                };
+                ConfigError::new(field, e.to_string())
+            })?;
             (Box::new(w), *space)
         }
     };

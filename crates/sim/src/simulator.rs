@@ -246,6 +246,13 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
     let space = controller.space();
     let axes = controller.axes();
     let period = controller.period();
+    if plant.robot.joint_names().len() != dof {
+        return Err(SetupError::Length {
+            what: "the plant's joint names",
+            expected: dof,
+            got: plant.robot.joint_names().len(),
+        });
+    }
     if controller.dof() != dof {
         return Err(SetupError::Length {
             what: "the controller's model",

@@ -634,3 +634,71 @@ fn a_step_with_the_wrong_lengths_moves_nothing_and_says_which() {
     state.dq.push(0.0);
     assert!(plant.step(&mut state, &[1.0, 1.0]).is_err());
 }
+
+/// A robot whose joint names are not one per joint.
+struct Misnamed(TwoLinkArm, Vec<String>);
+
+impl oaca_robot::Robot for Misnamed {
+    fn dof(&self) -> usize {
+        2
+    }
+    fn joint_names(&self) -> &[String] {
+        &self.1
+    }
+    fn task_dim(&self) -> usize {
+        2
+    }
+    fn inverse_dynamics(&mut self, q: &[f64], v: &[f64], a: &[f64], tau: &mut [f64]) {
+        self.0.inverse_dynamics(q, v, a, tau)
+    }
+    fn mass_matrix(&mut self, q: &[f64], b: &mut nalgebra::DMatrix<f64>) {
+        self.0.mass_matrix(q, b)
+    }
+    fn bias(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) {
+        self.0.bias(q, v, out)
+    }
+    fn gravity(&mut self, q: &[f64], out: &mut [f64]) {
+        self.0.gravity(q, out)
+    }
+    fn forward_dynamics(&mut self, q: &[f64], v: &[f64], tau: &[f64], qdd: &mut [f64]) {
+        self.0.forward_dynamics(q, v, tau, qdd)
+    }
+    fn tool_position(&mut self, q: &[f64], x: &mut [f64]) {
+        self.0.tool_position(q, x)
+    }
+    fn tool_jacobian(&mut self, q: &[f64], j: &mut nalgebra::DMatrix<f64>) {
+        self.0.tool_jacobian(q, j)
+    }
+    fn tool_jacobian_dot_v(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) {
+        self.0.tool_jacobian_dot_v(q, v, out)
+    }
+}
+
+#[test]
+fn a_plant_without_one_name_per_joint_is_refused() {
+    for names in [
+        vec![],
+        vec!["a".to_string()],
+        vec!["a".into(), "b".into(), "c".into()],
+    ] {
+        let mut plant = Plant::new(Misnamed(TwoLinkArm::default(), names.clone()), 2.5e-4).unwrap();
+        let mut ctl = pd(TwoLinkArm::default(), 10.0, 1e-3);
+        let start = plant.state(&[0.0, 0.0], &[0.0, 0.0]).unwrap();
+        let opts = SimOptions {
+            duration: 0.01,
+            limits: Some(oaca_sim::Limits::none(2)),
+        };
+        let err = simulate(&mut plant, &mut ctl, &hold([0.4, 0.9]), &start, &opts).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                SetupError::Length {
+                    what: "the plant's joint names",
+                    ..
+                }
+            ),
+            "{} names: {err}",
+            names.len()
+        );
+    }
+}

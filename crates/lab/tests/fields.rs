@@ -1,0 +1,112 @@
+//! Every parse or conversion error names the field at fault as a dotted TOML path: cases
+//! from an adversarial review. Two limits are stated where they stand: in the internally
+//! tagged `[trajectory]` serde buffers the table, so a bad value inside it is named
+//! `trajectory`; a limit list is read through `LimitSource`, so an element's index is lost.
+use oaca_lab::config::Experiment;
+use oaca_lab::setup::Setup;
+use std::path::Path;
+
+const GOOD: &str = include_str!("small.toml");
+
+fn field(text: &str) -> Result<(), (String, String)> {
+    let exp = Experiment::from_toml(text, Path::new(".")).map_err(|e| (e.field, e.message))?;
+    Setup::try_from(&exp).map_err(|e| (e.field, e.message))?;
+    Ok(())
+}
+
+#[test]
+fn every_error_names_its_field() {
+    let r = |from: &str, to: &str| {
+        let t = GOOD.replace(from, to);
+        assert_ne!(t, GOOD, "{from}");
+        t
+    };
+    let wp = |pts: &str| {
+        r(
+            "kind = \"circle\"\ncenter = [1.0, 0.5]\nradius = 0.5\nperiod = 10.0",
+            &format!("kind = \"waypoints\"\nspace = \"joint\"\n{pts}"),
+        )
+    };
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("multiline points bad type", wp("points = [\n  [0.0, 0.4, 0.9],\n  [1.0, \"x\", 0.9],\n]"), "trajectory"),
+        ("multiline limits bad type", r("[controller]", "[limits]\ntorque = [\n  1.0,\n  \"x\",\n]\n[controller]"), "limits.torque"),
+        ("unknown table after others", format!("{GOOD}[colour]\nred = 1\n"), "colour"),
+        ("unknown subtable after others", format!("{GOOD}[robot.extra]\nred = 1\n"), "robot.extra"),
+        ("no top-level keys", r("name = \"small\"\nduration = 0.5\n", ""), "name"),
+        ("inline table bad type", r("[controller]\nkind = \"oaca\"\nalpha = 20.0\n", "").replace("duration = 0.5", "duration = 0.5\ncontroller = { kind = \"oaca\", alpha = \"x\" }"), "controller.alpha"),
+        ("inline table missing key", r("[controller]\nkind = \"oaca\"\nalpha = 20.0\n", "").replace("duration = 0.5", "duration = 0.5\ncontroller = { kind = \"oaca\" }"), "controller.alpha"),
+        ("inline table unknown key", r("[controller]\nkind = \"oaca\"\nalpha = 20.0\n", "").replace("duration = 0.5", "duration = 0.5\ncontroller = { kind = \"oaca\", alpha = 20.0, gain = 1 }"), "controller.gain"),
+        ("missing alpha", r("alpha = 20.0\n", ""), "controller.alpha"),
+        ("missing radius", r("radius = 0.5\n", ""), "trajectory.radius"),
+        ("header trailing comment", r("[controller]", "[controller]  # the law").replace("alpha = 20.0", "alpha = \"ten\""), "controller.alpha"),
+        ("no equals", r("alpha = 20.0", "alpha 20.0"), "controller.alpha"),
+        ("duplicate key", r("alpha = 20.0", "alpha = 20.0\nalpha = 30.0"), "controller.alpha"),
+        ("duplicate table", format!("{GOOD}[controller]\nkind = \"pd\"\n"), "controller"),
+        ("dotted top key", r("[controller]\nkind = \"oaca\"\nalpha = 20.0\n", "").replace("duration = 0.5", "duration = 0.5\ncontroller.kind = \"oaca\"\ncontroller.alpha = \"x\""), "controller.alpha"),
+        ("dotted key in table", r("[controller]\nkind = \"oaca\"\nalpha = 20.0\n", "").replace("[trajectory]", "[trajectory]\n").replace("duration = 0.5", "duration = 0.5\n[robot]\nmodel = \"two-link\"\n").replace("[robot]", "[robot]\nfoo.bar = 1"), "robot.foo"),
+        ("array of tables", format!("{GOOD}[[initial.q]]\na = 1\n"), "initial.q[0]"),
+        ("bad value after comment line", r("alpha = 20.0", "# gain\nalpha = \"ten\""), "controller.alpha"),
+        ("value with trailing comment", r("alpha = 20.0", "alpha = \"ten\" # = gain"), "controller.alpha"),
+        ("key in multiline string value", r("name = \"small\"", "name = \"\"\"\nsmall\nalpha = 3\n\"\"\"\nbogus = 1"), "bogus"),
+        ("bad char in comment", r("alpha = 20.0", "alpha = 20.0 # \u{1}"), "controller.alpha"),
+        ("nan times", wp("points = [[nan, 0.4, 0.9]]"), "trajectory.points[0]"),
+        ("not increasing", wp("points = [[0.0, 0.4, 0.9], [1.0, 0.4, 0.9], [0.5, 0.4, 0.9]]"), "trajectory.points[2]"),
+        ("inf value", wp("points = [[0.0, inf, 0.9]]"), "trajectory.points[0]"),
+        ("interp bad", wp("interpolation = \"cubic\"\npoints = [[0.0, 0.4, 0.9]]"), "trajectory"),
+        ("space bad", r("kind = \"oaca\"", "kind = \"oaca\"\nspace = \"cartesian\""), "controller.space"),
+        ("limits torque as table", r("[controller]", "[limits]\ntorque = { a = 1 }\n[controller]"), "limits.torque"),
+        ("substeps neg", r("duration = 0.5", "duration = 0.5\nsubsteps = -1"), "substeps"),
+        ("substeps float", r("duration = 0.5", "duration = 0.5\nsubsteps = 2.5"), "substeps"),
+        ("substeps huge", r("duration = 0.5", "duration = 0.5\nsubsteps = 99999999999999999999"), "substeps"),
+        ("output empty", r("duration = 0.5", "duration = 0.5\noutput = \"\""), "output"),
+        ("output wrong type", r("duration = 0.5", "duration = 0.5\noutput = 3"), "output"),
+        ("robot model bad", r("duration = 0.5", "duration = 0.5\n[robot]\nmodel = \"ur5\""), "robot.model"),
+        ("robot urdf missing", r("duration = 0.5", "duration = 0.5\n[robot]\nurdf = \"nope.urdf\""), "robot.urdf"),
+        ("CRLF bad", r("alpha = 20.0", "alpha = \"x\"").replace('\n', "\r\n"), "controller.alpha"),
+        ("name non-string", r("name = \"small\"", "name = 3"), "name"),
+        ("initial error string", r("error = [0.2]", "error = \"big\""), "initial.error"),
+        ("gravity elem", r("duration = 0.5", "duration = 0.5\n[robot]\ngravity = [0.0, nan, 0.0]"), "robot.gravity[1]"),
+        ("center nan", r("center = [1.0, 0.5]", "center = [1.0, nan]"), "trajectory.center[1]"),
+        ("phase nan", r("period = 10.0", "period = 10.0\nphase = nan"), "trajectory.phase"),
+        ("trajectory missing kind", r("kind = \"circle\"\n", ""), "trajectory.kind"),
+        ("controller kind missing", r("kind = \"oaca\"\n", ""), "controller.kind"),
+        ("trajectory not table", r("[trajectory]\nkind = \"circle\"\ncenter = [1.0, 0.5]\nradius = 0.5\nperiod = 10.0\n", "").replace("duration = 0.5", "duration = 0.5\ntrajectory = 3"), "trajectory"),
+        ("error in table after empty line", r("[initial]\n", "[initial]\n\n\n").replace("error = [0.2]", "error = [0.2,]]"), "initial.error"),
+        ("unicode key", r("alpha = 20.0", "alpha = 20.0\nälpha = 1"), "controller.älpha"),
+        ("header whitespace inside", r("[controller]", "[ controller ]").replace("alpha = 20.0", "alpha = \"ten\""), "controller.alpha"),
+        ("dotted header", format!("{GOOD}[plant.x]\ny = 1\n"), "plant.x"),
+        ("key with tab", r("alpha = 20.0", "alpha\t= \"ten\""), "controller.alpha"),
+        ("integer overflow", r("alpha = 20.0", "alpha = 99999999999999999999"), "controller.alpha"),
+        ("unclosed string", r("name = \"small\"", "name = \"small"), "name"),
+        ("unclosed array at eof", format!("{GOOD}[limits]\ntorque = [1.0,"), "limits.torque"),
+        ("payload inf", r("[initial]", "[plant]\npayload = inf\n[initial]"), "plant.payload"),
+        ("damping nan", r("[initial]", "[plant]\ndamping = [1.0, nan]\n[initial]"), "plant.damping[1]"),
+        ("accel nan", r("alpha = 20.0", "alpha = 20.0\naccel_bound = [nan]"), "controller.accel_bound[0]"),
+        ("margin nan", r("alpha = 20.0", "alpha = 20.0\nmargin = nan"), "controller.margin"),
+        ("tolerance inf", r("alpha = 20.0", "alpha = 20.0\nposition_tolerance = inf"), "controller.position_tolerance"),
+        ("damping joint", r("alpha = 20.0", "alpha = 20.0\ndamping = 0.1"), "controller.damping"),
+        ("velocity inf ok?", r("[controller]", "[limits]\nvelocity = [inf, inf]\n[controller]"), "-"),
+        ("torque inf", r("[controller]", "[limits]\ntorque = [inf, 5.0]\n[controller]"), "limits.torque[0]"),
+        ("position huge", r("[controller]", "[limits]\nposition = [[-1e308, 1e308], [-1e308, 1e308]]\n[controller]"), "-"),
+        ("mass scale huge", r("[initial]", "[plant]\nmass_scale = 1e308\n[initial]"), "-"),
+        ("payload huge", r("[initial]", "[plant]\npayload = 1e308\n[initial]"), "-"),
+    ];
+    let mut bad = 0;
+    for (what, text, want) in &cases {
+        let got = field(text);
+        let ok = match (&got, *want) {
+            (Ok(()), "-") => true,
+            (Err((f, _)), w) => f == w,
+            _ => false,
+        };
+        if !ok {
+            bad += 1;
+        }
+        println!(
+            "{} {what}: want {want:?}, got {got:?}",
+            if ok { "ok " } else { "BAD" }
+        );
+    }
+    println!("{bad} of {} bad", cases.len());
+    assert_eq!(bad, 0, "errors that do not name their field");
+}
