@@ -102,12 +102,7 @@ impl Oaca {
     /// Critically damped gain `alpha` (1/s) and control period `period` (s), with
     /// `alpha · period ≤ 1`, no acceleration bound, no position tolerance and no margin.
     pub fn new(alpha: f64, period: f64) -> Result<Self, ParamError> {
-        if !(alpha.is_finite() && alpha > 0.0) {
-            return Err(ParamError {
-                name: "alpha",
-                reason: "must be finite and positive",
-            });
-        }
+        check_gain(alpha)?;
         check_period(period)?;
         if alpha * period > MAX_ALPHA_PERIOD {
             return Err(ParamError {
@@ -315,8 +310,21 @@ impl Oaca {
     }
 }
 
+/// A gain `alpha` (1/s) is finite and positive: the rule every law here, and every
+/// controller built on them, applies.
+pub fn check_gain(alpha: f64) -> Result<(), ParamError> {
+    if alpha.is_finite() && alpha > 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError {
+            name: "alpha",
+            reason: "must be finite and positive",
+        })
+    }
+}
+
 /// A control period is finite and positive.
-pub(crate) fn check_period(period: f64) -> Result<(), ParamError> {
+pub fn check_period(period: f64) -> Result<(), ParamError> {
     if period.is_finite() && period > 0.0 {
         Ok(())
     } else {

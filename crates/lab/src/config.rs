@@ -289,7 +289,7 @@ impl Experiment {
     /// values are checked when the experiment becomes a [`Setup`](crate::setup::Setup).
     pub fn from_toml(text: &str, base: &Path) -> Result<Self, ConfigError> {
         let syntax = |e: toml::de::Error| {
-            let field = field_at(text, e.span().map_or(0, |s| s.start), e.message());
+            let field = field_at(text, e.span().map_or(0, |s| s.start));
             ConfigError::new(or_config(field), e.message().to_string())
         };
         let de = toml::Deserializer::parse(text).map_err(syntax)?;
@@ -305,7 +305,7 @@ impl Experiment {
                 .and_then(|r| r.split('`').next());
             let field = match (path.as_str(), missing) {
                 (".", Some(k)) => k.to_string(),
-                (".", None) => field_at(text, e.span().map_or(0, |s| s.start), &message),
+                (".", None) => field_at(text, e.span().map_or(0, |s| s.start)),
                 (p, Some(k)) => format!("{p}.{k}"),
                 (p, None) => p.to_string(),
             };
@@ -602,38 +602,26 @@ fn or_config(field: String) -> String {
     }
 }
 
-/// The dotted key path a TOML parse error is about: the key serde names (`missing field
-/// `x``, `unknown field `x``), else the key on the line at byte `offset`, in the table
-/// that line is in.
-fn field_at(text: &str, offset: usize, message: &str) -> String {
-    let offset = offset.min(text.len());
+/// The dotted key path at byte `offset` of a TOML text that does not parse: the key on
+/// that line, in the table whose header comes last before it (or the header's table).
+fn field_at(text: &str, offset: usize) -> String {
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
     let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
     let end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
     let line = text[start..end].trim();
-    let header = |l: &str| {
-        l.strip_prefix('[').map(|r| {
-            r.trim_matches(|c| c == '[' || c == ']' || c == ' ')
-                .to_string()
-        })
-    };
-    let named = ["missing field `", "unknown field `"]
-        .iter()
-        .find_map(|p| message.strip_prefix(p))
-        .and_then(|r| r.split('`').next());
-    // A header line is the table itself: a key missing from it is inside it, an unknown
-    // table is a key of the table around it.
-    let table = match header(line) {
-        Some(h) if !message.starts_with("unknown field") => Some(h),
-        _ => text[..start].lines().rev().find_map(|l| header(l.trim())),
-    };
-    let key = match named {
-        Some(k) => Some(k.to_string()),
-        None if line.starts_with('#') || line.starts_with('[') => None,
-        None => line
-            .split(['=', ' ', '\t'])
-            .next()
-            .map(|k| k.trim().to_string())
-            .filter(|k| !k.is_empty()),
+    let (table, key) = match table_header(line) {
+        Some(header) => (Some(header), None),
+        None => {
+            let key = line
+                .split(['=', ' ', '\t'])
+                .next()
+                .filter(|k| !k.is_empty() && !k.starts_with(['#', '[']))
+                .map(str::to_string);
+            (text[..start].lines().rev().find_map(table_header), key)
+        }
     };
     match (table, key) {
         (Some(t), Some(k)) => format!("{t}.{k}"),
@@ -641,6 +629,19 @@ fn field_at(text: &str, offset: usize, message: &str) -> String {
         (Some(t), None) => t,
         (None, None) => String::new(),
     }
+}
+
+/// The table a header line (`[a.b]`, `[[a]]`, a comment after it) opens; `None` for any
+/// other line, an array's row (`[0.0, 1.0],`) included.
+fn table_header(line: &str) -> Option<String> {
+    let line = line.split('#').next()?.trim();
+    let inner = line.strip_prefix('[')?.strip_suffix(']')?;
+    let inner = inner.trim_matches(['[', ']']).trim();
+    let bare = inner.starts_with(|c: char| c.is_alphabetic() || c == '_')
+        && inner
+            .chars()
+            .all(|c| c.is_alphanumeric() || "_-. ".contains(c));
+    bare.then(|| inner.replace(' ', ""))
 }
 
 #[cfg(test)]

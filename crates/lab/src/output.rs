@@ -139,8 +139,9 @@ pub fn run_csv_header(record: &Record) -> Vec<String> {
 
 /// The run as CSV text. The `law` columns name the law each axis held (`Law::name`).
 pub fn run_csv(record: &Record) -> Vec<u8> {
-    let mut out =
-        Vec::with_capacity(record.len() * 24 * (5 * record.dof + 2 * record.task_dim + 3));
+    // About 24 bytes a value.
+    let width = Record::width(record.dof, record.task_dim, record.axes());
+    let mut out = Vec::with_capacity(record.len() * 24 * width);
     out.extend_from_slice(run_csv_header(record).join(",").as_bytes());
     out.push(b'\n');
     let mut buf = ryu::Buffer::new();

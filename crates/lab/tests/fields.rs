@@ -49,6 +49,8 @@ fn every_error_names_its_field() {
         ("value with trailing comment", r("alpha = 20.0", "alpha = \"ten\" # = gain"), "controller.alpha"),
         ("key in multiline string value", r("name = \"small\"", "name = \"\"\"\nsmall\nalpha = 3\n\"\"\"\nbogus = 1"), "bogus"),
         ("bad char in comment", r("alpha = 20.0", "alpha = 20.0 # \u{1}"), "controller.alpha"),
+        // A syntax error in an array's row names the table, not the row.
+        ("bad number in a row", wp("points = [\n  [0.0, 0.4, 0.9],\n  [1.0, O.5, 0.9],\n]"), "trajectory"),
         ("nan times", wp("points = [[nan, 0.4, 0.9]]"), "trajectory.points[0]"),
         ("not increasing", wp("points = [[0.0, 0.4, 0.9], [1.0, 0.4, 0.9], [0.5, 0.4, 0.9]]"), "trajectory.points[2]"),
         ("inf value", wp("points = [[0.0, inf, 0.9]]"), "trajectory.points[0]"),

@@ -63,6 +63,26 @@ impl Output {
     }
 }
 
+impl Output {
+    /// One torque per joint and one law per axis, as `dof` joints and `axes` axes need.
+    pub fn check(&self, dof: usize, axes: usize) -> Result<(), ControlError> {
+        length("torque output", self.tau.len(), dof)?;
+        length("law output", self.laws.len(), axes)
+    }
+}
+
+fn length(what: &'static str, got: usize, expected: usize) -> Result<(), ControlError> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(ControlError::Length {
+            what,
+            expected,
+            got,
+        })
+    }
+}
+
 /// Why a controller could not produce a torque this period. The output is then unspecified.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ControlError {
@@ -104,17 +124,10 @@ pub trait Controller: Send {
             ("reference position", input.ref_pos.len(), axes),
             ("reference velocity", input.ref_vel.len(), axes),
             ("reference acceleration", input.ref_acc.len(), axes),
-            ("torque output", output.tau.len(), dof),
-            ("law output", output.laws.len(), axes),
         ] {
-            if len != expected {
-                return Err(ControlError::Length {
-                    what,
-                    expected,
-                    got: len,
-                });
-            }
+            length(what, len, expected)?;
         }
+        output.check(dof, axes)?;
         for (what, values) in [
             ("joint position", input.q),
             ("joint velocity", input.dq),

@@ -111,24 +111,16 @@ impl Stop {
     }
 }
 
-/// A control period is finite and positive.
+/// A control period as `oaca_control::check_period` has it.
 pub(crate) fn check_period(period: f64) -> Result<(), SetupError> {
-    if period.is_finite() && period > 0.0 {
-        Ok(())
-    } else {
-        Err(SetupError::Period(period))
-    }
+    oaca_control::check_period(period).map_err(|_| SetupError::Period(period))
 }
 
-/// A gain α is finite and positive.
+/// A gain α as `oaca_control::check_gain` has it.
 pub(crate) fn check_alpha(alpha: f64) -> Result<(), SetupError> {
-    if alpha.is_finite() && alpha > 0.0 {
-        Ok(())
-    } else {
-        Err(SetupError::Value {
-            what: "alpha",
-            sign: "positive",
-            value: alpha,
-        })
-    }
+    oaca_control::check_gain(alpha).map_err(|_| SetupError::Value {
+        what: "alpha",
+        sign: "positive",
+        value: alpha,
+    })
 }

@@ -1,7 +1,7 @@
 //! The sampled-data loop: the controller runs every period `h`, its torque is held over
 //! the period (zero-order hold), and the plant is integrated with RK4 substeps.
 
-use crate::controller::{ControlError, Controller, Input, Output, Space};
+use crate::controller::{Controller, Input, Output, Space};
 use crate::error::{SetupError, Stop};
 use crate::limits::{Limits, Watch};
 use crate::record::Record;
@@ -324,22 +324,9 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
         };
         // A controller of the caller's may resize its output: the plant needs one torque
         // per joint and the record one law per axis.
-        let shaped = |out: &Output| match (out.tau.len(), out.laws.len()) {
-            (tau, _) if tau != dof => Err(ControlError::Length {
-                what: "torque output",
-                expected: dof,
-                got: tau,
-            }),
-            (_, laws) if laws != axes => Err(ControlError::Length {
-                what: "law output",
-                expected: axes,
-                got: laws,
-            }),
-            _ => Ok(()),
-        };
         if let Err(error) = controller
             .update(&input, &mut out)
-            .and_then(|()| shaped(&out))
+            .and_then(|()| out.check(dof, axes))
         {
             record.truncate_to(k);
             record.violations = watch.done;
