@@ -41,6 +41,9 @@ FLAGS = [
     "--hide-scrollbars",
 ]
 WIDTH = 1200
+# The DOM pass: virtual time per try, and tries.
+BUDGET_MS = 30000
+ATTEMPTS = 3
 # Chromium draws at most this many pixels in one screenshot dimension.
 MAX_HEIGHT = 16384
 
@@ -123,20 +126,29 @@ def main():
         tmp = Path(tmp)
         probe = tmp / "probe.html"
         probe.write_text(text.replace("</body>", CHECK + "</body>", 1), encoding="utf-8")
-        run = chromium(args.chromium, tmp / "profile-dom", "--dump-dom",
-                       "--virtual-time-budget=5000", probe.as_uri())
-        m = re.search(r'<pre id="oaca-check">OACA-CHECK(.*?)OACA-CHECK</pre>', run.stdout, re.S)
-        if run.returncode != 0:
-            print(f"check_report: Chromium exited {run.returncode}; stderr:\n{run.stderr[-3000:]}",
-                  file=sys.stderr)
-            return 2
+        # The figures decode on the browser's own threads, outside its virtual time, so
+        # --dump-dom may come before the check script's end: seen once in five runs with a
+        # 5 s budget. A longer budget and a fresh try make that a non-event; a page that
+        # never finishes still fails.
+        for attempt in range(1, ATTEMPTS + 1):
+            run = chromium(args.chromium, tmp / f"profile-dom-{attempt}", "--dump-dom",
+                           f"--virtual-time-budget={BUDGET_MS}", probe.as_uri())
+            if run.returncode != 0:
+                print(f"check_report: Chromium exited {run.returncode}; stderr:\n"
+                      f"{run.stderr[-3000:]}", file=sys.stderr)
+                return 2
+            m = re.search(r'<pre id="oaca-check">OACA-CHECK(.*?)OACA-CHECK</pre>',
+                          run.stdout, re.S)
+            if m:
+                break
         found = {"images": [], "bad": [], "external": [], "fetched": [], "tables": 0,
                  "headings": 0, "height": 0}
         if m:
             found = json.loads(html.unescape(m.group(1)))
         else:
-            failures.append("the page did not finish loading and running the check within "
-                            "5 s of virtual time (a resource that never loads?)")
+            failures.append(f"the page did not finish loading and running the check in "
+                            f"{ATTEMPTS} tries of {BUDGET_MS / 1000:g} s of virtual time "
+                            f"(a resource that never loads?)")
         failures += found["bad"]
         failures += [f"refers outside the page: {r}" for r in found["external"]]
         failures += [f"fetched: {r}" for r in found["fetched"]]
