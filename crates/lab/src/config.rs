@@ -288,65 +288,44 @@ impl Experiment {
     /// Parses TOML; relative trajectory and URDF files are resolved against `base`. The
     /// values are checked when the experiment becomes a [`Setup`](crate::setup::Setup).
     pub fn from_toml(text: &str, base: &Path) -> Result<Self, ConfigError> {
-        let syntax = |e: toml::de::Error| {
-            let field = field_at(text, e.span().map_or(0, |s| s.start));
-            ConfigError::new(or_config(field), e.message().to_string())
+        parse_toml::<Experiment>(text)?.resolved(base)
+    }
+
+    /// As [`from_toml`](Self::from_toml), from a parsed TOML table (a sweep's run: the
+    /// base config with the swept keys set).
+    pub fn from_table(table: toml::Table, base: &Path) -> Result<Self, ConfigError> {
+        deserialize_named::<Experiment, _>(toml::Value::Table(table), None)?.resolved(base)
+    }
+
+    /// The keys that hold file paths, resolved against the config's directory.
+    pub const PATH_KEYS: [&'static str; 2] = ["robot.urdf", "trajectory.file"];
+
+    fn resolved(mut self, base: &Path) -> Result<Self, ConfigError> {
+        let trajectory_file = match &mut self.trajectory {
+            TrajectoryConfig::Waypoints { file, .. } => file.as_mut(),
+            TrajectoryConfig::Circle { .. } => None,
         };
-        let de = toml::Deserializer::parse(text).map_err(syntax)?;
-        // serde_path_to_error tracks where in the config a value failed; serde names a key
-        // that is missing or unknown itself.
-        let mut exp: Experiment = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            let e = e.into_inner();
-            let message = e.message().to_string();
-            // The path ends at an unknown key, and at the table a missing one belongs to.
-            let missing = message
-                .strip_prefix("missing field `")
-                .and_then(|r| r.split('`').next());
-            let field = match (path.as_str(), missing) {
-                (".", Some(k)) => k.to_string(),
-                (".", None) => field_at(text, e.span().map_or(0, |s| s.start)),
-                (p, Some(k)) => format!("{p}.{k}"),
-                (p, None) => p.to_string(),
-            };
-            ConfigError::new(or_config(field), message)
-        })?;
-        if let TrajectoryConfig::Waypoints { file: Some(f), .. } = &mut exp.trajectory {
+        for f in [self.robot.urdf.as_mut(), trajectory_file]
+            .into_iter()
+            .flatten()
+        {
             if f.is_relative() {
                 *f = base.join(&*f);
             }
         }
-        if let Some(f) = &mut exp.robot.urdf {
-            if f.is_relative() {
-                *f = base.join(&*f);
-            }
-        }
-        if let Some(dir) = &exp.output {
+        if let Some(dir) = &self.output {
             if dir.as_os_str().is_empty() {
                 return Err(ConfigError::new("output", "must be a directory path"));
             }
         }
-        Ok(exp)
+        Ok(self)
     }
 
     /// Checks every value that does not depend on the robot; the first problem found is
     /// returned with its field. The conversion into a [`Setup`](crate::setup::Setup) does
     /// it first, then checks the rest against the robot.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let n = self.name.trim();
-        // It names a directory: at most 255 bytes, as file systems allow.
-        if n.is_empty()
-            || self.name.len() > 255
-            || n == "."
-            || n == ".."
-            || self.name.contains(['/', '\\'])
-            || self.name.chars().any(char::is_control)
-        {
-            return Err(ConfigError::new(
-                "name",
-                "must be a file name: not empty, `.` or `..`, at most 255 bytes, without slashes or control characters",
-            ));
-        }
+        check_file_name("name", &self.name)?;
         positive("duration", self.duration)?;
         positive("period", self.period)?;
         if self.substeps == 0 || self.substeps > 1000 {
@@ -549,6 +528,65 @@ impl Experiment {
             values.to_vec()
         }
     }
+}
+
+/// Parses a TOML text into `T`; an error names the dotted key it is about.
+pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, ConfigError> {
+    let syntax = |e: toml::de::Error| {
+        let field = field_at(text, e.span().map_or(0, |s| s.start));
+        ConfigError::new(or_config(field), e.message().to_string())
+    };
+    let de = toml::Deserializer::parse(text).map_err(syntax)?;
+    deserialize_named(de, Some(text))
+}
+
+/// Deserializes `T`, naming the key that failed: serde_path_to_error tracks where a value
+/// failed, and serde names a key that is missing or unknown itself. `text`, when there is
+/// one, locates the errors that carry only a position.
+fn deserialize_named<'de, T: DeserializeOwned, D>(
+    de: D,
+    text: Option<&str>,
+) -> Result<T, ConfigError>
+where
+    D: Deserializer<'de, Error = toml::de::Error>,
+{
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let e = e.into_inner();
+        let message = e.message().to_string();
+        // The path ends at an unknown key, and at the table a missing one belongs to.
+        let missing = message
+            .strip_prefix("missing field `")
+            .and_then(|r| r.split('`').next());
+        let field = match (path.as_str(), missing) {
+            (".", Some(k)) => k.to_string(),
+            (".", None) => text.map_or_else(String::new, |t| {
+                field_at(t, e.span().map_or(0, |s| s.start))
+            }),
+            (p, Some(k)) => format!("{p}.{k}"),
+            (p, None) => p.to_string(),
+        };
+        ConfigError::new(or_config(field), message)
+    })
+}
+
+/// A name that names a directory: not empty, `.` or `..`, at most 255 bytes (as file
+/// systems allow), without slashes or control characters.
+pub fn check_file_name(field: &str, name: &str) -> Result<(), ConfigError> {
+    let n = name.trim();
+    if n.is_empty()
+        || name.len() > 255
+        || n == "."
+        || n == ".."
+        || name.contains(['/', '\\'])
+        || name.chars().any(char::is_control)
+    {
+        return Err(ConfigError::new(
+            field,
+            "must be a file name: not empty, `.` or `..`, at most 255 bytes, without slashes or control characters",
+        ));
+    }
+    Ok(())
 }
 
 pub(crate) fn finite(field: &str, v: f64) -> Result<(), ConfigError> {

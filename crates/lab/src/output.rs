@@ -28,6 +28,18 @@ pub const STALE_AGE: std::time::Duration = std::time::Duration::from_secs(1);
 /// the same directory, synced, then renamed over `path`. Removes the stale temporary files
 /// of dead runs in that directory first.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_whole(path, bytes, true)
+}
+
+/// As [`write_atomic`], without waiting for the disk: the file is whole for every reader
+/// and after a kill, but a power loss may leave it empty or short. For files whose content
+/// is checked before use (a sweep's chunks, against its journal's hashes), where a sync per
+/// file would cost more than the work.
+pub fn write_atomic_unsynced(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_whole(path, bytes, false)
+}
+
+fn write_whole(path: &Path, bytes: &[u8], sync: bool) -> std::io::Result<()> {
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -47,7 +59,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let mut tmp = builder.tempfile_in(dir)?;
     tmp.as_file().lock()?;
     tmp.write_all(bytes)?;
-    tmp.as_file().sync_all()?;
+    if sync {
+        tmp.as_file().sync_all()?;
+    }
     tmp.persist(path).map_err(|e| e.error)?;
     Ok(())
 }
