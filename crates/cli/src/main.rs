@@ -69,6 +69,36 @@ enum Command {
     /// Check the OACA guarantee at scale.
     #[command(subcommand)]
     Verify(VerifyCommand),
+    /// Run many experiments: grids and random draws of a base config's keys.
+    #[command(subcommand)]
+    Sweep(SweepCommand),
+}
+
+#[derive(Subcommand)]
+enum SweepCommand {
+    /// Run a sweep (or one shard of it) into DIR/results.parquet and DIR/results.csv,
+    /// continuing the work a killed run left there.
+    Run {
+        sweep: PathBuf,
+        /// Output directory (default: results/<name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: one per core).
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        jobs: Option<u16>,
+        /// Run only the runs with run % N == K - 1 (K from 1), for a cluster's array job.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<oaca_sweep::Shard>,
+        /// Discard the earlier work in the output directory first.
+        #[arg(long)]
+        restart: bool,
+    },
+    /// Merge the directories of every shard of a sweep into OUT, as if run whole.
+    Merge {
+        out: PathBuf,
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+    },
 }
 
 #[derive(clap::Args)]
@@ -198,6 +228,14 @@ fn main() -> ExitCode {
         }
         Command::Verify(VerifyCommand::Arm(args)) => verify_arm(&args),
         Command::Verify(VerifyCommand::Margin { starts, seed }) => verify_margin(starts, seed),
+        Command::Sweep(SweepCommand::Run {
+            sweep,
+            out,
+            jobs,
+            shard,
+            restart,
+        }) => sweep_run(&sweep, out, jobs.map(usize::from), shard, restart),
+        Command::Sweep(SweepCommand::Merge { out, dirs }) => sweep_merge(&out, &dirs),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -249,6 +287,124 @@ fn run_one(config: &Path, out: Option<PathBuf>) -> Result<(), String> {
             "{stop} (the samples up to then are in {})",
             dir.join("run.csv").display()
         )),
+    }
+}
+
+fn sweep_run(
+    sweep: &Path,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    shard: Option<oaca_sweep::Shard>,
+    restart: bool,
+) -> Result<(), String> {
+    let plan = oaca_sweep::Plan::load(sweep).map_err(|e| e.to_string())?;
+    let name = plan.file.name.clone();
+    let opts = oaca_sweep::Options {
+        out: out.unwrap_or_else(|| Path::new("results").join(&name)),
+        jobs,
+        shard,
+        restart,
+    };
+    let progress = SweepProgress::new(&name);
+    let outcome = oaca_sweep::run(&plan, &opts, &progress).map_err(|e| e.to_string());
+    progress.finish();
+    let o = outcome?;
+    let part = shard.map_or(String::new(), |s| format!(" shard {s}"));
+    say!(
+        "sweep {name}{part}: {} runs, {} stopped, {} computed now in {:.1} s; wrote {} (results.parquet, results.csv)",
+        o.runs,
+        o.stopped,
+        o.computed,
+        o.seconds,
+        o.dir.display()
+    );
+    Ok(())
+}
+
+fn sweep_merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
+    let o = oaca_sweep::merge(out, dirs).map_err(|e| e.to_string())?;
+    say!(
+        "merged {} shards: {} runs, {} stopped; wrote {} (results.parquet, results.csv)",
+        dirs.len(),
+        o.runs,
+        o.stopped,
+        o.dir.display()
+    );
+    Ok(())
+}
+
+/// A sweep's progress: a bar on a terminal, else a line every few seconds.
+struct SweepProgress {
+    name: String,
+    bar: Option<indicatif::ProgressBar>,
+    /// Runs to do, runs done, the start and the last line's time.
+    plain: std::sync::Mutex<(u64, u64, std::time::Instant, std::time::Instant)>,
+}
+
+impl SweepProgress {
+    const EVERY: std::time::Duration = std::time::Duration::from_secs(5);
+
+    fn new(name: &str) -> Self {
+        use std::io::IsTerminal;
+        let now = std::time::Instant::now();
+        Self {
+            name: name.to_string(),
+            bar: std::io::stderr().is_terminal().then(|| {
+                let bar = indicatif::ProgressBar::new(0);
+                bar.set_style(
+                    indicatif::ProgressStyle::with_template(
+                        "{bar:40} {pos}/{len} runs, {per_sec}, {eta} left",
+                    )
+                    .expect("a valid template"),
+                );
+                bar
+            }),
+            plain: std::sync::Mutex::new((0, 0, now, now)),
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+impl oaca_sweep::Progress for SweepProgress {
+    fn started(&self, runs: u64, done: u64) {
+        if let Some(bar) = &self.bar {
+            bar.set_length(runs);
+            bar.set_position(done);
+            bar.reset_eta();
+        }
+        let mut p = self.plain.lock().expect("progress");
+        let now = std::time::Instant::now();
+        *p = (runs - done, 0, now, now);
+        if done > 0 {
+            eprintln!(
+                "sweep {}: {done} of {runs} runs were done before",
+                self.name
+            );
+        }
+    }
+
+    fn run_finished(&self) {
+        if let Some(bar) = &self.bar {
+            bar.inc(1);
+            return;
+        }
+        let mut p = self.plain.lock().expect("progress");
+        p.1 += 1;
+        let (todo, done, start, last) = *p;
+        if last.elapsed() >= Self::EVERY {
+            p.3 = std::time::Instant::now();
+            let rate = done as f64 / start.elapsed().as_secs_f64();
+            eprintln!(
+                "sweep {}: {done}/{todo} runs, {rate:.0} runs/s, about {:.0} s left",
+                self.name,
+                (todo - done) as f64 / rate
+            );
+        }
     }
 }
 

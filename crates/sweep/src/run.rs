@@ -1,0 +1,715 @@
+//! Running a sweep into a directory, resumably, and merging shards.
+//!
+//! The directory holds, while a sweep runs:
+//! - `sweep.json`: what is being computed (the hashes of the sweep file and the base
+//!   config, the shard, the columns), written before any run;
+//! - `chunks/<c>.csv`: the rows of chunk `c`, a fixed block of consecutive runs of the
+//!   shard, each file written whole (temporary file, then rename);
+//! - `journal`: one line `chunk <c> <sha256>` per finished chunk, appended after its file is
+//!   in place. A chunk counts as done when its line is whole and its file has that hash;
+//!   anything else is computed again, so a kill at any moment loses at most the chunks in
+//!   flight. Neither is synced to the disk (a sync per chunk cost more than the runs): after
+//!   a power loss, a chunk whose bytes did not reach the disk fails its hash and is run
+//!   again;
+//! - `.oaca-sweep.lock`: held while a process writes here.
+//!
+//! When every chunk is done, `results.parquet` and then `results.csv` are written whole,
+//! and the chunks, the journal and the lock are removed.
+
+use crate::plan::Plan;
+use crate::table::{csv_rows, parquet, read_rows, Layout};
+use crate::SweepError;
+use oaca_lab::output::{run_csv, write_atomic, write_atomic_unsynced, Summary};
+use oaca_lab::robot::Arm;
+use oaca_lab::setup::Setup;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, BTreeSet};
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+const MANIFEST: &str = "sweep.json";
+const JOURNAL: &str = "journal";
+const CHUNKS: &str = "chunks";
+const RUNS: &str = "runs";
+const RESULTS_CSV: &str = "results.csv";
+const RESULTS_PARQUET: &str = "results.parquet";
+const LOCK: &str = ".oaca-sweep.lock";
+
+/// The runs with `run % count == index - 1` (`index` from 1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    pub index: u64,
+    pub count: u64,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let parse = |x: &str| x.trim().parse::<u64>().ok();
+        match s.split_once('/').map(|(k, n)| (parse(k), parse(n))) {
+            Some((Some(index), Some(count))) if (1..=count).contains(&index) => {
+                Ok(Self { index, count })
+            }
+            _ => Err(format!("`{s}` is not K/N with 1 ≤ K ≤ N")),
+        }
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// The runs one process computes: all of them, or a shard's.
+#[derive(Clone, Copy, Debug)]
+struct Share {
+    offset: u64,
+    stride: u64,
+    len: u64,
+}
+
+impl Share {
+    fn new(runs: u64, shard: Option<Shard>) -> Self {
+        let (offset, stride) = shard.map_or((0, 1), |s| (s.index - 1, s.count));
+        let len = runs.saturating_sub(offset).div_ceil(stride);
+        Self {
+            offset,
+            stride,
+            len,
+        }
+    }
+
+    /// The run at position `p` of the share.
+    fn run(&self, p: u64) -> u64 {
+        self.offset + p * self.stride
+    }
+}
+
+/// How to run a sweep.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub out: PathBuf,
+    /// Worker threads (default: one per core).
+    pub jobs: Option<usize>,
+    pub shard: Option<Shard>,
+    /// Discard the directory's earlier work first.
+    pub restart: bool,
+}
+
+/// What a caller is told as a sweep goes.
+pub trait Progress: Sync {
+    /// The share's runs, and how many of them earlier processes finished.
+    fn started(&self, _runs: u64, _done: u64) {}
+    /// One more run finished.
+    fn run_finished(&self) {}
+}
+
+/// Reports nothing.
+impl Progress for () {}
+
+/// A finished sweep, shard or merge.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    pub dir: PathBuf,
+    /// Rows in the results.
+    pub runs: u64,
+    /// Runs computed by this call (the rest were done before).
+    pub computed: u64,
+    /// Rows whose run stopped early or could not run.
+    pub stopped: u64,
+    pub seconds: f64,
+}
+
+/// `sweep.json`: what a directory's results are of.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct Manifest {
+    oaca: String,
+    name: String,
+    sweep_sha256: String,
+    base_sha256: String,
+    runs: u64,
+    shard: Option<Shard>,
+    layout: Layout,
+}
+
+impl Manifest {
+    fn bytes(&self) -> Vec<u8> {
+        let mut b = serde_json::to_vec_pretty(self).expect("a manifest serializes");
+        b.push(b'\n');
+        b
+    }
+
+    fn read(path: &Path) -> Result<Option<Self>, SweepError> {
+        match std::fs::read(path) {
+            Ok(b) => serde_json::from_slice(&b)
+                .map(Some)
+                .map_err(|e| SweepError::Corrupt {
+                    path: path.to_path_buf(),
+                    reason: format!("not a sweep manifest: {e}"),
+                }),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(e) => Err(SweepError::io(path, e)),
+        }
+    }
+
+    /// Why `self` (found) is not `want`, if it is not.
+    fn differs(&self, want: &Self) -> Option<String> {
+        if self.oaca != want.oaca {
+            Some(format!(
+                "it holds work of oaca {}, this is {}",
+                self.oaca, want.oaca
+            ))
+        } else if self.sweep_sha256 != want.sweep_sha256 {
+            Some("it holds work of another sweep file, or of this one before it changed".into())
+        } else if self.base_sha256 != want.base_sha256 {
+            Some("the base config changed since its work was done".into())
+        } else if self.shard != want.shard {
+            let name =
+                |s: Option<Shard>| s.map_or("the whole sweep".into(), |s| format!("shard {s}"));
+            Some(format!(
+                "it holds {}, not {}",
+                name(self.shard),
+                name(want.shard)
+            ))
+        } else if self != want {
+            Some("it holds work of a sweep with other columns".into())
+        } else {
+            None
+        }
+    }
+}
+
+/// The chunk size for a share of `len` runs: a few hundred chunks, 4 to 1024 runs each.
+fn chunk_len(len: u64) -> u64 {
+    len.div_ceil(256).clamp(4, 1024)
+}
+
+/// Runs `plan` (or its shard) into `opts.out`, continuing earlier work there.
+pub fn run(plan: &Plan, opts: &Options, progress: &dyn Progress) -> Result<Outcome, SweepError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| SweepError::Shard(format!("cannot start the workers: {e}")))?;
+    pool.install(|| run_in_pool(plan, opts, progress))
+}
+
+fn run_in_pool(
+    plan: &Plan,
+    opts: &Options,
+    progress: &dyn Progress,
+) -> Result<Outcome, SweepError> {
+    let start = Instant::now();
+    let share = Share::new(plan.runs(), opts.shard);
+    validate(plan, share)?;
+    let layout = layout(plan)?;
+    let dir = &opts.out;
+    let manifest = Manifest {
+        oaca: env!("CARGO_PKG_VERSION").to_string(),
+        name: plan.file.name.clone(),
+        sweep_sha256: plan.sweep_hash.clone(),
+        base_sha256: plan.base_hash.clone(),
+        runs: plan.runs(),
+        shard: opts.shard,
+        layout,
+    };
+    std::fs::create_dir_all(dir).map_err(|e| SweepError::io(dir, e))?;
+    let _lock = DirLock::take(dir)?;
+    if opts.restart {
+        clear(dir)?;
+    }
+    let journal_path = dir.join(JOURNAL);
+    match Manifest::read(&dir.join(MANIFEST))? {
+        Some(found) => {
+            if let Some(reason) = found.differs(&manifest) {
+                return Err(SweepError::Changed {
+                    dir: dir.clone(),
+                    reason,
+                });
+            }
+            if dir.join(RESULTS_CSV).exists() && !journal_path.exists() {
+                let rows = read_results(dir, &manifest.layout)?;
+                return Ok(Outcome {
+                    dir: dir.clone(),
+                    runs: rows.len() as u64,
+                    computed: 0,
+                    stopped: stopped(&rows),
+                    seconds: start.elapsed().as_secs_f64(),
+                });
+            }
+        }
+        None => {
+            if [RESULTS_CSV, JOURNAL, CHUNKS]
+                .iter()
+                .any(|f| dir.join(f).exists())
+            {
+                return Err(SweepError::Changed {
+                    dir: dir.clone(),
+                    reason: format!("it holds results without a {MANIFEST}"),
+                });
+            }
+            let path = dir.join(MANIFEST);
+            write_atomic(&path, &manifest.bytes()).map_err(|e| SweepError::io(&path, e))?;
+        }
+    }
+    let chunks = share.len.div_ceil(chunk_len(share.len));
+    let journal = Journal::open(&journal_path)?;
+    let done = journal.done(dir, chunks);
+    let size = chunk_len(share.len);
+    let runs_in = |c: u64| (c * size..((c + 1) * size).min(share.len)).map(|p| share.run(p));
+    let done_runs: u64 = done.iter().map(|&c| runs_in(c).count() as u64).sum();
+    progress.started(share.len, done_runs);
+    let journal = Mutex::new(journal);
+    let keep_width = plan.runs().saturating_sub(1).to_string().len();
+    let todo: Vec<u64> = (0..chunks).filter(|c| !done.contains(c)).collect();
+    todo.par_iter().try_for_each(|&c| {
+        let runs: Vec<u64> = runs_in(c).collect();
+        let rows = runs
+            .par_iter()
+            .map(|&r| {
+                let row = run_row(plan, &manifest.layout, r, dir, keep_width);
+                progress.run_finished();
+                row
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let bytes = csv_rows(&rows);
+        let path = chunk_path(dir, c);
+        write_atomic_unsynced(&path, &bytes).map_err(|e| SweepError::io(&path, e))?;
+        journal.lock().expect("journal").commit(c, &bytes)
+    })?;
+    // Every chunk is done: the results, whole, in run order.
+    let mut csv = csv_rows(&[manifest
+        .layout
+        .header()
+        .iter()
+        .map(|s| s.to_string())
+        .collect()]);
+    for c in 0..chunks {
+        let path = chunk_path(dir, c);
+        csv.extend(std::fs::read(&path).map_err(|e| SweepError::io(&path, e))?);
+    }
+    let rows = finish(dir, &manifest.layout, &csv, share)?;
+    let _ = std::fs::remove_file(&journal_path);
+    let _ = std::fs::remove_dir_all(dir.join(CHUNKS));
+    Ok(Outcome {
+        dir: dir.clone(),
+        runs: rows,
+        computed: share.len - done_runs,
+        stopped: stopped(&read_results(dir, &manifest.layout)?),
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Checks every run of the share as `oaca run` does, on all workers; the first bad run
+/// (in run order) is the error.
+fn validate(plan: &Plan, share: Share) -> Result<(), SweepError> {
+    let bad: Vec<SweepError> = (0..share.len)
+        .into_par_iter()
+        .filter_map(|p| {
+            let r = share.run(p);
+            let exp = match plan.experiment(r) {
+                Ok(exp) => exp,
+                Err(e) => return Some(e),
+            };
+            Setup::try_from(&exp)
+                .err()
+                .map(|error| plan.run_error(r, error))
+        })
+        .collect();
+    let others = bad.len().saturating_sub(1);
+    match bad.into_iter().next() {
+        None => Ok(()),
+        Some(SweepError::Run {
+            run, values, error, ..
+        }) => Err(SweepError::Run {
+            run,
+            values,
+            error,
+            others: others as u64,
+        }),
+        Some(e) => Err(e),
+    }
+}
+
+/// The columns: the most joints and task axes of any robot of the sweep. Only the keys
+/// `robot`, `robot.urdf` and `robot.model` change them, so one run per distinct value of
+/// those is loaded.
+fn layout(plan: &Plan) -> Result<Layout, SweepError> {
+    let robot_keys: Vec<usize> = (0..plan.keys().len())
+        .filter(|&i| ["robot", "robot.urdf", "robot.model"].contains(&plan.keys()[i].as_str()))
+        .collect();
+    let mut robots: BTreeMap<String, u64> = BTreeMap::new();
+    let runs = if robot_keys.is_empty() {
+        0..1
+    } else {
+        0..plan.runs()
+    };
+    for r in runs {
+        let values = plan.values(r);
+        let id: Vec<String> = robot_keys.iter().map(|&i| values[i].to_string()).collect();
+        robots.entry(id.join("\u{0}")).or_insert(r);
+    }
+    let (mut dof, mut task_dim) = (0, 0);
+    for &r in robots.values() {
+        let exp = plan.experiment(r)?;
+        let model = Arm::load(&exp.robot)
+            .map_err(|e| plan.run_error(r, e))?
+            .model();
+        dof = dof.max(model.dof());
+        task_dim = task_dim.max(model.task_dim());
+    }
+    Ok(Layout::new(plan.keys(), &plan.shapes(), dof, task_dim))
+}
+
+/// Runs run `r` and gives its row; a run that stops early, or cannot run, is a row too.
+fn run_row(
+    plan: &Plan,
+    layout: &Layout,
+    r: u64,
+    dir: &Path,
+    keep_width: usize,
+) -> Result<Vec<String>, SweepError> {
+    let values = plan.values(r);
+    let output = plan
+        .experiment(r)
+        .and_then(|exp| oaca_lab::run::run(&exp).map_err(|e| plan.run_error(r, e)));
+    let output = match output {
+        Ok(output) => output,
+        Err(e) => return Ok(layout.row(r, &values, Err(&e.to_string()))),
+    };
+    if plan.file.keep_runs {
+        let path = dir.join(RUNS).join(format!("run-{r:0keep_width$}.csv"));
+        write_atomic(&path, &run_csv(&output.record)).map_err(|e| SweepError::io(&path, e))?;
+    }
+    Ok(layout.row(r, &values, Ok(&Summary::of(&output))))
+}
+
+/// Writes `results.parquet`, then `results.csv`, from the CSV text of every row of the
+/// share; checks first that the rows are the share's runs in order. Returns the row count.
+fn finish(dir: &Path, layout: &Layout, csv: &[u8], share: Share) -> Result<u64, SweepError> {
+    let csv_path = dir.join(RESULTS_CSV);
+    let rows = parse_results(&csv_path, csv, layout)?;
+    let runs_ok = rows.len() as u64 == share.len
+        && rows
+            .iter()
+            .enumerate()
+            .all(|(p, row)| row[0].parse() == Ok(share.run(p as u64)));
+    if !runs_ok {
+        return Err(SweepError::Corrupt {
+            path: csv_path,
+            reason: "the rows are not the runs of the sweep in order".into(),
+        });
+    }
+    let parquet_path = dir.join(RESULTS_PARQUET);
+    write_atomic(&parquet_path, &parquet(layout, &rows)?)
+        .map_err(|e| SweepError::io(&parquet_path, e))?;
+    write_atomic(&csv_path, csv).map_err(|e| SweepError::io(&csv_path, e))?;
+    Ok(rows.len() as u64)
+}
+
+/// The rows of a results text, after checking its header against the layout.
+fn parse_results(
+    path: &Path,
+    csv: &[u8],
+    layout: &Layout,
+) -> Result<Vec<csv::StringRecord>, SweepError> {
+    let header = csv_rows(&[layout.header().iter().map(|s| s.to_string()).collect()]);
+    let corrupt = |reason: String| SweepError::Corrupt {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let body = csv
+        .strip_prefix(header.as_slice())
+        .ok_or_else(|| corrupt("its header is not the sweep's columns".into()))?;
+    read_rows(body, layout.columns.len()).map_err(corrupt)
+}
+
+fn read_results(dir: &Path, layout: &Layout) -> Result<Vec<csv::StringRecord>, SweepError> {
+    let path = dir.join(RESULTS_CSV);
+    let csv = std::fs::read(&path).map_err(|e| SweepError::io(&path, e))?;
+    parse_results(&path, &csv, layout)
+}
+
+fn stopped(rows: &[csv::StringRecord]) -> u64 {
+    rows.iter()
+        .filter(|r| r.get(r.len() - 1).is_some_and(|s| !s.is_empty()))
+        .count() as u64
+}
+
+fn chunk_path(dir: &Path, c: u64) -> PathBuf {
+    dir.join(CHUNKS).join(format!("{c}.csv"))
+}
+
+/// The lock on a directory, held while a process writes there; the system releases it if
+/// the process dies, and dropping it removes the lock file.
+struct DirLock {
+    path: PathBuf,
+    _file: File,
+}
+
+impl DirLock {
+    fn take(dir: &Path) -> Result<Self, SweepError> {
+        let path = dir.join(LOCK);
+        loop {
+            let file = File::options()
+                .create(true)
+                .truncate(false)
+                .write(true)
+                .open(&path)
+                .map_err(|e| SweepError::io(&path, e))?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(std::fs::TryLockError::WouldBlock) => {
+                    return Err(SweepError::Busy {
+                        dir: dir.to_path_buf(),
+                    })
+                }
+                Err(std::fs::TryLockError::Error(e)) => return Err(SweepError::io(&path, e)),
+            }
+            // The file may have been removed by its last holder between our open and our
+            // lock: then the lock is on a file no one else will open, so take the new one.
+            if same_file(&file, &path) {
+                return Ok(Self { path, _file: file });
+            }
+        }
+    }
+}
+
+#[cfg(unix)]
+fn same_file(file: &File, path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (file.metadata(), std::fs::metadata(path)) {
+        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        _ => false,
+    }
+}
+
+#[cfg(not(unix))]
+fn same_file(_: &File, path: &Path) -> bool {
+    path.exists()
+}
+
+impl Drop for DirLock {
+    fn drop(&mut self) {
+        // Removed while still locked, so no one takes the old file after us.
+        let _ = std::fs::remove_file(&self.path);
+    }
+}
+
+/// Removes a sweep's files from `dir`, and nothing else.
+fn clear(dir: &Path) -> Result<(), SweepError> {
+    for name in [RESULTS_CSV, RESULTS_PARQUET, JOURNAL, MANIFEST] {
+        let path = dir.join(name);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(SweepError::io(&path, e))
+            }
+            _ => {}
+        }
+    }
+    for name in [CHUNKS, RUNS] {
+        let path = dir.join(name);
+        match std::fs::remove_dir_all(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(SweepError::io(&path, e))
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// The journal of finished chunks.
+struct Journal {
+    path: PathBuf,
+    file: File,
+    /// The chunks of the journal's whole lines, with their files' hashes.
+    lines: BTreeMap<u64, String>,
+}
+
+impl Journal {
+    /// Opens (or creates) the journal, dropping a last line a kill left half written.
+    fn open(path: &Path) -> Result<Self, SweepError> {
+        let io = |e| SweepError::io(path, e);
+        let text = match std::fs::read(path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+            Err(e) => return Err(io(e)),
+        };
+        let whole = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let mut lines = BTreeMap::new();
+        // A line that is not a journal line (what a power loss can leave) counts for
+        // nothing: its chunk runs again.
+        for line in String::from_utf8_lossy(&text[..whole]).lines() {
+            if let ["chunk", c, hash] = line.split(' ').collect::<Vec<_>>().as_slice() {
+                if let (Ok(c), 64) = (c.parse::<u64>(), hash.len()) {
+                    lines.insert(c, hash.to_string());
+                }
+            }
+        }
+        let file = File::options()
+            .create(true)
+            .append(true)
+            .open(path)
+            .map_err(io)?;
+        file.set_len(whole as u64).map_err(io)?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            file,
+            lines,
+        })
+    }
+
+    /// The chunks below `chunks` whose file is in place with the journal's hash.
+    fn done(&self, dir: &Path, chunks: u64) -> BTreeSet<u64> {
+        let mut done = BTreeSet::new();
+        for (&c, hash) in self.lines.range(..chunks) {
+            match std::fs::read(chunk_path(dir, c)) {
+                Ok(bytes) if crate::plan::sha256_hex(&bytes) == *hash => {
+                    done.insert(c);
+                }
+                _ => {}
+            }
+        }
+        done
+    }
+
+    /// Records chunk `c` as done, with its file's bytes, once the file is in place.
+    fn commit(&mut self, c: u64, bytes: &[u8]) -> Result<(), SweepError> {
+        let line = format!("chunk {c} {}\n", crate::plan::sha256_hex(bytes));
+        self.file
+            .write_all(line.as_bytes())
+            .map_err(|e| SweepError::io(&self.path, e))
+    }
+}
+
+/// Merges the directories of a sweep's shards into `out`: every shard once, none missing.
+/// The files are byte-identical to those of the sweep run whole.
+pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Outcome, SweepError> {
+    let start = Instant::now();
+    let mut shards: BTreeMap<u64, (PathBuf, Manifest)> = BTreeMap::new();
+    let mut first: Option<Manifest> = None;
+    for dir in dirs {
+        let path = dir.join(MANIFEST);
+        let m = Manifest::read(&path)?.ok_or_else(|| {
+            SweepError::Shard(format!(
+                "{} holds no sweep ({MANIFEST} is missing)",
+                dir.display()
+            ))
+        })?;
+        let shard = m.shard.ok_or_else(|| {
+            SweepError::Shard(format!(
+                "{} holds a whole sweep, not a shard",
+                dir.display()
+            ))
+        })?;
+        if let Some(f) = &first {
+            let same = Manifest {
+                shard: f.shard,
+                ..m.clone()
+            };
+            if let Some(reason) = same.differs(f) {
+                return Err(SweepError::Shard(format!(
+                    "{} is not a shard of the same sweep as {}: {reason}",
+                    dir.display(),
+                    dirs[0].display()
+                )));
+            }
+            if shard.count != f.shard.expect("a shard").count {
+                return Err(SweepError::Shard(format!(
+                    "{} is shard {shard}, but {} is shard {}",
+                    dir.display(),
+                    dirs[0].display(),
+                    f.shard.expect("a shard")
+                )));
+            }
+        }
+        if let Some((other, _)) = shards.get(&shard.index) {
+            return Err(SweepError::Shard(format!(
+                "shards overlap: {} and {} are both shard {shard}",
+                other.display(),
+                dir.display()
+            )));
+        }
+        first.get_or_insert_with(|| m.clone());
+        shards.insert(shard.index, (dir.clone(), m));
+    }
+    let first = first.ok_or_else(|| SweepError::Shard("no shard directories given".into()))?;
+    let count = first.shard.expect("a shard").count;
+    let missing: Vec<String> = (1..=count)
+        .filter(|k| !shards.contains_key(k))
+        .map(|k| format!("{k}/{count}"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(SweepError::Shard(format!(
+            "shard {} of the sweep {} is missing",
+            missing.join(", "),
+            first.name
+        )));
+    }
+    let mut parts = Vec::new();
+    for (dir, m) in shards.values() {
+        if !dir.join(RESULTS_CSV).exists() || dir.join(JOURNAL).exists() {
+            return Err(SweepError::Shard(format!(
+                "shard {} in {} is not finished: run it again to complete it",
+                m.shard.expect("a shard"),
+                dir.display()
+            )));
+        }
+        let rows = read_results(dir, &m.layout)?;
+        let want = Share::new(m.runs, m.shard).len;
+        if rows.len() as u64 != want {
+            return Err(SweepError::Shard(format!(
+                "shard {} in {} has {} rows, not {want}",
+                m.shard.expect("a shard"),
+                dir.display(),
+                rows.len()
+            )));
+        }
+        parts.push(rows);
+    }
+    // Run r is row r / count of shard r % count + 1.
+    let layout = &first.layout;
+    let mut rows = Vec::with_capacity(first.runs as usize);
+    let mut header = vec![layout
+        .header()
+        .iter()
+        .map(|s| s.to_string())
+        .collect::<Vec<_>>()];
+    for r in 0..first.runs {
+        let part = &parts[(r % count) as usize];
+        let row = part.get((r / count) as usize).ok_or_else(|| {
+            SweepError::Shard(format!("shard {}/{count} lacks run {r}", r % count + 1))
+        })?;
+        rows.push(row.iter().map(str::to_string).collect::<Vec<_>>());
+    }
+    std::fs::create_dir_all(out).map_err(|e| SweepError::io(out, e))?;
+    let _lock = DirLock::take(out)?;
+    if out.join(JOURNAL).exists() {
+        return Err(SweepError::Changed {
+            dir: out.to_path_buf(),
+            reason: "a sweep is under way here".into(),
+        });
+    }
+    let manifest = Manifest {
+        shard: None,
+        ..first.clone()
+    };
+    let path = out.join(MANIFEST);
+    write_atomic(&path, &manifest.bytes()).map_err(|e| SweepError::io(&path, e))?;
+    header.append(&mut rows);
+    let csv = csv_rows(&header);
+    let n = finish(out, layout, &csv, Share::new(first.runs, None))?;
+    Ok(Outcome {
+        dir: out.to_path_buf(),
+        runs: n,
+        computed: 0,
+        stopped: stopped(&read_results(out, layout)?),
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}

@@ -1,0 +1,358 @@
+//! The results table: its columns, one row per run as CSV text, and the Parquet file made
+//! from that text.
+//!
+//! A row is CSV text from the moment its run ends: chunks, shards and the final file hold
+//! the same bytes, so the results are byte-identical however the runs were spread. The
+//! Parquet file is a function of the CSV text and the column types alone. Numbers are
+//! written shortest-round-trip (ryu) and read back exactly; an empty cell is a missing
+//! value (a metric that is not finite, or a joint a smaller robot does not have).
+
+use crate::plan::KeyShape;
+use crate::SweepError;
+use arrow_array::builder::{BooleanBuilder, Float64Builder, Int64Builder, StringBuilder};
+use arrow_array::{ArrayRef, RecordBatch};
+use arrow_schema::{DataType, Field, Schema};
+use oaca_control::Law;
+use oaca_lab::output::Summary;
+use parquet::arrow::ArrowWriter;
+use parquet::basic::Compression;
+use parquet::file::properties::WriterProperties;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// A column's type, in the CSV's text and in Parquet.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Kind {
+    Int,
+    Float,
+    Bool,
+    Text,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Column {
+    pub name: String,
+    pub kind: Kind,
+}
+
+/// The columns of a sweep's results: `run`, the swept keys, the metrics of `summary.json`
+/// for the largest robot of the sweep, and `stopped`.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Layout {
+    pub columns: Vec<Column>,
+    shapes: Vec<KeyShape>,
+    dof: usize,
+    task_dim: usize,
+}
+
+/// The per-joint metrics, in `summary.json`'s order, as `(name, per task axis)`.
+const PER_AXIS: [(&str, bool); 16] = [
+    ("mae_joint", false),
+    ("mae_task", true),
+    ("overshoot_joint", false),
+    ("overshoot_task", true),
+    ("growth_joint", false),
+    ("growth_task", true),
+    ("settling_time_joint", false),
+    ("settling_time_task", true),
+    ("time_within_joint", false),
+    ("peak_torque", false),
+    ("rms_torque", false),
+    ("peak_command", false),
+    ("limits_torque", false),
+    ("limits_lower", false),
+    ("limits_upper", false),
+    ("limits_velocity", false),
+];
+
+impl Layout {
+    /// The columns for these keys, over runs of at most `dof` joints and `task_dim` task
+    /// axes.
+    pub fn new(keys: &[String], shapes: &[KeyShape], dof: usize, task_dim: usize) -> Self {
+        let mut columns = vec![column("run", Kind::Int)];
+        for (key, shape) in keys.iter().zip(shapes) {
+            match shape {
+                KeyShape::Int => columns.push(column(key, Kind::Int)),
+                KeyShape::Float => columns.push(column(key, Kind::Float)),
+                KeyShape::Bool => columns.push(column(key, Kind::Bool)),
+                KeyShape::Text | KeyShape::Toml => columns.push(column(key, Kind::Text)),
+                KeyShape::Floats(n) => {
+                    columns.extend((1..=*n).map(|i| column(&format!("{key}_{i}"), Kind::Float)))
+                }
+            }
+        }
+        columns.push(column("samples", Kind::Int));
+        let per_axis = |name: &'static str, task: bool| {
+            let n = if task { task_dim } else { dof };
+            (1..=n).map(move |i| column(&format!("{name}_{i}"), Kind::Float))
+        };
+        for (name, task) in PER_AXIS {
+            columns.extend(per_axis(name, task));
+        }
+        columns.push(column("command_over_limit", Kind::Float));
+        columns.push(column("violations", Kind::Int));
+        columns.push(column("position_violation", Kind::Float));
+        columns.push(column("velocity_violation", Kind::Float));
+        columns.extend(per_axis("reference_beyond", false));
+        for law in oaca_control_laws() {
+            columns.push(column(&format!("law_share_{law}"), Kind::Float));
+        }
+        columns.push(column("stopped", Kind::Text));
+        Self {
+            columns,
+            shapes: shapes.to_vec(),
+            dof,
+            task_dim,
+        }
+    }
+
+    /// The header row.
+    pub fn header(&self) -> Vec<&str> {
+        self.columns.iter().map(|c| c.name.as_str()).collect()
+    }
+
+    /// One run's row: its swept values and its summary, or why it has none.
+    pub fn row(
+        &self,
+        run: u64,
+        values: &[toml::Value],
+        outcome: Result<&Summary, &str>,
+    ) -> Vec<String> {
+        let mut row = Vec::with_capacity(self.columns.len());
+        row.push(run.to_string());
+        for (value, shape) in values.iter().zip(&self.shapes) {
+            match shape {
+                KeyShape::Floats(n) => {
+                    let list = value.as_array().map(Vec::as_slice).unwrap_or(&[]);
+                    row.extend((0..*n).map(|i| list.get(i).map_or(String::new(), number)));
+                }
+                KeyShape::Text => row.push(value.as_str().unwrap_or_default().to_string()),
+                KeyShape::Toml => row.push(value.to_string()),
+                _ => row.push(number(value)),
+            }
+        }
+        match outcome {
+            Ok(summary) => self.metrics(summary, &mut row),
+            Err(reason) => {
+                row.resize(self.columns.len() - 1, String::new());
+                row.push(reason.to_string());
+            }
+        }
+        debug_assert_eq!(row.len(), self.columns.len());
+        row
+    }
+
+    fn metrics(&self, s: &Summary, row: &mut Vec<String>) {
+        // Every field, so that a new one in summary.json must be placed here.
+        let Summary {
+            name: _,
+            // The inputs: swept ones are columns already, the rest are the base's.
+            controller: _,
+            space: _,
+            alpha: _,
+            samples,
+            mae_joint,
+            mae_task,
+            overshoot_joint,
+            overshoot_task,
+            growth_joint,
+            growth_task,
+            settling_time_joint,
+            settling_time_task,
+            time_within_joint,
+            peak_torque,
+            rms_torque,
+            peak_command,
+            limits,
+            command_over_limit,
+            // The count of `violations`, in words.
+            verdict: _,
+            violations,
+            reference_beyond,
+            law_share,
+            stopped,
+        } = s;
+        row.push(samples.to_string());
+        let all = |v: &[f64]| v.iter().map(|&x| Some(x)).collect::<Vec<_>>();
+        let lists: [Vec<Option<f64>>; 16] = [
+            all(mae_joint),
+            all(mae_task),
+            all(overshoot_joint),
+            all(overshoot_task),
+            all(growth_joint),
+            all(growth_task),
+            settling_time_joint.clone(),
+            settling_time_task.clone(),
+            time_within_joint.clone(),
+            all(peak_torque),
+            all(rms_torque),
+            all(peak_command),
+            limits.torque.clone(),
+            limits.lower.clone(),
+            limits.upper.clone(),
+            limits.velocity.clone(),
+        ];
+        for (list, (_, task)) in lists.iter().zip(PER_AXIS) {
+            let n = if task { self.task_dim } else { self.dof };
+            row.extend((0..n).map(|i| list.get(i).copied().flatten().map_or(String::new(), float)));
+        }
+        row.push(float(*command_over_limit));
+        row.push(violations.len().to_string());
+        for kind in ["position", "velocity"] {
+            let worst = violations
+                .iter()
+                .filter(|v| v.kind == kind)
+                .fold(0.0_f64, |m, v| m.max(v.amount));
+            row.push(float(worst));
+        }
+        row.extend(
+            (0..self.dof).map(|i| reference_beyond.get(i).map_or(String::new(), |&x| float(x))),
+        );
+        for law in oaca_control_laws() {
+            row.push(law_share.get(law).map_or(String::new(), |&x| float(x)));
+        }
+        row.push(stopped.clone().unwrap_or_default());
+    }
+}
+
+fn column(name: &str, kind: Kind) -> Column {
+    Column {
+        name: name.to_string(),
+        kind,
+    }
+}
+
+/// The law names of `summary.json`'s `law_share`.
+fn oaca_control_laws() -> impl Iterator<Item = &'static str> {
+    Law::ALL.iter().map(|l| l.name())
+}
+
+/// A finite number as its shortest round-trip text; nothing for NaN and infinities.
+fn float(x: f64) -> String {
+    if x.is_finite() {
+        ryu::Buffer::new().format_finite(x).to_string()
+    } else {
+        String::new()
+    }
+}
+
+fn number(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Float(x) => float(*x),
+        toml::Value::Boolean(b) => b.to_string(),
+        other => other.to_string(),
+    }
+}
+
+/// Rows as CSV text, without a header.
+pub fn csv_rows(rows: &[Vec<String>]) -> Vec<u8> {
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    for row in rows {
+        w.write_record(row).expect("writing to memory");
+    }
+    w.into_inner().expect("writing to memory")
+}
+
+/// Reads rows of CSV text (without a header) that have `width` fields each.
+pub fn read_rows(bytes: &[u8], width: usize) -> Result<Vec<csv::StringRecord>, String> {
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(false)
+        .from_reader(bytes);
+    let mut rows = Vec::new();
+    for record in r.records() {
+        let record = record.map_err(|e| e.to_string())?;
+        if record.len() != width {
+            return Err(format!("a row has {} fields, not {width}", record.len()));
+        }
+        rows.push(record);
+    }
+    Ok(rows)
+}
+
+/// Rows in a batch of the Parquet file.
+const BATCH: usize = 1 << 16;
+
+/// The Parquet file of these rows: one nullable column per layout column, Snappy pages.
+pub fn parquet(layout: &Layout, rows: &[csv::StringRecord]) -> Result<Vec<u8>, SweepError> {
+    let kind_type = |k: Kind| match k {
+        Kind::Int => DataType::Int64,
+        Kind::Float => DataType::Float64,
+        Kind::Bool => DataType::Boolean,
+        Kind::Text => DataType::Utf8,
+    };
+    let schema = Arc::new(Schema::new(
+        layout
+            .columns
+            .iter()
+            .map(|c| Field::new(&c.name, kind_type(c.kind), true))
+            .collect::<Vec<_>>(),
+    ));
+    let props = WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .build();
+    let fail = |e: &dyn std::fmt::Display| SweepError::Parquet(e.to_string());
+    let mut out = Vec::new();
+    let mut writer =
+        ArrowWriter::try_new(&mut out, schema.clone(), Some(props)).map_err(|e| fail(&e))?;
+    for batch in rows.chunks(BATCH) {
+        let arrays = layout
+            .columns
+            .iter()
+            .enumerate()
+            .map(|(j, c)| array(c, j, batch))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| fail(&e))?;
+        let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| fail(&e))?;
+        writer.write(&batch).map_err(|e| fail(&e))?;
+    }
+    writer.close().map_err(|e| fail(&e))?;
+    Ok(out)
+}
+
+/// Column `j` of these rows as an Arrow array of its kind; an empty cell is null.
+fn array(c: &Column, j: usize, rows: &[csv::StringRecord]) -> Result<ArrayRef, String> {
+    let cells = rows.iter().map(|r| &r[j]);
+    let bad = |cell: &str| format!("column {}: `{cell}` is not {:?}", c.name, c.kind);
+    fn parsed<T: std::str::FromStr>(cell: &str) -> Result<Option<T>, ()> {
+        if cell.is_empty() {
+            Ok(None)
+        } else {
+            cell.parse().map(Some).map_err(|_| ())
+        }
+    }
+    Ok(match c.kind {
+        Kind::Int => {
+            let mut b = Int64Builder::with_capacity(rows.len());
+            for cell in cells {
+                b.append_option(parsed::<i64>(cell).map_err(|_| bad(cell))?);
+            }
+            Arc::new(b.finish())
+        }
+        Kind::Float => {
+            let mut b = Float64Builder::with_capacity(rows.len());
+            for cell in cells {
+                b.append_option(parsed::<f64>(cell).map_err(|_| bad(cell))?);
+            }
+            Arc::new(b.finish())
+        }
+        Kind::Bool => {
+            let mut b = BooleanBuilder::with_capacity(rows.len());
+            for cell in cells {
+                b.append_option(parsed::<bool>(cell).map_err(|_| bad(cell))?);
+            }
+            Arc::new(b.finish())
+        }
+        Kind::Text => {
+            let mut b = StringBuilder::new();
+            for cell in cells {
+                b.append_option((!cell.is_empty()).then_some(cell));
+            }
+            Arc::new(b.finish())
+        }
+    })
+}
