@@ -1,0 +1,238 @@
+//! `oaca sweep` from the outside: a sweep killed with SIGKILL at several moments continues
+//! to the same bytes as one never interrupted; the Slurm script's shards merge to them too;
+//! bad arguments fail cleanly.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+const OACA: &str = env!("CARGO_BIN_EXE_oaca");
+
+/// 1000 half-second runs of the two-link arm: a second or two of work.
+const BASE: &str = r#"
+name = "base"
+duration = 0.5
+[controller]
+kind = "oaca"
+alpha = 20.0
+[trajectory]
+kind = "waypoints"
+space = "joint"
+interpolation = "hold"
+points = [[0.0, 0.3, 1.2], [0.25, 0.5, 1.0]]
+"#;
+
+const SWEEP: &str = r#"
+name = "kill"
+base = "base.toml"
+[[axis]]
+key = "controller.kind"
+values = ["oaca", "pd"]
+[[axis]]
+key = "controller.alpha"
+linspace = [10.0, 100.0, 5]
+[random]
+samples = 100
+seed = 3
+[[random.axis]]
+key = "initial.error"
+uniform = [-0.5, 0.5]
+length = 2
+"#;
+
+fn fixture() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("base.toml"), BASE).unwrap();
+    std::fs::write(dir.path().join("sweep.toml"), SWEEP).unwrap();
+    dir
+}
+
+fn oaca(dir: &Path, args: &[&str]) -> Output {
+    Command::new(OACA)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn results(dir: &Path) -> [Vec<u8>; 3] {
+    ["results.csv", "results.parquet", "sweep.json"].map(|f| std::fs::read(dir.join(f)).unwrap())
+}
+
+/// Every file under `dir`, hidden ones and those in subdirectories too.
+fn tree(dir: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let e = e.unwrap();
+        let name = e.file_name().into_string().unwrap();
+        if e.file_type().unwrap().is_dir() {
+            out.extend(tree(&e.path()).into_iter().map(|n| format!("{name}/{n}")));
+        } else {
+            out.push(name);
+        }
+    }
+    out.sort();
+    out
+}
+
+fn journal_lines(dir: &Path) -> usize {
+    std::fs::read_to_string(dir.join("journal")).map_or(0, |j| j.lines().count())
+}
+
+#[test]
+fn a_sweep_killed_at_any_moment_continues_to_the_same_files() {
+    let dir = fixture();
+    let whole = oaca(
+        dir.path(),
+        &["sweep", "run", "sweep.toml", "--out", "whole"],
+    );
+    assert!(
+        whole.status.success(),
+        "{}",
+        String::from_utf8_lossy(&whole.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&whole.stdout);
+    assert!(
+        stdout.starts_with("sweep kill: 1000 runs, 0 stopped, 1000 computed now in "),
+        "{stdout}"
+    );
+    let want = results(&dir.path().join("whole"));
+    let out = dir.path().join("out");
+    // Killed before any chunk (while checking the runs), after the first chunks, and
+    // halfway; 1000 runs are 250 chunks.
+    let moments: [&dyn Fn(&Path) -> bool; 3] =
+        [&|_| true, &|out| journal_lines(out) >= 3, &|out| {
+            journal_lines(out) >= 125
+        }];
+    let mut killed_with_work = 0;
+    for (i, moment) in moments.iter().enumerate() {
+        let mut child = Command::new(OACA)
+            .args(["sweep", "run", "sweep.toml", "--out", "out"])
+            .current_dir(dir.path())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let start = Instant::now();
+        while !moment(&out) && start.elapsed() < Duration::from_secs(60) {
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        if i == 0 {
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        child.kill().unwrap(); // SIGKILL
+        let status = child.wait().unwrap();
+        if status.code().is_none() {
+            killed_with_work += usize::from(journal_lines(&out) > 0);
+        }
+    }
+    assert!(killed_with_work >= 1, "no kill landed mid-sweep");
+    let last = oaca(dir.path(), &["sweep", "run", "sweep.toml", "--out", "out"]);
+    assert!(
+        last.status.success(),
+        "{}",
+        String::from_utf8_lossy(&last.stderr)
+    );
+    assert!(results(&out) == want, "the resumed files differ");
+    // Nothing is left behind: no chunks, journal, lock or temporary files.
+    assert_eq!(tree(&out), ["results.csv", "results.parquet", "sweep.json"]);
+    // --restart computes everything again, to the same files.
+    let again = oaca(
+        dir.path(),
+        &[
+            "sweep",
+            "run",
+            "sweep.toml",
+            "--out",
+            "out",
+            "--restart",
+            "--jobs",
+            "1",
+        ],
+    );
+    assert!(String::from_utf8_lossy(&again.stdout).contains("1000 computed now"));
+    assert!(results(&out) == want);
+}
+
+#[test]
+fn the_slurm_script_runs_shards_that_merge_to_the_whole_sweep() {
+    let dir = fixture();
+    let small = SWEEP.replace("samples = 100", "samples = 3");
+    std::fs::write(dir.path().join("sweep.toml"), small).unwrap();
+    let script: PathBuf = [
+        env!("CARGO_MANIFEST_DIR"),
+        "..",
+        "..",
+        "examples",
+        "slurm_sweep.sh",
+    ]
+    .iter()
+    .collect();
+    let slurm = |args: &[&str], task: Option<u32>| {
+        let mut c = Command::new("bash");
+        c.arg(&script)
+            .args(args)
+            .current_dir(dir.path())
+            .env("OACA", OACA);
+        if let Some(k) = task {
+            c.env("SLURM_ARRAY_TASK_ID", k.to_string())
+                .env("SLURM_ARRAY_TASK_COUNT", "3")
+                .env("SLURM_ARRAY_TASK_MIN", "1")
+                .env("SLURM_ARRAY_TASK_MAX", "3")
+                .env("SLURM_CPUS_PER_TASK", "1");
+        }
+        c.output().unwrap()
+    };
+    for k in 1..=3 {
+        let o = slurm(&["sweep.toml", "cluster"], Some(k));
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let m = slurm(&["--merge", "cluster"], None);
+    assert!(m.status.success(), "{}", String::from_utf8_lossy(&m.stderr));
+    let whole = oaca(
+        dir.path(),
+        &["sweep", "run", "sweep.toml", "--out", "whole"],
+    );
+    assert!(whole.status.success());
+    assert!(results(&dir.path().join("cluster")) == results(&dir.path().join("whole")));
+    // Outside an array job, the script says what it needs.
+    let o = slurm(&["sweep.toml", "cluster"], None);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not an array task"));
+}
+
+#[test]
+fn bad_sweep_arguments_fail_cleanly() {
+    let dir = fixture();
+    for (args, needle) in [
+        (
+            &["sweep", "run", "sweep.toml", "--shard", "0/2"][..],
+            "is not K/N with 1 ≤ K ≤ N",
+        ),
+        (
+            &["sweep", "run", "sweep.toml", "--shard", "3/2"][..],
+            "is not K/N",
+        ),
+        (
+            &["sweep", "run", "sweep.toml", "--shard", "x"][..],
+            "is not K/N",
+        ),
+        (&["sweep", "run", "sweep.toml", "--jobs", "0"][..], "--jobs"),
+        (
+            &["sweep", "run", "nowhere.toml"][..],
+            "nowhere.toml: No such file",
+        ),
+        (&["sweep", "merge", "m"][..], "DIRS"),
+        (
+            &["sweep", "merge", "m", "nowhere"][..],
+            "nowhere holds no sweep",
+        ),
+    ] {
+        let o = oaca(dir.path(), args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && o.status.code() != Some(101),
+            "{args:?}: {err}"
+        );
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
