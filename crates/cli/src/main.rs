@@ -181,6 +181,14 @@ enum BenchCommand {
         #[arg(long, default_value_t = 5)]
         rounds: usize,
     },
+    /// Run a sweep with 1 worker, then with J, in temporary directories: runs per second
+    /// (metrics only) and the speed-up, taken in one run. The last line is JSON.
+    Sweep {
+        sweep: PathBuf,
+        /// Workers of the second pass (default: one per core).
+        #[arg(long, value_parser = clap::value_parser!(u16).range(2..))]
+        jobs: Option<u16>,
+    },
 }
 
 #[derive(clap::Args)]
@@ -222,6 +230,7 @@ fn main() -> ExitCode {
             calls,
             rounds,
         }) => bench_dynamics(&urdf, calls, rounds),
+        Command::Bench(BenchCommand::Sweep { sweep, jobs }) => bench_sweep(&sweep, jobs),
         Command::Axis(args) => axis(&args),
         Command::Verify(VerifyCommand::Axis { cases, runs, seed }) => {
             verify_axis(Campaign { cases, runs, seed })
@@ -676,6 +685,41 @@ fn verify_arm(args: &VerifyArmArgs) -> Result<(), String> {
             report.rows.iter().map(|r| r.over_stated).sum::<u64>()
         )),
     }
+}
+
+fn bench_sweep(sweep: &Path, jobs: Option<u16>) -> Result<(), String> {
+    let plan = oaca_sweep::Plan::load(sweep).map_err(|e| e.to_string())?;
+    let jobs = jobs.map_or_else(rayon::current_num_threads, usize::from);
+    let tmp = tempfile::tempdir().map_err(|e| format!("a temporary directory: {e}"))?;
+    say!(
+        "{}: {} runs, 1 worker, then {jobs}",
+        sweep.display(),
+        plan.runs()
+    );
+    let mut rate = Vec::new();
+    for j in [1, jobs] {
+        let opts = oaca_sweep::Options {
+            out: tmp.path().join(j.to_string()),
+            jobs: Some(j),
+            shard: None,
+            restart: true,
+        };
+        let o = oaca_sweep::run(&plan, &opts, &()).map_err(|e| e.to_string())?;
+        rate.push(o.runs as f64 / o.seconds);
+        say!(
+            "{j} worker(s): {:.2} s, {:.0} runs/s, {} stopped",
+            o.seconds,
+            rate[rate.len() - 1],
+            o.stopped
+        );
+    }
+    let speedup = rate[1] / rate[0];
+    say!("speed-up {speedup:.2}x from 1 to {jobs} workers");
+    say!(
+        "{}",
+        serde_json::json!({"runs": plan.runs(), "jobs": jobs, "runs_per_s_1": rate[0], "runs_per_s_jobs": rate[1], "speedup": speedup})
+    );
+    Ok(())
 }
 
 fn bench_dynamics(urdf: &Path, calls: usize, rounds: usize) -> Result<(), String> {
