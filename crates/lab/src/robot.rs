@@ -14,6 +14,32 @@ pub enum Arm {
     Urdf(Box<UrdfRobot>),
 }
 
+/// Robots already loaded, by their `[robot]`: the runs of a sweep share a few robots, and
+/// parsing a URDF costs as much as many periods. Shared by threads.
+#[derive(Debug, Default)]
+pub struct Arms(std::sync::Mutex<Vec<(RobotConfig, Arm)>>);
+
+impl Arms {
+    /// The most robots kept (a sweep that draws a robot key at random keeps the first).
+    const MAX: usize = 16;
+
+    /// [`Arm::load`], once per distinct `[robot]`.
+    pub fn load(&self, r: &RobotConfig) -> Result<Arm, ConfigError> {
+        let known =
+            |arms: &[(RobotConfig, Arm)]| arms.iter().find(|(c, _)| c == r).map(|(_, a)| a.clone());
+        if let Some(arm) = known(&self.0.lock().expect("arms")) {
+            return Ok(arm);
+        }
+        // Loaded unlocked: other threads go on meanwhile.
+        let arm = Arm::load(r)?;
+        let mut arms = self.0.lock().expect("arms");
+        if arms.len() < Self::MAX && known(&arms).is_none() {
+            arms.push((r.clone(), arm.clone()));
+        }
+        Ok(arm)
+    }
+}
+
 impl Arm {
     /// Loads `[robot]`; errors name `robot.urdf`, `robot.gravity` or `robot.tool`.
     pub fn load(r: &RobotConfig) -> Result<Self, ConfigError> {

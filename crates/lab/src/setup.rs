@@ -5,7 +5,7 @@
 use crate::config::{
     finite, positive, ConfigError, ControllerKind, Experiment, LimitSource, TrajectoryConfig,
 };
-use crate::robot::Arm;
+use crate::robot::{Arm, Arms};
 use oaca_control::Oaca;
 use oaca_robot::{Elbow, Robot, TwoLinkArm};
 use oaca_sim::trajectory::{Ellipse, TrajectoryError, TwoLinkJointPath, Waypoints};
@@ -38,8 +38,15 @@ impl TryFrom<&Experiment> for Setup {
 
     /// Checks the experiment and builds it; the first problem is returned with its field.
     fn try_from(exp: &Experiment) -> Result<Self, ConfigError> {
+        Self::with_arms(exp, &Arms::default())
+    }
+}
+
+impl Setup {
+    /// As [`TryFrom`], taking the robot from `arms` when it is there.
+    pub fn with_arms(exp: &Experiment, arms: &Arms) -> Result<Self, ConfigError> {
         exp.validate()?;
-        let arm = Arm::load(&exp.robot)?;
+        let arm = arms.load(&exp.robot)?;
         let model = arm.model();
         check_sizes(exp, model.dof(), model.task_dim())?;
         let space = exp.controller.space;

@@ -20,7 +20,7 @@ use crate::plan::Plan;
 use crate::table::{csv_rows, parquet, read_rows, Layout};
 use crate::SweepError;
 use oaca_lab::output::{run_csv, write_atomic, write_atomic_unsynced, Summary};
-use oaca_lab::robot::Arm;
+use oaca_lab::robot::Arms;
 use oaca_lab::setup::Setup;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -206,8 +206,9 @@ fn run_in_pool(
 ) -> Result<Outcome, SweepError> {
     let start = Instant::now();
     let share = Share::new(plan.runs(), opts.shard);
-    validate(plan, share)?;
-    let layout = layout(plan)?;
+    let arms = Arms::default();
+    validate(plan, share, &arms)?;
+    let layout = layout(plan, &arms)?;
     let dir = &opts.out;
     let manifest = Manifest {
         oaca: env!("CARGO_PKG_VERSION").to_string(),
@@ -272,7 +273,7 @@ fn run_in_pool(
         let rows = runs
             .par_iter()
             .map(|&r| {
-                let row = run_row(plan, &manifest.layout, r, dir, keep_width);
+                let row = run_row(plan, &arms, &manifest.layout, r, dir, keep_width);
                 progress.run_finished();
                 row
             })
@@ -307,7 +308,7 @@ fn run_in_pool(
 
 /// Checks every run of the share as `oaca run` does, on all workers; the first bad run
 /// (in run order) is the error.
-fn validate(plan: &Plan, share: Share) -> Result<(), SweepError> {
+fn validate(plan: &Plan, share: Share, arms: &Arms) -> Result<(), SweepError> {
     let bad: Vec<SweepError> = (0..share.len)
         .into_par_iter()
         .filter_map(|p| {
@@ -316,7 +317,7 @@ fn validate(plan: &Plan, share: Share) -> Result<(), SweepError> {
                 Ok(exp) => exp,
                 Err(e) => return Some(e),
             };
-            Setup::try_from(&exp)
+            Setup::with_arms(&exp, arms)
                 .err()
                 .map(|error| plan.run_error(r, error))
         })
@@ -339,7 +340,7 @@ fn validate(plan: &Plan, share: Share) -> Result<(), SweepError> {
 /// The columns: the most joints and task axes of any robot of the sweep. Only the keys
 /// `robot`, `robot.urdf` and `robot.model` change them, so one run per distinct value of
 /// those is loaded.
-fn layout(plan: &Plan) -> Result<Layout, SweepError> {
+fn layout(plan: &Plan, arms: &Arms) -> Result<Layout, SweepError> {
     let robot_keys: Vec<usize> = (0..plan.keys().len())
         .filter(|&i| ["robot", "robot.urdf", "robot.model"].contains(&plan.keys()[i].as_str()))
         .collect();
@@ -357,7 +358,8 @@ fn layout(plan: &Plan) -> Result<Layout, SweepError> {
     let (mut dof, mut task_dim) = (0, 0);
     for &r in robots.values() {
         let exp = plan.experiment(r)?;
-        let model = Arm::load(&exp.robot)
+        let model = arms
+            .load(&exp.robot)
             .map_err(|e| plan.run_error(r, e))?
             .model();
         dof = dof.max(model.dof());
@@ -369,15 +371,18 @@ fn layout(plan: &Plan) -> Result<Layout, SweepError> {
 /// Runs run `r` and gives its row; a run that stops early, or cannot run, is a row too.
 fn run_row(
     plan: &Plan,
+    arms: &Arms,
     layout: &Layout,
     r: u64,
     dir: &Path,
     keep_width: usize,
 ) -> Result<Vec<String>, SweepError> {
     let values = plan.values(r);
-    let output = plan
-        .experiment(r)
-        .and_then(|exp| oaca_lab::run::run(&exp).map_err(|e| plan.run_error(r, e)));
+    let output = plan.experiment(r).and_then(|exp| {
+        Setup::with_arms(&exp, arms)
+            .and_then(Setup::run)
+            .map_err(|e| plan.run_error(r, e))
+    });
     let output = match output {
         Ok(output) => output,
         Err(e) => return Ok(layout.row(r, &values, Err(&e.to_string()))),
