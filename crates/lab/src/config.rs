@@ -5,7 +5,7 @@
 
 use oaca_control::{Oaca, MAX_ALPHA_PERIOD};
 use oaca_sim::trajectory::Interpolation;
-use oaca_sim::Space;
+use oaca_sim::{Space, DEFAULT_SUBSTEPS};
 use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer};
 use std::path::{Path, PathBuf};
@@ -62,7 +62,7 @@ fn default_period() -> f64 {
 }
 
 fn default_substeps() -> usize {
-    4
+    DEFAULT_SUBSTEPS
 }
 
 /// The robot, as the controller knows it.
@@ -661,7 +661,7 @@ mod tests {
     fn defaults_fill_in() {
         let e = parse(GOOD).unwrap();
         assert_eq!(e.period, 1e-3);
-        assert_eq!(e.substeps, 4);
+        assert_eq!(e.substeps, DEFAULT_SUBSTEPS);
         assert_eq!(e.controller.space, Space::Joint);
     }
 
@@ -743,7 +743,7 @@ mod tests {
             ),
             (
                 "duration = 0.5",
-                "duration = 1e-323\nperiod = 1e-323",
+                "duration = 1e-323\nperiod = 1e-323\nsubsteps = 4",
                 "period",
             ),
             ("name = \"small\"", "name = \"small\"\ncolour = 3", "colour"),

@@ -5,7 +5,7 @@ use crate::metrics::RunMetrics;
 use crate::robot::Arm;
 use crate::setup::{Setup, ELBOW};
 use oaca_robot::TwoLinkArm;
-use oaca_sim::{simulate, Record, Space, Stop};
+use oaca_sim::{simulate, PeriodError, Record, Space, State, Stop};
 use std::time::Instant;
 
 /// One finished run (it may have stopped early: see `stop`).
@@ -50,6 +50,41 @@ impl Setup {
             seconds,
         })
     }
+}
+
+/// The plant's integration error per period over a run of `exp`, by step doubling
+/// ([`oaca_sim::Plant::step_doubling`]): from the state at the start of every period and
+/// the torque held over it, the period integrated with `s` RK4 steps against `2 s`. The
+/// largest over the run, for each `s` of `substeps`. The run itself uses `exp.substeps`;
+/// one that stops early is an error.
+pub fn integration_error(
+    exp: &Experiment,
+    substeps: &[usize],
+) -> Result<Vec<PeriodError>, ConfigError> {
+    let out = run(exp)?;
+    if let Some(stop) = &out.stop {
+        return Err(ConfigError::new(
+            "experiment",
+            format!("the run stopped early: {stop}"),
+        ));
+    }
+    let mut plant = Setup::try_from(exp)?.plant;
+    let (r, n) = (&out.record, out.record.dof);
+    let bad = |e: oaca_sim::SetupError| ConfigError::new("substeps", e.to_string());
+    let mut worst = vec![PeriodError::default(); substeps.len()];
+    let mut start = State {
+        q: vec![0.0; n],
+        dq: vec![0.0; n],
+    };
+    for k in 0..r.len().saturating_sub(1) {
+        start.q.copy_from_slice(&r.q[k * n..(k + 1) * n]);
+        start.dq.copy_from_slice(&r.dq[k * n..(k + 1) * n]);
+        let tau = &r.tau[k * n..(k + 1) * n];
+        for (w, &s) in worst.iter_mut().zip(substeps) {
+            *w = w.max(plant.step_doubling(&start, tau, r.period, s).map_err(bad)?);
+        }
+    }
+    Ok(worst)
 }
 
 /// For a task-space run of the two-link arm, the joint reference by inverse kinematics.

@@ -384,8 +384,9 @@ fn report(
     let mut d = Document::new("OACA on the two-link arm: the paper, reproduced");
     let total: f64 = timings.iter().map(|t| t.1).sum();
     d.p(format!(
-        "Produced by `oaca paper`: {} simulated runs of the Sciavicco-Siciliano two-link arm (docs/paper.md §7, textbook model), control period h = 1 ms with the torque held between samples, RK4 with 4 substeps, and {} runs beyond the paper on the two-link arm, the UR5 and the Panda. Wall time {:.2} s ({}).",
+        "Produced by `oaca paper`: {} simulated runs of the Sciavicco-Siciliano two-link arm (docs/paper.md §7, textbook model), control period h = 1 ms with the torque held between samples, {}, and {} runs beyond the paper on the two-link arm, the UR5 and the Panda. Wall time {:.2} s ({}).",
         results.len(),
+        substeps_text(results),
         beyond_runs.len(),
         total,
         timings.iter().map(|(n, s)| format!("{n} {s:.3} s")).collect::<Vec<_>>().join(", ")
@@ -442,7 +443,7 @@ fn report(
     }
 
     beyond::report(&mut d, planned, beyond_runs);
-    choices(&mut d);
+    choices(&mut d, &substeps_text(results));
 
     d.h(1, "Every run");
     let mut rows = Vec::new();
@@ -686,13 +687,46 @@ fn claims(d: &mut Document, results: &[(Group, RunOutput)]) {
     ));
 }
 
-fn choices(d: &mut Document) {
+/// The plant's RK4 substeps per period as the runs had them: the most common, and the
+/// gains of the runs that had others (the fewest within 1e-10 rad per period there,
+/// docs/dynamics.md "Plant substeps").
+fn substeps_text(results: &[(Group, RunOutput)]) -> String {
+    let mut by_substeps: std::collections::BTreeMap<usize, Vec<f64>> = Default::default();
+    for (_, r) in results {
+        let alphas = by_substeps.entry(r.experiment.substeps).or_default();
+        if !alphas.contains(&r.experiment.controller.alpha) {
+            alphas.push(r.experiment.controller.alpha);
+        }
+    }
+    let Some((&common, _)) = by_substeps.iter().max_by_key(|(_, alphas)| alphas.len()) else {
+        return "RK4".into();
+    };
+    let plural = |n: usize| if n == 1 { "" } else { "s" };
+    let others: Vec<String> = by_substeps
+        .iter()
+        .filter(|(&n, _)| n != common)
+        .map(|(n, alphas)| {
+            let alphas: Vec<String> = alphas.iter().map(|a| a.to_string()).collect();
+            format!("{n} at α = {}", alphas.join(", "))
+        })
+        .collect();
+    let mut text = format!("RK4 with {common} step{} per period", plural(common));
+    if !others.is_empty() {
+        text += &format!(
+            " ({}: the fewest that keep the plant within 1e-10 rad per period)",
+            others.join("; ")
+        );
+    }
+    text
+}
+
+fn choices(d: &mut Document, substeps: &str) {
     d.h(1, "Choices made where the paper is silent");
     d.list(vec![
         "**Model**: the textbook two-link arm of docs/paper.md §7 (k_r2 not squared in b12), g = 9.81 along -y, no friction, no torque limits (as in the paper).".into(),
         "**Error space and units**: joint space, e0 = 1 rad and ė0 = 0.1 rad/s on both joints. Table III reports x and y MAE of the tip; joint-space errors explain why the paper's x and y MAE differ. Task-space control (`space = \"task\"`) is supported too.".into(),
         "**Desired path** (Fig. 4 is not given): a circle of radius 0.5 m around (1.0, 0.5) m, one lap in 10 s, starting at (1.5, 0.5). It is C∞, with exact feedforward velocity and acceleration; joint references come from analytic inverse kinematics (elbow down), q̇ = J⁻¹ẋ, q̈ = J⁻¹(ẍ - J̇q̇).".into(),
-        "**Time**: 10 s runs for Table III and Fig. 11, 4 s for Fig. 10, 2 s from inside the region; control period h = 1 ms (α h ≤ 0.4, within OACA's α h ≤ 1, docs/guarantee.md §8), torque held between samples, RK4 with 4 substeps.".into(),
+        format!("**Time**: 10 s runs for Table III and Fig. 11, 4 s for Fig. 10, 2 s from inside the region; control period h = 1 ms (α h ≤ 0.4, within OACA's α h ≤ 1, docs/guarantee.md §8), torque held between samples, {substeps}."),
         "**Torque computation**: computed torque, evaluated at the state predicted for mid-period so the held torque produces the commanded acceleration to O(h²).".into(),
         "**OACA on the sample grid**: the article's law (CEA in the overshoot region, PD elsewhere) is clamped each period into the held accelerations that keep a stop on the sample grid feasible without turning back (`stop`); where none exists within the bound the axis brakes as hard as allowed and reports `saturated` (docs/guarantee.md). For α h ≤ 1 a held PD never enters the region from outside, so the article's halving never fires; the interval's ends are what it would converge to.".into(),
         "**Fig. 10 reference**: joint-space steps with two reversals (examples/fig10_discontinuous.toml), initial error (0.5, -0.5) rad.".into(),

@@ -27,5 +27,8 @@ pub use error::{LimitsError, SetupError, Stop};
 pub use independent::IndependentJoint;
 pub use limits::{box_centre, Dynamics, Limits, TorqueBox, Violation, ViolationKind, CENTRE_SHARE};
 pub use record::Record;
-pub use simulator::{samples, simulate, Plant, Run, SimOptions, State, MAX_SUBSTEPS, MAX_VALUES};
+pub use simulator::{
+    samples, simulate, PeriodError, Plant, Run, SimOptions, State, DEFAULT_SUBSTEPS, MAX_SUBSTEPS,
+    MAX_VALUES,
+};
 pub use trajectory::Trajectory;

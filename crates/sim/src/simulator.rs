@@ -167,6 +167,42 @@ impl<R: Robot> Plant<R> {
         Ok(())
     }
 
+    /// The integrator's error over one period `period` from `start` with `tau` held,
+    /// estimated by step doubling: the state after `substeps` RK4 steps of
+    /// `period / substeps` less the state after `2 substeps` steps of half that, largest
+    /// over joints. RK4's error falls 16-fold when the step halves, so this is 15/16 of
+    /// the error of the `substeps` integration. The plant's own timestep is kept.
+    pub fn step_doubling(
+        &mut self,
+        start: &State,
+        tau: &[f64],
+        period: f64,
+        substeps: usize,
+    ) -> Result<PeriodError, SetupError> {
+        let timestep = self.timestep;
+        let mut ends = [start.clone(), start.clone()];
+        let mut result = Ok(());
+        for (end, steps) in ends.iter_mut().zip([substeps, 2 * substeps]) {
+            self.timestep = period / steps as f64;
+            for _ in 0..steps {
+                result = result.and_then(|()| self.step(end, tau));
+            }
+        }
+        self.timestep = timestep;
+        result?;
+        let [a, b] = &ends;
+        let largest = |x: &[f64], y: &[f64]| {
+            x.iter()
+                .zip(y)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max)
+        };
+        Ok(PeriodError {
+            q: largest(&a.q, &b.q),
+            dq: largest(&a.dq, &b.dq),
+        })
+    }
+
     /// The RK4 steps in one control period `period`: a whole number up to
     /// [`MAX_SUBSTEPS`], or an error.
     pub fn substeps(&self, period: f64) -> Result<usize, SetupError> {
@@ -186,6 +222,30 @@ impl<R: Robot> Plant<R> {
 
 /// Most RK4 steps per control period.
 pub const MAX_SUBSTEPS: usize = 1000;
+
+/// RK4 steps per control period unless a config says otherwise (`oaca_lab`'s `substeps`):
+/// the fewest whose error per period, measured by step doubling ([`Plant::step_doubling`]),
+/// stays within 1e-10 rad on motions within the robots' limits (docs/dynamics.md, "The
+/// simulated plant"; `crates/lab/tests/substeps.rs`).
+pub const DEFAULT_SUBSTEPS: usize = 1;
+
+/// The integrator's error over one period ([`Plant::step_doubling`]): the largest over
+/// joints, in position (rad or m) and in velocity (rad/s or m/s).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PeriodError {
+    pub q: f64,
+    pub dq: f64,
+}
+
+impl PeriodError {
+    /// The larger of each.
+    pub fn max(self, other: Self) -> Self {
+        Self {
+            q: self.q.max(other.q),
+            dq: self.dq.max(other.dq),
+        }
+    }
+}
 
 /// What a run records beside the plant's transition.
 #[derive(Clone, Debug)]
