@@ -7,7 +7,7 @@
 
 use crate::controller::{check_finite, ControlError, Controller, Input, Output, Space};
 use crate::error::{check_alpha, check_period, SetupError};
-use crate::limits::{box_centre, Dynamics, Limits, TorqueBox};
+use crate::limits::{box_centre, centre_shrink, Dynamics, Limits, TorqueBox};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use oaca_control::{pd_error_acceleration, JointRange, Law, Oaca, Reach, StatefulOaca};
 use oaca_robot::Robot;
@@ -333,9 +333,15 @@ impl<R: Robot> ComputedTorque<R> {
                 }
                 self.model.mass_matrix(&k.q_ahead, &mut k.b);
                 self.model.bias(&k.q_ahead, dq, &mut k.bias);
-                self.model
-                    .forward_dynamics(&k.q_ahead, dq, &k.zero, &mut k.free);
-                box_centre(&k.bias, &k.free, torque, &mut k.centre);
+                if centre_shrink(&k.bias, torque) < 1.0 {
+                    self.model
+                        .forward_dynamics(&k.q_ahead, dq, &k.zero, &mut k.free);
+                    box_centre(&k.bias, &k.free, torque, &mut k.centre);
+                } else {
+                    // The limits hold the arm still: the centre is m = 0, and the free
+                    // acceleration (a forward dynamics) is not needed.
+                    k.centre.fill(0.0);
+                }
                 let arm = Dynamics {
                     mass: &k.b,
                     bias: &k.bias,

@@ -25,7 +25,9 @@ pub use computed_torque::{POSITION_RESERVE, VELOCITY_RESERVE};
 pub use controller::{ControlError, Controller, Input, Output, Space};
 pub use error::{LimitsError, SetupError, Stop};
 pub use independent::IndependentJoint;
-pub use limits::{box_centre, Dynamics, Limits, TorqueBox, Violation, ViolationKind, CENTRE_SHARE};
+pub use limits::{
+    box_centre, centre_shrink, Dynamics, Limits, TorqueBox, Violation, ViolationKind, CENTRE_SHARE,
+};
 pub use record::Record;
 pub use simulator::{
     samples, simulate, PeriodError, Plant, Run, SimOptions, State, DEFAULT_SUBSTEPS, MAX_SUBSTEPS,

@@ -79,12 +79,18 @@ pub const CENTRE_SHARE: f64 = 0.75;
 /// share. One factor for every joint: clamping only the rows beyond it left the others
 /// without room to brake and measured far worse (`docs/guarantee.md` §11).
 pub fn box_centre(bias: &[f64], free: &[f64], torque: &[f64], out: &mut [f64]) {
-    let shrink = (0..bias.len())
-        .map(|i| CENTRE_SHARE * torque[i] / bias[i].abs())
-        .fold(1.0_f64, f64::min);
+    let shrink = centre_shrink(bias, torque);
     for (m, c) in out.iter_mut().zip(free) {
         *m = (1.0 - shrink) * c;
     }
+}
+
+/// The factor `s` of [`box_centre`]: 1 where every bias is within [`CENTRE_SHARE`] of its
+/// limit, and then the centre is `m = 0` whatever the free acceleration.
+pub fn centre_shrink(bias: &[f64], torque: &[f64]) -> f64 {
+    (0..bias.len())
+        .map(|i| CENTRE_SHARE * torque[i] / bias[i].abs())
+        .fold(1.0_f64, f64::min)
 }
 
 /// The share of the symmetric box every joint keeps whatever the others need.

@@ -83,7 +83,8 @@ impl Record {
     }
 
     /// Records the sample at `t`: the state, the tool point, and the reference `pos` in the
-    /// run's space. `x` and `x_ref` are scratch space of the tool's dimension.
+    /// run's space. `x` is scratch space of the tool's dimension; `x_ref` is the tool point
+    /// of a joint-space `pos` ([`ToolOf`]).
     pub(crate) fn sample<R: Robot + ?Sized>(
         &mut self,
         robot: &mut R,
@@ -91,7 +92,7 @@ impl Record {
         state: &State,
         pos: &[f64],
         x: &mut [f64],
-        x_ref: &mut [f64],
+        x_ref: &mut ToolOf,
     ) {
         robot.tool_position(&state.q, x);
         self.t.push(t);
@@ -100,7 +101,7 @@ impl Record {
         self.x.extend_from_slice(x);
         match self.space {
             Space::Joint => {
-                robot.tool_position(pos, x_ref);
+                let x_ref = x_ref.get(robot, pos);
                 self.q_ref.extend_from_slice(pos);
                 self.x_ref.extend_from_slice(x_ref);
             }
@@ -148,5 +149,36 @@ impl Record {
             v.truncate(samples * w);
         }
         self.laws.truncate(samples * axes);
+    }
+}
+
+/// The tool point of the last joint posture asked for, computed again only when the
+/// posture changes (a held reference asks for the same one for many periods).
+#[derive(Clone, Debug)]
+pub(crate) struct ToolOf {
+    q: Vec<f64>,
+    x: Vec<f64>,
+}
+
+impl ToolOf {
+    pub(crate) fn new(dof: usize, task_dim: usize) -> Self {
+        Self {
+            q: vec![f64::NAN; dof],
+            x: vec![0.0; task_dim],
+        }
+    }
+
+    pub(crate) fn get<R: Robot + ?Sized>(&mut self, robot: &mut R, q: &[f64]) -> &[f64] {
+        // Bit for bit: the same posture, the same tool point (NaN never matches).
+        if !self
+            .q
+            .iter()
+            .zip(q)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+        {
+            robot.tool_position(q, &mut self.x);
+            self.q.copy_from_slice(q);
+        }
+        &self.x
     }
 }

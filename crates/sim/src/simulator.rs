@@ -4,7 +4,7 @@
 use crate::controller::{Controller, Input, Output, Space};
 use crate::error::{SetupError, Stop};
 use crate::limits::{Limits, Watch};
-use crate::record::Record;
+use crate::record::{Record, ToolOf};
 use crate::trajectory::Trajectory;
 use oaca_robot::Robot;
 
@@ -362,7 +362,7 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
 
     let (mut pos, mut vel, mut acc) = (vec![0.0; axes], vec![0.0; axes], vec![0.0; axes]);
     let (mut pos_mid, mut vel_mid) = (vec![0.0; axes], vec![0.0; axes]);
-    let (mut x, mut x_ref) = (vec![0.0; task_dim], vec![0.0; task_dim]);
+    let (mut x, mut x_ref) = (vec![0.0; task_dim], ToolOf::new(dof, task_dim));
     let mut out = Output::for_controller(controller);
     let dt = plant.timestep;
 

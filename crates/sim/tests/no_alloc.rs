@@ -1,9 +1,13 @@
 //! The control loop does not allocate: OACA's update on the UR5, without and with its
-//! limits, in joint and task space, under a counting global allocator (per thread).
+//! limits, in joint and task space, and a whole `simulate`, whose allocations do not grow
+//! with its length, under a counting global allocator (per thread).
 
 use oaca_control::Oaca;
 use oaca_dynamics::UrdfRobot;
-use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Input, Limits, Output, Plant, Space};
+use oaca_sim::trajectory::{Interpolation, Waypoints};
+use oaca_sim::{
+    simulate, ComputedTorque, Controller, ErrorLaw, Input, Limits, Output, Plant, SimOptions, Space,
+};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -78,4 +82,47 @@ fn oaca_with_its_limits_does_not_allocate() {
         }
         assert_eq!(allocations() - before, 0, "{space:?}, limits {with_limits}");
     }
+}
+
+#[test]
+fn a_run_allocates_the_same_however_long_it_is() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../dynamics/tests/urdf/ur5_robot.urdf"
+    );
+    let ur5 = || UrdfRobot::from_urdf_file(urdf).unwrap();
+    let h = 1e-3;
+    let law = Oaca::new(30.0, h).unwrap().with_margin(0.2).unwrap();
+    let limits = Limits {
+        torque: vec![150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
+        lower: vec![-std::f64::consts::TAU; 6],
+        upper: vec![std::f64::consts::TAU; 6],
+        velocity: vec![3.15, 3.15, 3.15, 3.2, 3.2, 3.2],
+    };
+    let q = [0.3, -1.2, 1.4, -1.6, -1.5, 0.2];
+    let pos = [0.35, -1.15, 1.38, -1.58, -1.52, 0.25];
+    // Joint steps there and back, every 50 ms.
+    let points: Vec<f64> = (0..4)
+        .flat_map(|k| if k % 2 == 0 { pos } else { q })
+        .collect();
+    let reference =
+        Waypoints::new(vec![0.0, 0.05, 0.1, 0.15], points, 6, Interpolation::Hold).unwrap();
+    let mut plant = Plant::new(ur5(), h).unwrap();
+    let start = plant.state(&q, &[0.0; 6]).unwrap();
+    let mut count = |duration: f64| {
+        let mut ctl =
+            ComputedTorque::new("oaca", ur5(), Space::Joint, ErrorLaw::oaca(vec![law; 6]), h)
+                .unwrap()
+                .with_limits(&limits, 0.2)
+                .unwrap();
+        let opts = SimOptions {
+            duration,
+            limits: Some(limits.clone()),
+        };
+        let before = allocations();
+        let run = simulate(&mut plant, &mut ctl, &reference, &start, &opts).unwrap();
+        assert!(run.stop.is_none() && run.record.violations.is_empty());
+        allocations() - before
+    };
+    assert_eq!(count(0.05), count(0.5));
 }
