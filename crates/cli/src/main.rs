@@ -151,6 +151,32 @@ enum BenchCommand {
         #[arg(long, default_value_t = 5)]
         rounds: usize,
     },
+    /// One control period: OACA's joint-space computed-torque update (α = 40, h = 1 ms, a
+    /// state mid-approach) and the plant at its default substeps, median of rounds, and
+    /// whole 5 s runs per period. The last line is JSON.
+    Control(BenchControlArgs),
+}
+
+#[derive(clap::Args)]
+struct BenchControlArgs {
+    /// A built-in robot: two-link (the paper's arm).
+    #[arg(long, default_value = "two-link", conflicts_with = "urdf")]
+    robot: String,
+    /// A URDF robot instead.
+    #[arg(long)]
+    urdf: Option<PathBuf>,
+    /// Keep the URDF's torque, position and velocity limits in the controller
+    /// (`ComputedTorque::with_limits`) and the plant; the two-link arm has none.
+    #[arg(long)]
+    limits: bool,
+    /// Calls per round.
+    #[arg(long, default_value_t = oaca_lab::timing::DEFAULT_CALLS_PER_ROUND)]
+    calls: usize,
+    /// Whole runs per round.
+    #[arg(long, default_value_t = oaca_lab::timing::DEFAULT_RUNS_PER_ROUND)]
+    runs: usize,
+    #[arg(long, default_value_t = oaca_lab::timing::DEFAULT_ROUNDS)]
+    rounds: usize,
 }
 
 #[derive(clap::Args)]
@@ -192,6 +218,7 @@ fn main() -> ExitCode {
             calls,
             rounds,
         }) => bench_dynamics(&urdf, calls, rounds),
+        Command::Bench(BenchCommand::Control(args)) => bench_control(&args),
         Command::Axis(args) => axis(&args),
         Command::Verify(VerifyCommand::Axis { cases, runs, seed }) => {
             verify_axis(Campaign { cases, runs, seed })
@@ -304,6 +331,21 @@ fn dynamics(args: &DynamicsArgs) -> Result<(), String> {
 /// The robot `--robot`/`--urdf`/`--gravity` name, loaded as a config's `[robot]` is;
 /// errors name the flag.
 fn arm(robot: &str, urdf: &Option<PathBuf>, gravity: &Option<String>) -> Result<Arm, String> {
+    Arm::load(&robot_config(robot, urdf, gravity)?).map_err(flag_error)
+}
+
+/// A config error of a robot given by flags, naming the flag.
+fn flag_error(e: oaca_lab::config::ConfigError) -> String {
+    let flag = e.field.trim_start_matches("robot.");
+    format!("--{flag} {}", e.message)
+}
+
+/// The `[robot]` that `--robot`/`--urdf`/`--gravity` name.
+fn robot_config(
+    robot: &str,
+    urdf: &Option<PathBuf>,
+    gravity: &Option<String>,
+) -> Result<RobotConfig, String> {
     if urdf.is_none() && robot != "two-link" {
         return Err(format!(
             "--robot: unknown robot {robot:?} (known: two-link)"
@@ -320,14 +362,10 @@ fn arm(robot: &str, urdf: &Option<PathBuf>, gravity: &Option<String>) -> Result<
     {
         return Err("--gravity needs three finite numbers GX,GY,GZ".into());
     }
-    let config = RobotConfig {
+    Ok(RobotConfig {
         urdf: urdf.clone(),
         gravity,
         ..RobotConfig::default()
-    };
-    Arm::load(&config).map_err(|e| {
-        let flag = e.field.trim_start_matches("robot.");
-        format!("--{flag} {}", e.message)
     })
 }
 
@@ -541,6 +579,60 @@ fn bench_dynamics(urdf: &Path, calls: usize, rounds: usize) -> Result<(), String
     say!(
         "{}",
         serde_json::json!({"rnea_us": r.rnea_us, "crba_us": r.crba_us, "aba_us": r.aba_us})
+    );
+    Ok(())
+}
+
+fn bench_control(args: &BenchControlArgs) -> Result<(), String> {
+    use oaca_lab::timing::{bench, ALPHA, PERIOD, RUN_DURATION};
+    if args.calls == 0 || args.runs == 0 || args.rounds == 0 {
+        return Err("--calls, --runs and --rounds must be positive".into());
+    }
+    let config = robot_config(&args.robot, &args.urdf, &None)?;
+    let dof = Arm::load(&config).map_err(flag_error)?.model().dof();
+    let name = args
+        .urdf
+        .as_ref()
+        .map_or(args.robot.clone(), |p| p.display().to_string());
+    let r = bench(&config, args.limits, args.calls, args.runs, args.rounds).map_err(|e| {
+        if e.field.starts_with("robot.") {
+            flag_error(e)
+        } else {
+            e.to_string()
+        }
+    })?;
+    let limits = match (args.limits, r.limits) {
+        (false, _) => "no limits",
+        (true, true) => "the URDF's limits (ComputedTorque::with_limits)",
+        (true, false) => "no limits (the robot has none)",
+    };
+    say!(
+        "{name}: {dof} joints, joint-space OACA alpha = {ALPHA}, h = {} ms, {limits}; {} calls per round, median of {} rounds",
+        PERIOD * 1e3,
+        args.calls,
+        args.rounds
+    );
+    say!("controller update          {:>8.3} us", r.controller_us);
+    say!(
+        "plant, {} RK4 substep{}      {:>8.3} us (the default)",
+        r.substeps,
+        if r.substeps == 1 { " " } else { "s" },
+        r.plant_us
+    );
+    say!("period (update + plant)    {:>8.3} us", r.period_us);
+    say!(
+        "whole {RUN_DURATION} s run, per period {:>8.3} us (Setup::run: reference, record, limit watch, metrics; {} runs per round)",
+        r.run_period_us,
+        args.runs
+    );
+    say!(
+        "{}",
+        serde_json::json!({
+            "controller_us": r.controller_us,
+            "plant_us": r.plant_us,
+            "period_us": r.period_us,
+            "substeps": r.substeps,
+        })
     );
     Ok(())
 }

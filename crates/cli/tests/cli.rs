@@ -462,6 +462,49 @@ fn bench_dynamics_ends_with_one_json_line() {
 }
 
 #[test]
+fn bench_control_ends_with_one_json_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let ur5 = urdf("ur5_robot.urdf");
+    for robot in [
+        vec!["--robot", "two-link"],
+        vec!["--urdf", &ur5],
+        vec!["--urdf", &ur5, "--limits"],
+    ] {
+        let mut args = vec![
+            "bench", "control", "--calls", "20", "--runs", "1", "--rounds", "1",
+        ];
+        args.extend(&robot);
+        let o = oaca(&args, dir.path());
+        assert!(o.status.success(), "{robot:?}: {}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout);
+        let last: serde_json::Value = serde_json::from_str(out.lines().last().unwrap()).unwrap();
+        let keys: Vec<&str> = last
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(|k| k.as_str())
+            .collect();
+        assert_eq!(keys.len(), 4, "{robot:?}: {keys:?}");
+        for key in ["controller_us", "plant_us", "period_us"] {
+            assert!(last[key].as_f64().unwrap() > 0.0, "{robot:?}: {key}");
+        }
+        assert_eq!(last["substeps"].as_u64(), Some(1), "{robot:?}: the default");
+    }
+    assert_clean_failure(
+        &oaca(&["bench", "control", "--urdf", "none.urdf"], dir.path()),
+        "none.urdf",
+    );
+    assert_clean_failure(
+        &oaca(&["bench", "control", "--robot", "three-link"], dir.path()),
+        "--robot",
+    );
+    assert_clean_failure(
+        &oaca(&["bench", "control", "--rounds", "0"], dir.path()),
+        "--rounds",
+    );
+}
+
+#[test]
 fn urdf_examples_run_and_oaca_stops_where_pd_overshoots() {
     let dir = tempfile::tempdir().unwrap();
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");

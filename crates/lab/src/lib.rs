@@ -8,3 +8,4 @@ pub mod query;
 pub mod robot;
 pub mod run;
 pub mod setup;
+pub mod timing;
