@@ -163,25 +163,29 @@ impl TorqueBox {
     }
 
     pub fn compute(&mut self, arm: &Dynamics, need: &[f64], torque: &[f64], out: &mut [Reach]) {
-        let (b, n) = (arm.mass, arm.bias.len());
+        let n = arm.bias.len();
+        assert_eq!(arm.mass.shape(), (n, n), "the mass matrix is n × n");
+        // B's entries by (row, column), from its column-major storage: one bounds check.
+        let storage = arm.mass.as_slice();
+        let b = |i: usize, j: usize| storage[j * n + i];
         for i in 0..n {
-            let t = (0..n).map(|j| b[(i, j)] * arm.centre[j]).sum::<f64>() + arm.bias[i];
+            let t = (0..n).map(|j| b(i, j) * arm.centre[j]).sum::<f64>() + arm.bias[i];
             self.centre_torque[i] = t;
             self.slack[i] = (torque[i] - t.abs()).max(0.0);
             (self.up[i], self.down[i]) = ((torque[i] - t).max(0.0), (torque[i] + t).max(0.0));
         }
         // Zero entries of B are skipped: a joint that loads no row is free. Shares are kept
         // finite so that no product below is ∞ · 0.
-        let entries = |i: usize| (0..n).filter(move |&j| b[(i, j)] != 0.0);
+        let entries = |i: usize| (0..n).filter(move |&j| b(i, j) != 0.0);
         for j in 0..n {
             self.floor[j] = (0..n)
-                .filter(|&i| b[(i, j)] != 0.0)
-                .map(|i| self.slack[i] / b[(i, j)].abs())
+                .filter(|&i| b(i, j) != 0.0)
+                .map(|i| self.slack[i] / b(i, j).abs())
                 .fold(f64::MAX, f64::min);
         }
         let mut share = 1.0_f64;
         for i in 0..n {
-            let load: f64 = entries(i).map(|j| b[(i, j)].abs() * self.floor[j]).sum();
+            let load: f64 = entries(i).map(|j| b(i, j).abs() * self.floor[j]).sum();
             if load > 0.0 {
                 share = share.min(self.slack[i] / load);
             }
@@ -205,10 +209,10 @@ impl TorqueBox {
         // Raising joint j loads row i upwards when b_ij > 0, downwards when b_ij < 0.
         let mut scale = 1.0_f64;
         for i in 0..n {
-            let used: f64 = entries(i).map(|j| b[(i, j)].abs() * self.floor[j]).sum();
+            let used: f64 = entries(i).map(|j| b(i, j).abs() * self.floor[j]).sum();
             let (mut load_up, mut load_down) = (0.0, 0.0);
             for j in entries(i) {
-                let bij = b[(i, j)];
+                let bij = b(i, j);
                 let (raise, lower) = (self.beyond_up[j], self.beyond_down[j]);
                 let (u, d) = if bij > 0.0 {
                     (raise, lower)
