@@ -338,8 +338,8 @@ impl<R: Robot> ComputedTorque<R> {
                         .forward_dynamics(&k.q_ahead, dq, &k.zero, &mut k.free);
                     box_centre(&k.bias, &k.free, torque, &mut k.centre);
                 } else {
-                    // The limits hold the arm still: the centre is m = 0, and the free
-                    // acceleration (a forward dynamics) is not needed.
+                    // Every bias is within CENTRE_SHARE of its limit: the centre is m = 0,
+                    // and the free acceleration (a forward dynamics) is not needed.
                     k.centre.fill(0.0);
                 }
                 let arm = Dynamics {
