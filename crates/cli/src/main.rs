@@ -347,7 +347,7 @@ fn sweep_run(
     let o = outcome?;
     let part = shard.map_or(String::new(), |s| format!(" shard {s}"));
     say!(
-        "sweep {name}{part}: {} runs, {} stopped, {} computed now in {:.1} s; wrote {} (results.parquet, results.csv)",
+        "sweep {name}{part}: {} runs, {} stopped, {} computed now in {:.1} s; results in {} (results.parquet, results.csv)",
         o.runs,
         o.stopped,
         o.computed,
@@ -407,6 +407,13 @@ impl SweepProgress {
 }
 
 impl oaca_sweep::Progress for SweepProgress {
+    fn checking(&self, runs: u64) {
+        // Checking takes a while only for many runs.
+        if runs >= 100_000 {
+            eprintln!("sweep {}: checking {runs} runs", self.name);
+        }
+    }
+
     fn started(&self, runs: u64, done: u64) {
         if let Some(bar) = &self.bar {
             bar.set_length(runs);

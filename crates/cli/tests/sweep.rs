@@ -236,3 +236,26 @@ fn bad_sweep_arguments_fail_cleanly() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn paths_in_values_are_relative_to_the_sweep_file_wherever_it_is_run_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let sub = dir.path().join("sub");
+    std::fs::create_dir_all(sub.join("bases")).unwrap();
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../dynamics/tests/urdf/two_link.urdf"
+    );
+    std::fs::copy(urdf, sub.join("arm.urdf")).unwrap();
+    let base = BASE.replace("[initial]", "") + "[initial]\nerror = [0.1]\nerror_rate = [0.0]\n";
+    std::fs::write(sub.join("bases/base.toml"), base).unwrap();
+    let sweep = "name = \"paths\"\nbase = \"bases/base.toml\"\n[[axis]]\nkey = \"robot.urdf\"\nvalues = [\"arm.urdf\"]\n";
+    std::fs::write(sub.join("sweep.toml"), sweep).unwrap();
+    for (cwd, path) in [
+        (dir.path(), "sub/sweep.toml"),
+        (sub.as_path(), "sweep.toml"),
+    ] {
+        let o = oaca(cwd, &["sweep", "run", path, "--out", "out"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+}

@@ -103,6 +103,17 @@ fn running(pid: u32) -> bool {
 /// Removes our stale temporary files in `dir` (see the module's header). Best effort: a file
 /// another run removes first, or one that cannot be removed, is left to it.
 fn remove_stale_temps(dir: &Path) {
+    remove_temps(dir, false);
+}
+
+/// Removes every temporary file of ours in `dir` that no writer holds, however young and
+/// whatever its pid: for a directory whose caller keeps every other writer out (a sweep
+/// holding its directory's lock), where a file not locked is a killed writer's.
+pub fn remove_orphan_temps(dir: &Path) {
+    remove_temps(dir, true);
+}
+
+fn remove_temps(dir: &Path, exclusive: bool) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
@@ -121,7 +132,7 @@ fn remove_stale_temps(dir: &Path) {
             .ok()
             .and_then(|m| m.elapsed().ok())
             .is_some_and(|age| age >= STALE_AGE);
-        if !meta.file_type().is_file() || !old || running(pid) {
+        if !meta.file_type().is_file() || !(exclusive || old && !running(pid)) {
             continue;
         }
         // Unlocked: its writer is gone. Removed while we hold the lock.

@@ -18,6 +18,12 @@ use std::path::{Path, PathBuf};
 /// The most runs one sweep may have.
 pub const MAX_RUNS: u64 = 1 << 40;
 
+/// The most values one `linspace` may make.
+pub const MAX_POINTS: u64 = 1_000_000;
+
+/// The most elements a random list may have.
+pub const MAX_LENGTH: usize = 10_000;
+
 /// A sweep file, as written.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -152,7 +158,8 @@ impl Plan {
     pub fn load(path: &Path) -> Result<Self, SweepError> {
         let text = read(path)?;
         let file: SweepFile = parse_toml(&text).map_err(|e| SweepError::config(path, e))?;
-        let sweep_dir = parent(path);
+        // Absolute, so that a path value joined to it is not resolved again against the base.
+        let sweep_dir = parent(&std::path::absolute(path).map_err(|e| SweepError::io(path, e))?);
         let base_path = sweep_dir.join(&file.base);
         let base_text = read(&base_path)?;
         let base = base_text
@@ -207,6 +214,17 @@ impl Plan {
             keys.push(key.to_string());
             Ok(())
         };
+        // The run count so far, checked before any list of values is made.
+        let mut runs = 1_u64;
+        let mut count = |n: u64| -> Result<(), ConfigError> {
+            runs = runs
+                .checked_mul(n)
+                .filter(|&r| r <= MAX_RUNS)
+                .ok_or_else(|| {
+                    ConfigError::new("axis", format!("the sweep has more than {MAX_RUNS} runs"))
+                })?;
+            Ok(())
+        };
         let mut grid = Vec::new();
         for (i, axis) in file.axes.iter().enumerate() {
             let at = |what: &str| format!("axis[{i}].{what}");
@@ -230,7 +248,10 @@ impl Plan {
                 (Some(v), None) if v.is_empty() => {
                     return Err(ConfigError::new(at("values"), "needs at least one value"))
                 }
-                (Some(v), None) => v.clone(),
+                (Some(v), None) => {
+                    count(v.len() as u64)?;
+                    v.clone()
+                }
                 (None, Some((a, b, n))) => {
                     if !(a.is_finite() && b.is_finite()) || n == 0 {
                         return Err(ConfigError::new(
@@ -238,6 +259,13 @@ impl Plan {
                             format!("needs finite a, b and n ≥ 1, got [{a}, {b}, {n}]"),
                         ));
                     }
+                    if n > MAX_POINTS {
+                        return Err(ConfigError::new(
+                            at("linspace"),
+                            format!("n = {n} is more than {MAX_POINTS} values"),
+                        ));
+                    }
+                    count(n)?;
                     linspace(a, b, n).map(toml::Value::Float).collect()
                 }
                 _ => {
@@ -276,6 +304,7 @@ impl Plan {
                 ));
             }
             (samples, seed) = (r.samples, r.seed);
+            count(samples).map_err(|e| ConfigError::new("random.samples", e.message))?;
             for (i, axis) in r.axes.iter().enumerate() {
                 let at = |what: &str| format!("random.axis[{i}].{what}");
                 key(at("key"), &axis.key)?;
@@ -283,8 +312,11 @@ impl Plan {
                     .and_then(toml::Value::as_array)
                     .map(Vec::len);
                 let (bounds, list) = match (&axis.uniform, axis.length) {
-                    (_, Some(0)) => {
-                        return Err(ConfigError::new(at("length"), "must be at least 1"))
+                    (_, Some(n)) if n == 0 || n > MAX_LENGTH => {
+                        return Err(ConfigError::new(
+                            at("length"),
+                            format!("must be between 1 and {MAX_LENGTH}, got {n}"),
+                        ))
                     }
                     (Uniform::PerElement(p), Some(n)) if p.len() != n => {
                         return Err(ConfigError::new(
@@ -311,14 +343,6 @@ impl Plan {
                 random.push((bounds, list));
             }
         }
-        let runs = grid
-            .iter()
-            .map(|v| v.len() as u64)
-            .chain([samples])
-            .try_fold(1_u64, |n, k| n.checked_mul(k).filter(|&n| n <= MAX_RUNS))
-            .ok_or_else(|| {
-                ConfigError::new("axis", format!("the sweep has more than {MAX_RUNS} runs"))
-            })?;
         Ok(Self {
             file,
             sweep_hash,
@@ -723,9 +747,29 @@ mod tests {
         assert_eq!(e.field, "name");
         let e = plan("name = \"a/b\"\nbase = \"b\"\n", BASE).unwrap_err();
         assert_eq!(e.field, "name");
-        // 2^21 values on each of two axes is 2^42 runs.
+        // Sizes are refused before any list is made.
+        for body in [
+            "[[axis]]\nkey = \"a\"\nlinspace = [1.0, 2.0, 18446744073709551615]\n",
+            "[[axis]]\nkey = \"a\"\nlinspace = [1.0, 2.0, 4294967296]\n",
+        ] {
+            assert_eq!(
+                plan(&format!("{head}{body}"), BASE).unwrap_err().field,
+                "axis[0].linspace"
+            );
+        }
+        let long = "[random]\nsamples = 2\nseed = 1\n[[random.axis]]\nkey = \"a\"\nuniform = [0, 1]\nlength = 100000000000\n";
+        assert_eq!(
+            plan(&format!("{head}{long}"), BASE).unwrap_err().field,
+            "random.axis[0].length"
+        );
+        let many = "[[axis]]\nkey = \"a\"\nlinspace = [1.0, 2.0, 1000000]\n[random]\nsamples = 100000000\nseed = 1\n[[random.axis]]\nkey = \"b\"\nuniform = [0, 1]\n";
+        assert_eq!(
+            plan(&format!("{head}{many}"), BASE).unwrap_err().field,
+            "random.samples"
+        );
+        // 10^6 × 10^6 × 2 runs is more than 2^40.
         let big = format!(
-            "{head}[[axis]]\nkey = \"a\"\nlinspace = [0.0, 1.0, 2097152]\n[[axis]]\nkey = \"b\"\nlinspace = [0.0, 1.0, 2097152]\n"
+            "{head}[[axis]]\nkey = \"a\"\nlinspace = [0.0, 1.0, 1000000]\n[[axis]]\nkey = \"b\"\nlinspace = [0.0, 1.0, 1000000]\n[[axis]]\nkey = \"c\"\nvalues = [1, 2]\n"
         );
         assert_eq!(plan(&big, BASE).unwrap_err().field, "axis");
     }

@@ -19,6 +19,7 @@
 use crate::plan::Plan;
 use crate::table::{csv_rows, parquet, read_rows, Layout};
 use crate::SweepError;
+use oaca_lab::config::TrajectoryConfig;
 use oaca_lab::output::{run_csv, write_atomic, write_atomic_unsynced, Summary};
 use oaca_lab::robot::Arms;
 use oaca_lab::setup::Setup;
@@ -104,6 +105,8 @@ pub struct Options {
 
 /// What a caller is told as a sweep goes.
 pub trait Progress: Sync {
+    /// Every run of the sweep is being checked.
+    fn checking(&self, _runs: u64) {}
     /// The share's runs, and how many of them earlier processes finished.
     fn started(&self, _runs: u64, _done: u64) {}
     /// One more run finished.
@@ -135,6 +138,8 @@ struct Manifest {
     base_sha256: String,
     runs: u64,
     shard: Option<Shard>,
+    /// The files the runs read (URDFs, trajectory CSVs), by path, with their SHA-256.
+    inputs: BTreeMap<String, String>,
     layout: Layout,
 }
 
@@ -169,6 +174,17 @@ impl Manifest {
             Some("it holds work of another sweep file, or of this one before it changed".into())
         } else if self.base_sha256 != want.base_sha256 {
             Some("the base config changed since its work was done".into())
+        } else if self.inputs != want.inputs {
+            let changed = want
+                .inputs
+                .iter()
+                .find(|(path, hash)| self.inputs.get(*path) != Some(hash))
+                .map(|(path, _)| path)
+                .or_else(|| self.inputs.keys().find(|p| !want.inputs.contains_key(*p)));
+            Some(match changed {
+                Some(path) => format!("{path} changed since its work was done"),
+                None => "the files the runs read changed".into(),
+            })
         } else if self.shard != want.shard {
             let name =
                 |s: Option<Shard>| s.map_or("the whole sweep".into(), |s| format!("shard {s}"));
@@ -192,8 +208,10 @@ fn chunk_len(len: u64) -> u64 {
 
 /// Runs `plan` (or its shard) into `opts.out`, continuing earlier work there.
 pub fn run(plan: &Plan, opts: &Options, progress: &dyn Progress) -> Result<Outcome, SweepError> {
+    // No more workers than runs: the rest would only wait.
+    let most = usize::try_from(plan.runs()).unwrap_or(usize::MAX).max(1);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.jobs.unwrap_or(0))
+        .num_threads(opts.jobs.map_or(0, |j| j.min(most)))
         .build()
         .map_err(|e| SweepError::Shard(format!("cannot start the workers: {e}")))?;
     pool.install(|| run_in_pool(plan, opts, progress))
@@ -207,7 +225,8 @@ fn run_in_pool(
     let start = Instant::now();
     let share = Share::new(plan.runs(), opts.shard);
     let arms = Arms::default();
-    validate(plan, share, &arms)?;
+    progress.checking(plan.runs());
+    let inputs = validate(plan, &arms)?;
     let layout = layout(plan, &arms)?;
     let dir = &opts.out;
     let manifest = Manifest {
@@ -217,15 +236,21 @@ fn run_in_pool(
         base_sha256: plan.base_hash.clone(),
         runs: plan.runs(),
         shard: opts.shard,
+        inputs,
         layout,
     };
-    std::fs::create_dir_all(dir).map_err(|e| SweepError::io(dir, e))?;
     let _lock = DirLock::take(dir)?;
-    if opts.restart {
-        clear(dir)?;
-    }
+    let found = if opts.restart {
+        if dir.join(MANIFEST).exists() {
+            clear(dir)?;
+        }
+        None
+    } else {
+        Manifest::read(&dir.join(MANIFEST))?
+    };
+    tidy(dir, found.is_some());
     let journal_path = dir.join(JOURNAL);
-    match Manifest::read(&dir.join(MANIFEST))? {
+    match found {
         Some(found) => {
             if let Some(reason) = found.differs(&manifest) {
                 return Err(SweepError::Changed {
@@ -306,35 +331,51 @@ fn run_in_pool(
     })
 }
 
-/// Checks every run of the share as `oaca run` does, on all workers; the first bad run
-/// (in run order) is the error.
-fn validate(plan: &Plan, share: Share, arms: &Arms) -> Result<(), SweepError> {
-    let bad: Vec<SweepError> = (0..share.len)
+/// Checks every run of the sweep as `oaca run` does, on all workers (a shard too, so that
+/// no shard of a bad sweep runs); the first bad run (in run order) is the error. Returns
+/// the files the runs read, with their hashes.
+fn validate(plan: &Plan, arms: &Arms) -> Result<BTreeMap<String, String>, SweepError> {
+    let checked: Vec<Result<[Option<PathBuf>; 2], SweepError>> = (0..plan.runs())
         .into_par_iter()
-        .filter_map(|p| {
-            let r = share.run(p);
-            let exp = match plan.experiment(r) {
-                Ok(exp) => exp,
-                Err(e) => return Some(e),
+        .map(|r| {
+            let exp = plan.experiment(r)?;
+            Setup::with_arms(&exp, arms).map_err(|error| plan.run_error(r, error))?;
+            let file = match &exp.trajectory {
+                TrajectoryConfig::Waypoints { file, .. } => file.clone(),
+                TrajectoryConfig::Circle { .. } => None,
             };
-            Setup::with_arms(&exp, arms)
-                .err()
-                .map(|error| plan.run_error(r, error))
+            Ok([exp.robot.urdf.clone(), file])
         })
         .collect();
-    let others = bad.len().saturating_sub(1);
-    match bad.into_iter().next() {
-        None => Ok(()),
-        Some(SweepError::Run {
-            run, values, error, ..
-        }) => Err(SweepError::Run {
-            run,
-            values,
-            error,
-            others: others as u64,
-        }),
-        Some(e) => Err(e),
+    let others = checked
+        .iter()
+        .filter(|c| c.is_err())
+        .count()
+        .saturating_sub(1) as u64;
+    let mut files = BTreeSet::new();
+    for c in checked {
+        match c {
+            Ok(paths) => files.extend(paths.into_iter().flatten()),
+            Err(SweepError::Run {
+                run, values, error, ..
+            }) => {
+                return Err(SweepError::Run {
+                    run,
+                    values,
+                    error,
+                    others,
+                })
+            }
+            Err(e) => return Err(e),
+        }
     }
+    files
+        .into_iter()
+        .map(|path| {
+            let bytes = std::fs::read(&path).map_err(|e| SweepError::io(&path, e))?;
+            Ok((path.display().to_string(), crate::plan::sha256_hex(&bytes)))
+        })
+        .collect()
 }
 
 /// The columns: the most joints and task axes of any robot of the sweep. Only the keys
@@ -458,7 +499,13 @@ struct DirLock {
 }
 
 impl DirLock {
+    /// Creates `dir` if needed and locks it.
     fn take(dir: &Path) -> Result<Self, SweepError> {
+        if dir.exists() && !dir.is_dir() {
+            let e = std::io::Error::new(std::io::ErrorKind::NotADirectory, "not a directory");
+            return Err(SweepError::io(dir, e));
+        }
+        std::fs::create_dir_all(dir).map_err(|e| SweepError::io(dir, e))?;
         let path = dir.join(LOCK);
         loop {
             let file = File::options()
@@ -506,27 +553,65 @@ impl Drop for DirLock {
     }
 }
 
-/// Removes a sweep's files from `dir`, and nothing else.
+/// Removes a sweep's files from `dir`, and nothing else: the files it names, chunks and
+/// kept runs by their names, their directories when that empties them, and `sweep.json`
+/// last (a kill midway leaves a directory `--restart` clears again).
 fn clear(dir: &Path) -> Result<(), SweepError> {
-    for name in [RESULTS_CSV, RESULTS_PARQUET, JOURNAL, MANIFEST] {
-        let path = dir.join(name);
-        match std::fs::remove_file(&path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(SweepError::io(&path, e))
-            }
-            _ => {}
-        }
+    let remove = |path: &Path| match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(SweepError::io(path, e)),
+        _ => Ok(()),
+    };
+    for name in [RESULTS_CSV, RESULTS_PARQUET, JOURNAL] {
+        remove(&dir.join(name))?;
     }
-    for name in [CHUNKS, RUNS] {
-        let path = dir.join(name);
-        match std::fs::remove_dir_all(&path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(SweepError::io(&path, e))
-            }
-            _ => {}
+    for (sub, ours) in [(CHUNKS, is_chunk as fn(&str) -> bool), (RUNS, is_kept_run)] {
+        let sub = dir.join(sub);
+        for path in files_named(&sub, ours) {
+            remove(&path)?;
         }
+        oaca_lab::output::remove_orphan_temps(&sub);
+        // Kept if something else is in it.
+        let _ = std::fs::remove_dir(&sub);
     }
-    Ok(())
+    remove(&dir.join(MANIFEST))
+}
+
+/// Removes what a killed process left in a directory we hold: temporary files, and, in a
+/// sweep's directory, chunks no journal counts (the journal is removed before them once the
+/// results are written).
+fn tidy(dir: &Path, ours: bool) {
+    for sub in [dir.to_path_buf(), dir.join(CHUNKS), dir.join(RUNS)] {
+        oaca_lab::output::remove_orphan_temps(&sub);
+    }
+    if ours && !dir.join(JOURNAL).exists() {
+        for path in files_named(&dir.join(CHUNKS), is_chunk) {
+            let _ = std::fs::remove_file(path);
+        }
+        let _ = std::fs::remove_dir(dir.join(CHUNKS));
+    }
+}
+
+/// `<c>.csv`.
+fn is_chunk(name: &str) -> bool {
+    name.strip_suffix(".csv")
+        .is_some_and(|c| !c.is_empty() && c.bytes().all(|b| b.is_ascii_digit()))
+}
+
+/// `run-<r>.csv`.
+fn is_kept_run(name: &str) -> bool {
+    name.strip_prefix("run-").is_some_and(is_chunk)
+}
+
+fn files_named(dir: &Path, ours: fn(&str) -> bool) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    entries
+        .flatten()
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+        .filter(|e| e.file_name().to_str().is_some_and(ours))
+        .map(|e| e.path())
+        .collect()
 }
 
 /// The journal of finished chunks.
@@ -693,7 +778,19 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Outcome, SweepError> {
         })?;
         rows.push(row.iter().map(str::to_string).collect::<Vec<_>>());
     }
-    std::fs::create_dir_all(out).map_err(|e| SweepError::io(out, e))?;
+    let canonical = |d: &Path| std::fs::canonicalize(d).ok();
+    if let Some(o) = canonical(out) {
+        if let Some(dir) = dirs.iter().find(|d| canonical(d).as_ref() == Some(&o)) {
+            return Err(SweepError::Shard(format!(
+                "{} is a shard: merge into another directory",
+                dir.display()
+            )));
+        }
+    }
+    let manifest = Manifest {
+        shard: None,
+        ..first.clone()
+    };
     let _lock = DirLock::take(out)?;
     if out.join(JOURNAL).exists() {
         return Err(SweepError::Changed {
@@ -701,10 +798,15 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Outcome, SweepError> {
             reason: "a sweep is under way here".into(),
         });
     }
-    let manifest = Manifest {
-        shard: None,
-        ..first.clone()
-    };
+    if let Some(found) = Manifest::read(&out.join(MANIFEST))? {
+        if found != manifest {
+            return Err(SweepError::Shard(format!(
+                "{} holds other results; merge into a new directory or remove them",
+                out.display()
+            )));
+        }
+    }
+    tidy(out, true);
     let path = out.join(MANIFEST);
     write_atomic(&path, &manifest.bytes()).map_err(|e| SweepError::io(&path, e))?;
     header.append(&mut rows);

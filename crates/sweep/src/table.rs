@@ -129,7 +129,12 @@ impl Layout {
                 }
                 KeyShape::Text => row.push(value.as_str().unwrap_or_default().to_string()),
                 KeyShape::Toml => row.push(value.to_string()),
-                _ => row.push(number(value)),
+                // An integer among numbers, as the number the run used.
+                KeyShape::Float => row.push(match value {
+                    toml::Value::Integer(i) => float(*i as f64),
+                    v => number(v),
+                }),
+                KeyShape::Int | KeyShape::Bool => row.push(number(value)),
             }
         }
         match outcome {

@@ -239,7 +239,7 @@ fn the_parquet_file_holds_the_csv_rows() {
     assert_eq!(torque[6], "[500.0, 300.0]");
     assert_eq!(&rows[6][col("limits_torque_2")], "300.0");
     assert_eq!(&rows[0][col("limits_torque_2")], "");
-    assert_eq!(&rows[0][col("controller.position_tolerance")], "0");
+    assert_eq!(&rows[0][col("controller.position_tolerance")], "0.0");
     assert_eq!(&rows[3][col("controller.position_tolerance")], "0.00001");
 }
 
@@ -413,4 +413,102 @@ fn a_directory_another_sweep_is_writing_is_refused_and_kept_runs_are_written() {
     assert_eq!(runs[0], "run-00.csv");
     let csv = std::fs::read_to_string(f.path("out/runs/run-11.csv")).unwrap();
     assert!(csv.starts_with("t,q1,q2,dq1,dq2,"), "{csv}");
+}
+
+#[test]
+fn what_a_kill_leaves_is_removed_and_restart_removes_only_the_sweeps_files() {
+    let f = Fixture::new(&format!("keep_runs = true\n{SWEEP}"));
+    f.run("out", 2, None).unwrap();
+    let out = f.path("out");
+    // A writer killed before its rename, in each directory, and chunks whose journal was
+    // removed before them.
+    let pid = std::process::id();
+    for d in [out.clone(), out.join("runs")] {
+        std::fs::write(d.join(format!(".oaca-{pid}-abc123.tmp")), "half").unwrap();
+    }
+    std::fs::create_dir_all(out.join("chunks")).unwrap();
+    std::fs::write(out.join("chunks/0.csv"), "0,x\n").unwrap();
+    assert_eq!(f.run("out", 1, None).unwrap().computed, 0);
+    assert_eq!(
+        listing(&out),
+        ["results.csv", "results.parquet", "runs", "sweep.json"]
+    );
+    assert_eq!(listing(&out.join("runs")).len(), 12);
+    // --restart removes the sweep's files; a note of the user's in runs/ stays.
+    std::fs::write(out.join("runs/notes.txt"), "mine").unwrap();
+    std::fs::write(out.join("mine.txt"), "mine").unwrap();
+    let restart = Options {
+        out: out.clone(),
+        jobs: Some(2),
+        shard: None,
+        restart: true,
+    };
+    assert_eq!(run(&f.plan(), &restart, &()).unwrap().computed, 12);
+    assert!(out.join("runs/notes.txt").exists() && out.join("mine.txt").exists());
+    // A directory that is not a sweep's keeps everything, --restart or not.
+    let foreign = f.path("foreign");
+    std::fs::create_dir_all(foreign.join("chunks")).unwrap();
+    std::fs::write(foreign.join("chunks/1.csv"), "mine").unwrap();
+    std::fs::write(foreign.join("journal"), "mine").unwrap();
+    let e = run(
+        &f.plan(),
+        &Options {
+            out: foreign.clone(),
+            ..restart
+        },
+        &(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("it holds results without a sweep.json"), "{e}");
+    assert!(foreign.join("chunks/1.csv").exists() && foreign.join("journal").exists());
+    // An output that is a file.
+    std::fs::write(f.path("file"), "").unwrap();
+    let e = f.run("file", 1, None).unwrap_err().to_string();
+    assert!(e.ends_with("file: not a directory"), "{e}");
+}
+
+#[test]
+fn every_shard_checks_every_run_and_a_changed_urdf_is_refused() {
+    let f = Fixture::new(&SWEEP.replace("values = [1.0, 0.001]", "values = [1.0, 0.001, -1.0]"));
+    // The bad runs are 6.. of 18: every shard refuses, not only theirs.
+    for k in 1..=3 {
+        let e = f
+            .run("s", 1, Some(&format!("{k}/18")))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("run 6 "), "{e}");
+    }
+    let urdf = f.path("arm.urdf");
+    std::fs::copy(format!("{URDF}/two_link.urdf"), &urdf).unwrap();
+    let sweep = "name = \"u\"\nbase = \"base.toml\"\n[[axis]]\nkey = \"robot.urdf\"\nvalues = [\"arm.urdf\"]\n[[axis]]\nkey = \"initial.error_rate\"\nvalues = [[0.0], [0.1]]\n";
+    std::fs::write(f.path("sweep.toml"), sweep).unwrap();
+    f.run("u", 1, None).unwrap();
+    let text = std::fs::read_to_string(&urdf).unwrap();
+    std::fs::write(&urdf, text.replacen("<mass value=\"", "<mass value=\"1", 1)).unwrap();
+    let e = f.run("u", 1, None).unwrap_err().to_string();
+    assert!(
+        e.contains("arm.urdf changed since its work was done"),
+        "{e}"
+    );
+}
+
+#[test]
+fn merge_never_overwrites_a_shard_or_other_results() {
+    let f = Fixture::new(SWEEP);
+    for k in 1..=2 {
+        f.run(&format!("s{k}"), 1, Some(&format!("{k}/2"))).unwrap();
+    }
+    let dirs = [f.path("s1"), f.path("s2")];
+    let e = merge(&f.path("s1"), &dirs).unwrap_err().to_string();
+    assert!(e.contains("is a shard"), "{e}");
+    let other = Fixture::new(&SWEEP.replace("seed = 11", "seed = 5"));
+    other.run("whole", 1, None).unwrap();
+    let e = merge(&other.path("whole"), &dirs).unwrap_err().to_string();
+    assert!(e.contains("holds other results"), "{e}");
+    // The same merge again is allowed: it writes the same files.
+    merge(&f.path("m"), &dirs).unwrap();
+    merge(&f.path("m"), &dirs).unwrap();
+    f.run("whole", 2, None).unwrap();
+    assert_eq!(files(&f.path("m")), files(&f.path("whole")));
 }
