@@ -50,6 +50,8 @@ pub enum SweepError {
     Shard(String),
     #[error("{}: {reason}", path.display())]
     Corrupt { path: PathBuf, reason: String },
+    #[error("cannot start the workers: {0}")]
+    Workers(String),
     #[error("writing Parquet: {0}")]
     Parquet(String),
 }

@@ -213,7 +213,7 @@ pub fn run(plan: &Plan, opts: &Options, progress: &dyn Progress) -> Result<Outco
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.map_or(0, |j| j.min(most)))
         .build()
-        .map_err(|e| SweepError::Shard(format!("cannot start the workers: {e}")))?;
+        .map_err(|e| SweepError::Workers(e.to_string()))?;
     pool.install(|| run_in_pool(plan, opts, progress))
 }
 
@@ -283,10 +283,10 @@ fn run_in_pool(
             write_atomic(&path, &manifest.bytes()).map_err(|e| SweepError::io(&path, e))?;
         }
     }
-    let chunks = share.len.div_ceil(chunk_len(share.len));
+    let size = chunk_len(share.len);
+    let chunks = share.len.div_ceil(size);
     let journal = Journal::open(&journal_path)?;
     let done = journal.done(dir, chunks);
-    let size = chunk_len(share.len);
     let runs_in = |c: u64| (c * size..((c + 1) * size).min(share.len)).map(|p| share.run(p));
     let done_runs: u64 = done.iter().map(|&c| runs_in(c).count() as u64).sum();
     progress.started(share.len, done_runs);
@@ -319,14 +319,14 @@ fn run_in_pool(
         let path = chunk_path(dir, c);
         csv.extend(std::fs::read(&path).map_err(|e| SweepError::io(&path, e))?);
     }
-    let rows = finish(dir, &manifest.layout, &csv, share)?;
+    let (rows, stopped) = finish(dir, &manifest.layout, &csv, share)?;
     let _ = std::fs::remove_file(&journal_path);
     let _ = std::fs::remove_dir_all(dir.join(CHUNKS));
     Ok(Outcome {
         dir: dir.clone(),
         runs: rows,
         computed: share.len - done_runs,
-        stopped: stopped(&read_results(dir, &manifest.layout)?),
+        stopped,
         seconds: start.elapsed().as_secs_f64(),
     })
 }
@@ -436,8 +436,9 @@ fn run_row(
 }
 
 /// Writes `results.parquet`, then `results.csv`, from the CSV text of every row of the
-/// share; checks first that the rows are the share's runs in order. Returns the row count.
-fn finish(dir: &Path, layout: &Layout, csv: &[u8], share: Share) -> Result<u64, SweepError> {
+/// share; checks first that the rows are the share's runs in order. Returns the count of
+/// rows and of stopped runs.
+fn finish(dir: &Path, layout: &Layout, csv: &[u8], share: Share) -> Result<(u64, u64), SweepError> {
     let csv_path = dir.join(RESULTS_CSV);
     let rows = parse_results(&csv_path, csv, layout)?;
     let runs_ok = rows.len() as u64 == share.len
@@ -455,7 +456,7 @@ fn finish(dir: &Path, layout: &Layout, csv: &[u8], share: Share) -> Result<u64, 
     write_atomic(&parquet_path, &parquet(layout, &rows)?)
         .map_err(|e| SweepError::io(&parquet_path, e))?;
     write_atomic(&csv_path, csv).map_err(|e| SweepError::io(&csv_path, e))?;
-    Ok(rows.len() as u64)
+    Ok((rows.len() as u64, stopped(&rows)))
 }
 
 /// The rows of a results text, after checking its header against the layout.
@@ -811,12 +812,12 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Outcome, SweepError> {
     write_atomic(&path, &manifest.bytes()).map_err(|e| SweepError::io(&path, e))?;
     header.append(&mut rows);
     let csv = csv_rows(&header);
-    let n = finish(out, layout, &csv, Share::new(first.runs, None))?;
+    let (n, stopped) = finish(out, layout, &csv, Share::new(first.runs, None))?;
     Ok(Outcome {
         dir: out.to_path_buf(),
         runs: n,
         computed: 0,
-        stopped: stopped(&read_results(out, layout)?),
+        stopped,
         seconds: start.elapsed().as_secs_f64(),
     })
 }
