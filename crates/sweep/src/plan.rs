@@ -15,8 +15,9 @@ use serde::{Deserialize, Deserializer};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
-/// The most runs one sweep may have.
-pub const MAX_RUNS: u64 = 1 << 40;
+/// The most runs one sweep may have: the results are assembled in memory (about a
+/// kilobyte a run, twice), so a million runs fit this project's 24 GB machines with room.
+pub const MAX_RUNS: u64 = 1_000_000;
 
 /// The most values one `linspace` may make.
 pub const MAX_POINTS: u64 = 1_000_000;

@@ -270,15 +270,7 @@ fn run_in_pool(
             }
         }
         None => {
-            if [RESULTS_CSV, JOURNAL, CHUNKS]
-                .iter()
-                .any(|f| dir.join(f).exists())
-            {
-                return Err(SweepError::Changed {
-                    dir: dir.clone(),
-                    reason: format!("it holds results without a {MANIFEST}"),
-                });
-            }
+            refuse_foreign(dir)?;
             let path = dir.join(MANIFEST);
             write_atomic(&path, &manifest.bytes()).map_err(|e| SweepError::io(&path, e))?;
         }
@@ -321,7 +313,7 @@ fn run_in_pool(
     }
     let (rows, stopped) = finish(dir, &manifest.layout, &csv, share)?;
     let _ = std::fs::remove_file(&journal_path);
-    let _ = std::fs::remove_dir_all(dir.join(CHUNKS));
+    let _ = remove_ours(&dir.join(CHUNKS), is_chunk);
     Ok(Outcome {
         dir: dir.clone(),
         runs: rows,
@@ -335,47 +327,83 @@ fn run_in_pool(
 /// no shard of a bad sweep runs); the first bad run (in run order) is the error. Returns
 /// the files the runs read, with their hashes.
 fn validate(plan: &Plan, arms: &Arms) -> Result<BTreeMap<String, String>, SweepError> {
-    let checked: Vec<Result<[Option<PathBuf>; 2], SweepError>> = (0..plan.runs())
-        .into_par_iter()
-        .map(|r| {
-            let exp = plan.experiment(r)?;
-            Setup::with_arms(&exp, arms).map_err(|error| plan.run_error(r, error))?;
-            let file = match &exp.trajectory {
-                TrajectoryConfig::Waypoints { file, .. } => file.clone(),
-                TrajectoryConfig::Circle { .. } => None,
-            };
-            Ok([exp.robot.urdf.clone(), file])
-        })
-        .collect();
-    let others = checked
-        .iter()
-        .filter(|c| c.is_err())
-        .count()
-        .saturating_sub(1) as u64;
-    let mut files = BTreeSet::new();
-    for c in checked {
-        match c {
-            Ok(paths) => files.extend(paths.into_iter().flatten()),
-            Err(SweepError::Run {
-                run, values, error, ..
-            }) => {
-                return Err(SweepError::Run {
-                    run,
-                    values,
-                    error,
-                    others,
-                })
-            }
-            Err(e) => return Err(e),
-        }
+    /// What the runs checked so far found: the first bad run, how many are bad, and the
+    /// files they read. Folded, so that memory does not grow with the runs.
+    #[derive(Default)]
+    struct Found {
+        first: Option<SweepError>,
+        bad: u64,
+        files: BTreeSet<PathBuf>,
     }
-    files
+    let run_of = |e: &SweepError| match e {
+        SweepError::Run { run, .. } => *run,
+        _ => 0,
+    };
+    let merge = |mut a: Found, b: Found| {
+        a.bad += b.bad;
+        a.files.extend(b.files);
+        a.first = match (a.first, b.first) {
+            (Some(x), Some(y)) => Some(if run_of(&y) < run_of(&x) { y } else { x }),
+            (x, y) => x.or(y),
+        };
+        a
+    };
+    let found = (0..plan.runs())
+        .into_par_iter()
+        .fold(Found::default, |mut found, r| {
+            let checked = plan.experiment(r).and_then(|exp| {
+                Setup::with_arms(&exp, arms).map_err(|error| plan.run_error(r, error))?;
+                Ok(exp)
+            });
+            match checked {
+                Ok(exp) => {
+                    if let TrajectoryConfig::Waypoints { file: Some(f), .. } = &exp.trajectory {
+                        found.files.insert(f.clone());
+                    }
+                    found.files.extend(exp.robot.urdf);
+                }
+                Err(e) => {
+                    found.bad += 1;
+                    found = merge(
+                        found,
+                        Found {
+                            first: Some(e),
+                            ..Found::default()
+                        },
+                    );
+                }
+            }
+            found
+        })
+        .reduce(Found::default, merge);
+    match found.first {
+        Some(SweepError::Run {
+            run, values, error, ..
+        }) => {
+            return Err(SweepError::Run {
+                run,
+                values,
+                error,
+                others: found.bad - 1,
+            })
+        }
+        Some(e) => return Err(e),
+        None => {}
+    }
+    // By their canonical paths, which do not depend on where the sweep is run from.
+    found
+        .files
         .into_iter()
         .map(|path| {
-            let bytes = std::fs::read(&path).map_err(|e| SweepError::io(&path, e))?;
-            Ok((path.display().to_string(), crate::plan::sha256_hex(&bytes)))
+            let io = |e| SweepError::io(&path, e);
+            let canonical = std::fs::canonicalize(&path).map_err(io)?;
+            let bytes = std::fs::read(&canonical).map_err(io)?;
+            Ok((
+                canonical.display().to_string(),
+                crate::plan::sha256_hex(&bytes),
+            ))
         })
-        .collect()
+        .collect::<Result<BTreeMap<_, _>, _>>()
 }
 
 /// The columns: the most joints and task axes of any robot of the sweep. Only the keys
@@ -558,38 +586,67 @@ impl Drop for DirLock {
 /// kept runs by their names, their directories when that empties them, and `sweep.json`
 /// last (a kill midway leaves a directory `--restart` clears again).
 fn clear(dir: &Path) -> Result<(), SweepError> {
-    let remove = |path: &Path| match std::fs::remove_file(path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(SweepError::io(path, e)),
-        _ => Ok(()),
-    };
     for name in [RESULTS_CSV, RESULTS_PARQUET, JOURNAL] {
         remove(&dir.join(name))?;
     }
-    for (sub, ours) in [(CHUNKS, is_chunk as fn(&str) -> bool), (RUNS, is_kept_run)] {
-        let sub = dir.join(sub);
-        for path in files_named(&sub, ours) {
-            remove(&path)?;
-        }
-        oaca_lab::output::remove_orphan_temps(&sub);
-        // Kept if something else is in it.
-        let _ = std::fs::remove_dir(&sub);
-    }
+    remove_ours(&dir.join(CHUNKS), is_chunk)?;
+    remove_ours(&dir.join(RUNS), is_kept_run)?;
     remove(&dir.join(MANIFEST))
+}
+
+fn remove(path: &Path) -> Result<(), SweepError> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(SweepError::io(path, e)),
+        _ => Ok(()),
+    }
+}
+
+/// Removes the files of `sub` with names of ours and our temporary files, then `sub` if
+/// that empties it.
+fn remove_ours(sub: &Path, ours: fn(&str) -> bool) -> Result<(), SweepError> {
+    for path in files_named(sub, ours) {
+        remove(&path)?;
+    }
+    if real_dir(sub) {
+        oaca_lab::output::remove_orphan_temps(sub);
+        // Kept if something else is in it.
+        let _ = std::fs::remove_dir(sub);
+    }
+    Ok(())
 }
 
 /// Removes what a killed process left in a directory we hold: temporary files, and, in a
 /// sweep's directory, chunks no journal counts (the journal is removed before them once the
-/// results are written).
+/// results are written). Best effort: what cannot be removed is left.
 fn tidy(dir: &Path, ours: bool) {
-    for sub in [dir.to_path_buf(), dir.join(CHUNKS), dir.join(RUNS)] {
-        oaca_lab::output::remove_orphan_temps(&sub);
+    oaca_lab::output::remove_orphan_temps(dir);
+    for sub in [dir.join(CHUNKS), dir.join(RUNS)] {
+        if real_dir(&sub) {
+            oaca_lab::output::remove_orphan_temps(&sub);
+        }
     }
     if ours && !dir.join(JOURNAL).exists() {
-        for path in files_named(&dir.join(CHUNKS), is_chunk) {
-            let _ = std::fs::remove_file(path);
-        }
-        let _ = std::fs::remove_dir(dir.join(CHUNKS));
+        let _ = remove_ours(&dir.join(CHUNKS), is_chunk);
     }
+}
+
+/// A directory without a `sweep.json` that holds a sweep's files is someone else's.
+fn refuse_foreign(dir: &Path) -> Result<(), SweepError> {
+    let ours = dir.join(RESULTS_CSV).exists()
+        || dir.join(RESULTS_PARQUET).exists()
+        || dir.join(JOURNAL).exists()
+        || !files_named(&dir.join(CHUNKS), is_chunk).is_empty();
+    if ours {
+        return Err(SweepError::Changed {
+            dir: dir.to_path_buf(),
+            reason: format!("it holds results without a {MANIFEST}"),
+        });
+    }
+    Ok(())
+}
+
+fn real_dir(path: &Path) -> bool {
+    std::fs::symlink_metadata(path).is_ok_and(|m| m.is_dir())
 }
 
 /// `<c>.csv`.
@@ -603,7 +660,12 @@ fn is_kept_run(name: &str) -> bool {
     name.strip_prefix("run-").is_some_and(is_chunk)
 }
 
+/// The files of `dir` with names of ours; none if `dir` is not a real directory (a link
+/// out of the sweep's directory is never followed).
 fn files_named(dir: &Path, ours: fn(&str) -> bool) -> Vec<PathBuf> {
+    if !real_dir(dir) {
+        return Vec::new();
+    }
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Vec::new();
     };
@@ -799,13 +861,15 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Outcome, SweepError> {
             reason: "a sweep is under way here".into(),
         });
     }
-    if let Some(found) = Manifest::read(&out.join(MANIFEST))? {
-        if found != manifest {
+    match Manifest::read(&out.join(MANIFEST))? {
+        Some(found) if found != manifest => {
             return Err(SweepError::Shard(format!(
                 "{} holds other results; merge into a new directory or remove them",
                 out.display()
             )));
         }
+        Some(_) => {}
+        None => refuse_foreign(out)?,
     }
     tidy(out, true);
     let path = out.join(MANIFEST);

@@ -125,15 +125,11 @@ impl Layout {
             match shape {
                 KeyShape::Floats(n) => {
                     let list = value.as_array().map(Vec::as_slice).unwrap_or(&[]);
-                    row.extend((0..*n).map(|i| list.get(i).map_or(String::new(), number)));
+                    row.extend((0..*n).map(|i| list.get(i).map_or(String::new(), as_float)));
                 }
                 KeyShape::Text => row.push(value.as_str().unwrap_or_default().to_string()),
                 KeyShape::Toml => row.push(value.to_string()),
-                // An integer among numbers, as the number the run used.
-                KeyShape::Float => row.push(match value {
-                    toml::Value::Integer(i) => float(*i as f64),
-                    v => number(v),
-                }),
+                KeyShape::Float => row.push(as_float(value)),
                 KeyShape::Int | KeyShape::Bool => row.push(number(value)),
             }
         }
@@ -239,6 +235,14 @@ fn float(x: f64) -> String {
         ryu::Buffer::new().format_finite(x).to_string()
     } else {
         String::new()
+    }
+}
+
+/// A value of a number column: an integer among numbers as the number the run used.
+fn as_float(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Integer(i) => float(*i as f64),
+        v => number(v),
     }
 }
 
@@ -360,4 +364,32 @@ fn array(c: &Column, j: usize, rows: &[csv::StringRecord]) -> Result<ArrayRef, S
             Arc::new(b.finish())
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_row_without_a_summary_keeps_its_values_and_says_why() {
+        use toml::Value as V;
+        let keys = ["a".to_string(), "b".to_string(), "c".to_string()];
+        let shapes = [KeyShape::Float, KeyShape::Floats(3), KeyShape::Toml];
+        let layout = Layout::new(&keys, &shapes, 2, 2);
+        let values = [
+            V::Integer(10),
+            V::Array(vec![V::Integer(1), V::Float(0.5)]),
+            V::String("urdf".into()),
+        ];
+        let row = layout.row(7, &values, Err("it could not run"));
+        assert_eq!(row.len(), layout.columns.len());
+        // Integers in number columns as the numbers the run used; a short list, empty.
+        assert_eq!(row[..6], ["7", "10.0", "1.0", "0.5", "", "\"urdf\""]);
+        assert!(row[6..row.len() - 1].iter().all(String::is_empty));
+        assert_eq!(row[row.len() - 1], "it could not run");
+        let header = layout.header();
+        assert_eq!(header[..6], ["run", "a", "b_1", "b_2", "b_3", "c"]);
+        assert_eq!(header[6], "samples");
+        assert_eq!(header[header.len() - 1], "stopped");
+    }
 }

@@ -434,9 +434,15 @@ fn what_a_kill_leaves_is_removed_and_restart_removes_only_the_sweeps_files() {
         ["results.csv", "results.parquet", "runs", "sweep.json"]
     );
     assert_eq!(listing(&out.join("runs")).len(), 12);
-    // --restart removes the sweep's files; a note of the user's in runs/ stays.
+    // --restart removes the sweep's files; a note of the user's in runs/ or chunks/ stays,
+    // and a link out of the directory is not followed.
     std::fs::write(out.join("runs/notes.txt"), "mine").unwrap();
     std::fs::write(out.join("mine.txt"), "mine").unwrap();
+    std::fs::create_dir_all(out.join("chunks")).unwrap();
+    std::fs::write(out.join("chunks/notes.txt"), "mine").unwrap();
+    let elsewhere = f.path("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    std::fs::write(elsewhere.join("run-00.csv"), "mine").unwrap();
     let restart = Options {
         out: out.clone(),
         jobs: Some(2),
@@ -445,6 +451,15 @@ fn what_a_kill_leaves_is_removed_and_restart_removes_only_the_sweeps_files() {
     };
     assert_eq!(run(&f.plan(), &restart, &()).unwrap().computed, 12);
     assert!(out.join("runs/notes.txt").exists() && out.join("mine.txt").exists());
+    assert!(out.join("chunks/notes.txt").exists());
+    std::fs::rename(out.join("runs"), f.path("runs-moved")).unwrap();
+    std::os::unix::fs::symlink(&elsewhere, out.join("runs")).unwrap();
+    let keep = Options {
+        jobs: Some(1),
+        ..restart.clone()
+    };
+    let e = run(&f.plan(), &keep, &());
+    assert!(elsewhere.join("run-00.csv").exists(), "{e:?}");
     // A directory that is not a sweep's keeps everything, --restart or not.
     let foreign = f.path("foreign");
     std::fs::create_dir_all(foreign.join("chunks")).unwrap();
@@ -506,6 +521,10 @@ fn merge_never_overwrites_a_shard_or_other_results() {
     other.run("whole", 1, None).unwrap();
     let e = merge(&other.path("whole"), &dirs).unwrap_err().to_string();
     assert!(e.contains("holds other results"), "{e}");
+    std::fs::create_dir_all(f.path("stray")).unwrap();
+    std::fs::write(f.path("stray/results.csv"), "mine").unwrap();
+    let e = merge(&f.path("stray"), &dirs).unwrap_err().to_string();
+    assert!(e.contains("it holds results without a sweep.json"), "{e}");
     // The same merge again is allowed: it writes the same files.
     merge(&f.path("m"), &dirs).unwrap();
     merge(&f.path("m"), &dirs).unwrap();
