@@ -181,13 +181,17 @@ enum BenchCommand {
         #[arg(long, default_value_t = 5)]
         rounds: usize,
     },
-    /// Run a sweep with 1 worker, then with J, in temporary directories: runs per second
-    /// (metrics only) and the speed-up, taken in one run. The last line is JSON.
+    /// Run a sweep with 1 worker and with J, alternating, in temporary directories: runs per
+    /// second (metrics only) of the fastest round of each, and the speed-up, taken in one
+    /// run. The last line is JSON.
     Sweep {
         sweep: PathBuf,
         /// Workers of the second pass (default: one per core).
         #[arg(long, value_parser = clap::value_parser!(u16).range(2..))]
         jobs: Option<u16>,
+        /// Rounds of each (the fastest counts: a shared machine only slows a round down).
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u16).range(1..))]
+        rounds: u16,
     },
     /// One control period: OACA's joint-space computed-torque update (α = 40, h = 1 ms, a
     /// state mid-approach) and the plant at its default substeps, median of rounds, and
@@ -256,7 +260,11 @@ fn main() -> ExitCode {
             calls,
             rounds,
         }) => bench_dynamics(&urdf, calls, rounds),
-        Command::Bench(BenchCommand::Sweep { sweep, jobs }) => bench_sweep(&sweep, jobs),
+        Command::Bench(BenchCommand::Sweep {
+            sweep,
+            jobs,
+            rounds,
+        }) => bench_sweep(&sweep, jobs, rounds),
         Command::Bench(BenchCommand::Control(args)) => bench_control(&args),
         Command::Axis(args) => axis(&args),
         Command::Verify(VerifyCommand::Axis { cases, runs, seed }) => {
@@ -732,37 +740,43 @@ fn verify_arm(args: &VerifyArmArgs) -> Result<(), String> {
     }
 }
 
-fn bench_sweep(sweep: &Path, jobs: Option<u16>) -> Result<(), String> {
+fn bench_sweep(sweep: &Path, jobs: Option<u16>, rounds: u16) -> Result<(), String> {
     let plan = oaca_sweep::Plan::load(sweep).map_err(|e| e.to_string())?;
     let jobs = jobs.map_or_else(rayon::current_num_threads, usize::from);
     let tmp = tempfile::tempdir().map_err(|e| format!("a temporary directory: {e}"))?;
     say!(
-        "{}: {} runs, 1 worker, then {jobs}",
+        "{}: {} runs, 1 worker and {jobs}, {rounds} rounds each",
         sweep.display(),
         plan.runs()
     );
-    let mut rate = Vec::new();
-    for j in [1, jobs] {
-        let opts = oaca_sweep::Options {
-            out: tmp.path().join(j.to_string()),
-            jobs: Some(j),
-            shard: None,
-            restart: true,
-        };
-        let o = oaca_sweep::run(&plan, &opts, &()).map_err(|e| e.to_string())?;
-        rate.push(o.runs as f64 / o.seconds);
-        say!(
-            "{j} worker(s): {:.2} s, {:.0} runs/s, {} stopped",
-            o.seconds,
-            rate[rate.len() - 1],
-            o.stopped
-        );
+    let mut best = [0.0_f64; 2];
+    for round in 1..=rounds {
+        for (k, j) in [1, jobs].into_iter().enumerate() {
+            let opts = oaca_sweep::Options {
+                out: tmp.path().join(j.to_string()),
+                jobs: Some(j),
+                shard: None,
+                restart: true,
+            };
+            let o = oaca_sweep::run(&plan, &opts, &()).map_err(|e| e.to_string())?;
+            let rate = o.runs as f64 / o.seconds;
+            best[k] = best[k].max(rate);
+            say!(
+                "round {round}, {j} worker(s): {:.2} s, {rate:.0} runs/s, {} stopped",
+                o.seconds,
+                o.stopped
+            );
+        }
     }
-    let speedup = rate[1] / rate[0];
-    say!("speed-up {speedup:.2}x from 1 to {jobs} workers");
+    let speedup = best[1] / best[0];
+    say!(
+        "fastest: {:.0} runs/s with 1 worker, {:.0} with {jobs}: speed-up {speedup:.2}x",
+        best[0],
+        best[1]
+    );
     say!(
         "{}",
-        serde_json::json!({"runs": plan.runs(), "jobs": jobs, "runs_per_s_1": rate[0], "runs_per_s_jobs": rate[1], "speedup": speedup})
+        serde_json::json!({"runs": plan.runs(), "jobs": jobs, "runs_per_s_1": best[0], "runs_per_s_jobs": best[1], "speedup": speedup})
     );
     Ok(())
 }
