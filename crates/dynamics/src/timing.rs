@@ -57,7 +57,8 @@ fn random_states(model: &Model, states: usize, seed: u64) -> [Vec<f64>; 4] {
     out
 }
 
-fn median(mut x: Vec<f64>) -> f64 {
+/// The median of timings (the CLI's bench harnesses report it).
+pub fn median(mut x: Vec<f64>) -> f64 {
     x.sort_by(|a, b| a.total_cmp(b));
     let n = x.len();
     if n % 2 == 1 {

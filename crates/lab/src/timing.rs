@@ -105,16 +105,6 @@ pub fn experiment(robot: &RobotConfig, limits: bool) -> Result<Experiment, Confi
     })
 }
 
-fn median(mut x: Vec<f64>) -> f64 {
-    x.sort_by(|a, b| a.total_cmp(b));
-    let n = x.len();
-    if n % 2 == 1 {
-        x[n / 2]
-    } else {
-        0.5 * (x[n / 2 - 1] + x[n / 2])
-    }
-}
-
 /// Microseconds per call of `op` over `calls` calls.
 fn time_calls(calls: usize, mut op: impl FnMut()) -> f64 {
     let start = Instant::now();
@@ -210,7 +200,7 @@ pub fn bench(
             s.push(t);
         }
     }
-    let [c, p, b, r] = samples.map(median);
+    let [c, p, b, r] = samples.map(oaca_dynamics::timing::median);
     Ok(ControlReport {
         controller_us: c,
         plant_us: p,
