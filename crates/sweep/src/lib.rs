@@ -7,12 +7,13 @@
 //! - [`run`](mod@run): running a sweep (or a shard of it) into a directory, and merging
 //!   shards.
 
+pub mod figure;
 pub mod plan;
 pub mod run;
 pub mod table;
 
 pub use plan::Plan;
-pub use run::{merge, run, Options, Outcome, Progress, Shard};
+pub use run::{merge, results, run, Options, Outcome, Progress, Results, Shard};
 
 use oaca_lab::config::ConfigError;
 use std::path::{Path, PathBuf};

@@ -6,6 +6,7 @@
 //! its random values come from a generator seeded by the sweep's seed and `r` alone, so a
 //! run is the same whichever thread, shard or resumed process computes it.
 
+use crate::figure::FigureSpec;
 use crate::SweepError;
 use oaca_lab::config::{check_file_name, parse_toml, ConfigError, Experiment};
 use rand_core::{RngCore, SeedableRng};
@@ -31,12 +32,34 @@ pub const MAX_LENGTH: usize = 10_000;
 pub struct SweepFile {
     /// Names the sweep and its default output directory, `results/<name>`.
     pub name: String,
-    /// The run config every run starts from, relative to the sweep file.
-    pub base: PathBuf,
+    /// The run config every run starts from, relative to the sweep file (a sweep without
+    /// parts).
+    pub base: Option<PathBuf>,
     /// Whether each run also writes its `run.csv`, as `runs/run-<r>.csv`.
     #[serde(default)]
     pub keep_runs: bool,
-    /// The grid's axes, in file order.
+    /// The grid's axes, in file order; with parts, shared by every part, outside its own.
+    #[serde(default, rename = "axis")]
+    pub axes: Vec<GridAxis>,
+    pub random: Option<RandomConfig>,
+    /// Set-ups swept one after the other, each from its own base (a robot and the
+    /// reference that fits it, say): their runs follow each other in file order.
+    #[serde(default, rename = "part")]
+    pub parts: Vec<PartFile>,
+    /// The figures of `oaca sweep report`; without them it chooses from the axes.
+    #[serde(default, rename = "figure")]
+    pub figures: Vec<FigureSpec>,
+}
+
+/// `[[part]]`: one set-up of a sweep.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PartFile {
+    /// The part's name, its runs' value in the `part` column.
+    pub name: String,
+    /// The part's base config, relative to the sweep file.
+    pub base: PathBuf,
+    /// The part's own axes, inside the sweep's shared ones.
     #[serde(default, rename = "axis")]
     pub axes: Vec<GridAxis>,
     pub random: Option<RandomConfig>,
@@ -63,6 +86,10 @@ pub struct GridAxis {
 pub struct RandomConfig {
     pub samples: u64,
     pub seed: u64,
+    /// Every grid point draws the same samples (common random numbers), so runs that
+    /// differ in a grid key alone compare in pairs. Otherwise each run draws its own.
+    #[serde(default)]
+    pub common: bool,
     #[serde(default, rename = "axis")]
     pub axes: Vec<RandomAxis>,
 }
@@ -126,23 +153,42 @@ pub enum KeyShape {
     Toml,
 }
 
-/// A sweep ready to expand: the file, its base config and both texts' hashes.
+/// A sweep ready to expand: the file, its parts and the texts' hashes.
 #[derive(Clone, Debug)]
 pub struct Plan {
     pub file: SweepFile,
-    /// SHA-256 of the sweep file's and the base config's bytes.
+    /// SHA-256 of the sweep file's bytes, and of its base configs' (one base, or the hash
+    /// of the parts' hashes in order).
     pub sweep_hash: String,
     pub base_hash: String,
+    /// The sweep file's text.
+    pub text: String,
+    /// The result columns' keys: `part` (with parts), then the swept config keys in order
+    /// of first appearance.
     keys: Vec<String>,
+    parts: Vec<Part>,
+    sweep_dir: PathBuf,
+    runs: u64,
+}
+
+/// One base and what is swept over it.
+#[derive(Clone, Debug)]
+struct Part {
+    /// The `part` column's value, with parts.
+    name: Option<String>,
+    /// Where each of its swept keys is in [`Plan::keys`]: the grid's, then the random ones.
+    columns: Vec<usize>,
     /// Per axis, its points: one value per key of the axis.
     grid: Vec<Vec<Vec<toml::Value>>>,
     /// Per random axis: bounds per element, and whether the value is a list.
     random: Vec<(Vec<[f64; 2]>, bool)>,
     samples: u64,
     seed: u64,
+    common: bool,
     base: toml::Table,
     base_dir: PathBuf,
-    sweep_dir: PathBuf,
+    /// Its first run and its number of runs.
+    first: u64,
     runs: u64,
 }
 
@@ -155,48 +201,252 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 }
 
 impl Plan {
-    /// Reads a sweep file and its base config, and checks the sweep's own values.
+    /// Reads a sweep file and its base configs, and checks the sweep's own values.
     pub fn load(path: &Path) -> Result<Self, SweepError> {
         let text = read(path)?;
         let file: SweepFile = parse_toml(&text).map_err(|e| SweepError::config(path, e))?;
         // Absolute, so that a path value joined to it is not resolved again against the base.
         let sweep_dir = parent(&std::path::absolute(path).map_err(|e| SweepError::io(path, e))?);
-        let base_path = sweep_dir.join(&file.base);
-        let base_text = read(&base_path)?;
-        let base = base_text
-            .parse::<toml::Table>()
-            .map_err(|e| SweepError::Base {
-                path: base_path.clone(),
-                error: ConfigError::new("config", e.message()),
-            })?;
-        // The base must be a run config by itself, whatever the sweep sets.
-        Experiment::from_toml(&base_text, &parent(&base_path)).map_err(|error| {
-            SweepError::Base {
+        let specs = part_specs(&file).map_err(|e| SweepError::config(path, e))?;
+        let mut bases = Vec::new();
+        for spec in &specs {
+            let base_path = sweep_dir.join(spec.base);
+            let base_text = read(&base_path)?;
+            let fail = |error| SweepError::Base {
                 path: base_path.clone(),
                 error,
-            }
-        })?;
-        Self::new(
-            file,
-            sha256_hex(text.as_bytes()),
-            sha256_hex(base_text.as_bytes()),
-            base,
-            parent(&base_path),
-            sweep_dir,
-        )
-        .map_err(|e| SweepError::config(path, e))
+            };
+            let table = base_text
+                .parse::<toml::Table>()
+                .map_err(|e| fail(ConfigError::new("config", e.message())))?;
+            // The base must be a run config by itself, whatever the sweep sets.
+            Experiment::from_toml(&base_text, &parent(&base_path)).map_err(fail)?;
+            bases.push(Base {
+                table,
+                dir: parent(&base_path),
+                hash: sha256_hex(base_text.as_bytes()),
+            });
+        }
+        Self::new(file, text, bases, sweep_dir).map_err(|e| SweepError::config(path, e))
     }
 
     fn new(
         file: SweepFile,
-        sweep_hash: String,
-        base_hash: String,
-        base: toml::Table,
-        base_dir: PathBuf,
+        text: String,
+        bases: Vec<Base>,
         sweep_dir: PathBuf,
     ) -> Result<Self, ConfigError> {
         check_file_name("name", &file.name)?;
+        let specs = part_specs(&file)?;
+        let with_parts = !file.parts.is_empty();
         let mut keys: Vec<String> = Vec::new();
+        if with_parts {
+            keys.push(PART.to_string());
+        }
+        let mut parts = Vec::new();
+        let mut total = 0_u64;
+        for (spec, base) in specs.iter().zip(bases.iter()) {
+            let part = Part::new(spec, base, &mut keys, total)?;
+            total = total
+                .checked_add(part.runs)
+                .filter(|&r| r <= MAX_RUNS)
+                .ok_or_else(|| {
+                    ConfigError::new("part", format!("the sweep has more than {MAX_RUNS} runs"))
+                })?;
+            parts.push(part);
+        }
+        for (i, figure) in file.figures.iter().enumerate() {
+            figure.check(&format!("figure[{i}]"), &keys)?;
+        }
+        let base_hash = match bases.as_slice() {
+            [one] => one.hash.clone(),
+            all => sha256_hex(
+                all.iter()
+                    .map(|b| b.hash.as_str())
+                    .collect::<Vec<_>>()
+                    .join("\n")
+                    .as_bytes(),
+            ),
+        };
+        Ok(Self {
+            file,
+            sweep_hash: sha256_hex(text.as_bytes()),
+            base_hash,
+            text,
+            keys,
+            parts,
+            sweep_dir,
+            runs: total,
+        })
+    }
+
+    /// The number of runs.
+    pub fn runs(&self) -> u64 {
+        self.runs
+    }
+
+    /// The result columns' keys: `part` with parts, then the swept keys in order of
+    /// first appearance, each part's grid keys in file order, then its random ones.
+    pub fn keys(&self) -> &[String] {
+        &self.keys
+    }
+
+    /// The part run `run` belongs to, and its place in that part.
+    fn part(&self, run: u64) -> (&Part, u64) {
+        assert!(run < self.runs, "run {run} of {}", self.runs);
+        let k = self.parts.partition_point(|p| p.first <= run) - 1;
+        (&self.parts[k], run - self.parts[k].first)
+    }
+
+    /// The value of every key in run `run`, in the order of [`keys`](Self::keys); none
+    /// for a key that run's part does not sweep.
+    pub fn values(&self, run: u64) -> Vec<Option<toml::Value>> {
+        let (part, local) = self.part(run);
+        let mut all = vec![None; self.keys.len()];
+        for (&at, v) in part.columns.iter().zip(part.values(local)) {
+            all[at] = Some(v);
+        }
+        all
+    }
+
+    /// The shape of each key's values over all runs.
+    pub fn shapes(&self) -> Vec<KeyShape> {
+        let mut all: Vec<Option<KeyShape>> = vec![None; self.keys.len()];
+        for part in &self.parts {
+            for (&at, s) in part.columns.iter().zip(part.shapes()) {
+                all[at] = Some(match all[at].take() {
+                    None => s,
+                    Some(t) => merge_shapes(t, s),
+                });
+            }
+        }
+        all.into_iter()
+            .map(|s| s.expect("every key is some part's"))
+            .collect()
+    }
+
+    /// Run `run`'s experiment: its base config with the swept keys set. Paths among the
+    /// values are relative to the sweep file, the base's to the base.
+    pub fn experiment(&self, run: u64) -> Result<Experiment, SweepError> {
+        let (part, local) = self.part(run);
+        let mut table = part.base.clone();
+        let fail = |error: ConfigError| self.run_error(run, error);
+        for (&at, mut value) in part.columns.iter().zip(part.values(local)) {
+            let key = &self.keys[at];
+            if part.name.is_some() && at == 0 {
+                continue;
+            }
+            if Experiment::PATH_KEYS.contains(&key.as_str()) {
+                if let toml::Value::String(s) = &value {
+                    value = toml::Value::String(self.sweep_dir.join(s).display().to_string());
+                }
+            }
+            set(&mut table, key, value).map_err(fail)?;
+        }
+        Experiment::from_table(table, &part.base_dir).map_err(fail)
+    }
+}
+
+impl Plan {
+    /// Run `run`'s config is not valid: the error names the run and its swept values.
+    pub fn run_error(&self, run: u64, error: ConfigError) -> SweepError {
+        SweepError::Run {
+            run,
+            values: describe(&self.keys, &self.values(run)),
+            error,
+            others: 0,
+        }
+    }
+}
+
+/// A base config as read: its table, its directory and the hash of its text.
+#[derive(Clone, Debug)]
+struct Base {
+    table: toml::Table,
+    dir: PathBuf,
+    hash: String,
+}
+
+/// The `part` column's key.
+pub const PART: &str = "part";
+
+/// A part as written: its name, base, axes and random draws, each with the field it
+/// came from.
+struct PartSpec<'a> {
+    name: Option<&'a str>,
+    base: &'a Path,
+    axes: Vec<(String, &'a GridAxis)>,
+    random: Option<(String, &'a RandomConfig)>,
+}
+
+/// The parts of a sweep: its `[[part]]`s, the shared axes outside each part's own, or
+/// the sweep itself as one part.
+fn part_specs(file: &SweepFile) -> Result<Vec<PartSpec<'_>>, ConfigError> {
+    let shared = file
+        .axes
+        .iter()
+        .enumerate()
+        .map(|(i, a)| (format!("axis[{i}]"), a));
+    if file.parts.is_empty() {
+        let base = file.base.as_deref().ok_or_else(|| {
+            ConfigError::new("base", "give the base config, or [[part]]s with theirs")
+        })?;
+        return Ok(vec![PartSpec {
+            name: None,
+            base,
+            axes: shared.collect(),
+            random: file.random.as_ref().map(|r| ("random".to_string(), r)),
+        }]);
+    }
+    if file.base.is_some() {
+        return Err(ConfigError::new(
+            "base",
+            "a sweep with [[part]]s gives each part its base",
+        ));
+    }
+    if file.random.is_some() {
+        return Err(ConfigError::new(
+            "random",
+            "a sweep with [[part]]s draws per part: [part.random]",
+        ));
+    }
+    let mut specs: Vec<PartSpec> = Vec::new();
+    for (k, p) in file.parts.iter().enumerate() {
+        let at = format!("part[{k}]");
+        check_file_name(&format!("{at}.name"), &p.name)?;
+        if specs.iter().any(|s| s.name == Some(p.name.as_str())) {
+            return Err(ConfigError::new(
+                format!("{at}.name"),
+                format!("`{}` names two parts", p.name),
+            ));
+        }
+        let own = p
+            .axes
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (format!("{at}.axis[{i}]"), a));
+        specs.push(PartSpec {
+            name: Some(&p.name),
+            base: &p.base,
+            axes: shared.clone().chain(own).collect(),
+            random: p.random.as_ref().map(|r| (format!("{at}.random"), r)),
+        });
+    }
+    Ok(specs)
+}
+
+impl Part {
+    /// A part's grid and draws; its keys join `keys` where they are not there yet.
+    fn new(
+        spec: &PartSpec,
+        base: &Base,
+        keys: &mut Vec<String>,
+        first: u64,
+    ) -> Result<Self, ConfigError> {
+        let mut columns: Vec<usize> = Vec::new();
+        if spec.name.is_some() {
+            columns.push(0);
+        }
         let mut key = |field: String, key: &str| -> Result<(), ConfigError> {
             let plain = |s: &str| {
                 !s.is_empty()
@@ -209,26 +459,36 @@ impl Plan {
                     format!("`{key}` is not a dotted config key such as controller.alpha"),
                 ));
             }
-            if keys.iter().any(|k| k == key) {
+            if key == PART {
+                return Err(ConfigError::new(field, "`part` names the parts' column"));
+            }
+            let at = match keys.iter().position(|k| k == key) {
+                Some(at) => at,
+                None => {
+                    keys.push(key.to_string());
+                    keys.len() - 1
+                }
+            };
+            if columns.contains(&at) {
                 return Err(ConfigError::new(field, format!("`{key}` is swept twice")));
             }
-            keys.push(key.to_string());
+            columns.push(at);
             Ok(())
         };
         // The run count so far, checked before any list of values is made.
         let mut runs = 1_u64;
-        let mut count = |n: u64| -> Result<(), ConfigError> {
+        let mut count = |field: &str, n: u64| -> Result<(), ConfigError> {
             runs = runs
                 .checked_mul(n)
                 .filter(|&r| r <= MAX_RUNS)
                 .ok_or_else(|| {
-                    ConfigError::new("axis", format!("the sweep has more than {MAX_RUNS} runs"))
+                    ConfigError::new(field, format!("the sweep has more than {MAX_RUNS} runs"))
                 })?;
             Ok(())
         };
         let mut grid = Vec::new();
-        for (i, axis) in file.axes.iter().enumerate() {
-            let at = |what: &str| format!("axis[{i}].{what}");
+        for (prefix, axis) in &spec.axes {
+            let at = |what: &str| format!("{prefix}.{what}");
             let names = match (&axis.key, &axis.keys) {
                 (Some(k), None) => vec![k.clone()],
                 (None, Some(ks)) if !ks.is_empty() && axis.linspace.is_none() => ks.clone(),
@@ -237,7 +497,7 @@ impl Plan {
                 }
                 _ => {
                     return Err(ConfigError::new(
-                        format!("axis[{i}]"),
+                        prefix.clone(),
                         "give either key or a non-empty list of keys",
                     ))
                 }
@@ -250,7 +510,7 @@ impl Plan {
                     return Err(ConfigError::new(at("values"), "needs at least one value"))
                 }
                 (Some(v), None) => {
-                    count(v.len() as u64)?;
+                    count("axis", v.len() as u64)?;
                     v.clone()
                 }
                 (None, Some((a, b, n))) => {
@@ -266,12 +526,12 @@ impl Plan {
                             format!("n = {n} is more than {MAX_POINTS} values"),
                         ));
                     }
-                    count(n)?;
+                    count("axis", n)?;
                     linspace(a, b, n).map(toml::Value::Float).collect()
                 }
                 _ => {
                     return Err(ConfigError::new(
-                        format!("axis[{i}]"),
+                        prefix.clone(),
                         "give either values or linspace",
                     ))
                 }
@@ -285,7 +545,7 @@ impl Plan {
                     .map(|(j, v)| match v {
                         toml::Value::Array(a) if a.len() == names.len() => Ok(a),
                         _ => Err(ConfigError::new(
-                            format!("axis[{i}].values[{j}]"),
+                            format!("{prefix}.values[{j}]"),
                             format!("needs a list of {} values, one per key", names.len()),
                         )),
                     })
@@ -293,23 +553,24 @@ impl Plan {
             };
             grid.push(points);
         }
-        let (mut random, mut samples, mut seed) = (Vec::new(), 1, 0);
-        if let Some(r) = &file.random {
+        let (mut random, mut samples, mut seed, mut common) = (Vec::new(), 1, 0, false);
+        if let Some((prefix, r)) = &spec.random {
+            let at = |what: &str| format!("{prefix}.{what}");
             if r.samples == 0 {
-                return Err(ConfigError::new("random.samples", "must be at least 1"));
+                return Err(ConfigError::new(at("samples"), "must be at least 1"));
             }
             if r.axes.is_empty() {
                 return Err(ConfigError::new(
-                    "random.axis",
+                    at("axis"),
                     "needs at least one [[random.axis]]",
                 ));
             }
-            (samples, seed) = (r.samples, r.seed);
-            count(samples).map_err(|e| ConfigError::new("random.samples", e.message))?;
+            (samples, seed, common) = (r.samples, r.seed, r.common);
+            count(&at("samples"), samples)?;
             for (i, axis) in r.axes.iter().enumerate() {
-                let at = |what: &str| format!("random.axis[{i}].{what}");
+                let at = |what: &str| format!("{prefix}.axis[{i}].{what}");
                 key(at("key"), &axis.key)?;
-                let base_len = lookup(&base, &axis.key)
+                let base_len = lookup(&base.table, &axis.key)
                     .and_then(toml::Value::as_array)
                     .map(Vec::len);
                 let (bounds, list) = match (&axis.uniform, axis.length) {
@@ -345,35 +606,23 @@ impl Plan {
             }
         }
         Ok(Self {
-            file,
-            sweep_hash,
-            base_hash,
-            keys,
+            name: spec.name.map(str::to_string),
+            columns,
             grid,
             random,
             samples,
             seed,
-            base,
-            base_dir,
-            sweep_dir,
+            common,
+            base: base.table.clone(),
+            base_dir: base.dir.clone(),
+            first,
             runs,
         })
     }
 
-    /// The number of runs.
-    pub fn runs(&self) -> u64 {
-        self.runs
-    }
-
-    /// The swept keys: the grid's in file order, then the random ones.
-    pub fn keys(&self) -> &[String] {
-        &self.keys
-    }
-
-    /// The value of every swept key in run `run`, in the order of [`keys`](Self::keys).
-    pub fn values(&self, run: u64) -> Vec<toml::Value> {
-        assert!(run < self.runs, "run {run} of {}", self.runs);
-        let mut rest = run / self.samples;
+    /// The values of the part's keys in its run `local`, in the order of `columns`.
+    fn values(&self, local: u64) -> Vec<toml::Value> {
+        let mut rest = local / self.samples;
         let mut picks: Vec<&[toml::Value]> = self
             .grid
             .iter()
@@ -386,9 +635,19 @@ impl Plan {
             })
             .collect();
         picks.reverse();
-        let mut point: Vec<toml::Value> = picks.concat();
+        let mut point: Vec<toml::Value> = self
+            .name
+            .iter()
+            .map(|n| toml::Value::String(n.clone()))
+            .collect();
+        point.extend(picks.concat());
         if !self.random.is_empty() {
-            let mut rng = run_rng(self.seed, run);
+            // Common draws depend on the sample alone; others on the run.
+            let draw = match self.common {
+                true => local % self.samples,
+                false => self.first + local,
+            };
+            let mut rng = run_rng(self.seed, draw);
             for (bounds, list) in &self.random {
                 let mut draws = bounds.iter().map(|&[a, b]| {
                     // 53 random bits: uniform on [0, 1).
@@ -404,8 +663,9 @@ impl Plan {
         point
     }
 
-    /// The shape of each swept key's values over all runs.
-    pub fn shapes(&self) -> Vec<KeyShape> {
+    /// The shape of each of the part's keys over its runs, in the order of `columns`.
+    fn shapes(&self) -> Vec<KeyShape> {
+        let name = self.name.iter().map(|_| KeyShape::Text);
         let grid = self.grid.iter().flat_map(|points| {
             (0..points[0].len())
                 .map(|k| shape(&points.iter().map(|p| p[k].clone()).collect::<Vec<_>>()))
@@ -414,37 +674,7 @@ impl Plan {
             true => KeyShape::Floats(bounds.len()),
             false => KeyShape::Float,
         });
-        grid.chain(random).collect()
-    }
-
-    /// Run `run`'s experiment: the base config with the swept keys set. Paths among the
-    /// values are relative to the sweep file, the base's to the base.
-    pub fn experiment(&self, run: u64) -> Result<Experiment, SweepError> {
-        let values = self.values(run);
-        let mut table = self.base.clone();
-        let fail = |error: ConfigError| self.run_error(run, error);
-        for (key, value) in self.keys.iter().zip(&values) {
-            let mut value = value.clone();
-            if Experiment::PATH_KEYS.contains(&key.as_str()) {
-                if let toml::Value::String(s) = &value {
-                    value = toml::Value::String(self.sweep_dir.join(s).display().to_string());
-                }
-            }
-            set(&mut table, key, value).map_err(fail)?;
-        }
-        Experiment::from_table(table, &self.base_dir).map_err(fail)
-    }
-}
-
-impl Plan {
-    /// Run `run`'s config is not valid: the error names the run and its swept values.
-    pub fn run_error(&self, run: u64, error: ConfigError) -> SweepError {
-        SweepError::Run {
-            run,
-            values: describe(&self.keys, &self.values(run)),
-            error,
-            others: 0,
-        }
+        name.chain(grid).chain(random).collect()
     }
 }
 
@@ -488,11 +718,23 @@ fn shape(values: &[toml::Value]) -> KeyShape {
     }
 }
 
-/// `key = value, ...`, for messages.
-fn describe(keys: &[String], values: &[toml::Value]) -> String {
+/// One shape for a key two parts sweep: the wider of two numbers or lists, else one
+/// text column of TOML.
+fn merge_shapes(a: KeyShape, b: KeyShape) -> KeyShape {
+    use KeyShape as S;
+    match (a, b) {
+        (a, b) if a == b => a,
+        (S::Int | S::Float, S::Int | S::Float) => S::Float,
+        (S::Floats(m), S::Floats(n)) => S::Floats(m.max(n)),
+        _ => S::Toml,
+    }
+}
+
+/// `key = value, ...` of the keys a run sets, for messages.
+fn describe(keys: &[String], values: &[Option<toml::Value>]) -> String {
     keys.iter()
         .zip(values)
-        .map(|(k, v)| format!("{k} = {v}"))
+        .filter_map(|(k, v)| Some(format!("{k} = {}", v.as_ref()?)))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -543,14 +785,18 @@ mod tests {
 
     fn plan(sweep: &str, base: &str) -> Result<Plan, ConfigError> {
         let file: SweepFile = parse_toml(sweep)?;
-        Plan::new(
-            file,
-            String::new(),
-            String::new(),
-            base.parse().unwrap(),
-            PathBuf::new(),
-            PathBuf::new(),
-        )
+        let base = Base {
+            table: base.parse().unwrap(),
+            dir: PathBuf::new(),
+            hash: String::new(),
+        };
+        let bases = vec![base; file.parts.len().max(1)];
+        Plan::new(file, sweep.to_string(), bases, PathBuf::new())
+    }
+
+    /// Run `r`'s values, every key set.
+    fn vals(p: &Plan, r: u64) -> Vec<toml::Value> {
+        p.values(r).into_iter().map(Option::unwrap).collect()
     }
 
     const BASE: &str = "[initial]\nerror = [0.1, 0.2]\n";
@@ -574,7 +820,7 @@ mod tests {
         assert_eq!(p.runs(), 6);
         let got: Vec<String> = (0..6)
             .map(|r| {
-                let v = p.values(r);
+                let v = vals(&p, r);
                 format!("{}/{}", v[0], v[1].as_str().unwrap())
             })
             .collect();
@@ -613,7 +859,7 @@ mod tests {
             ["robot.urdf", "initial.error", "controller.alpha"]
         );
         assert_eq!(p.runs(), 6);
-        let v = p.values(4);
+        let v = vals(&p, 4);
         assert_eq!(v[0].as_str(), Some("b.urdf"));
         assert_eq!(v[1].as_array().unwrap().len(), 2);
         assert_eq!(v[2].as_integer(), Some(2));
@@ -621,6 +867,110 @@ mod tests {
             p.shapes(),
             [KeyShape::Text, KeyShape::Floats(2), KeyShape::Int]
         );
+    }
+
+    #[test]
+    fn parts_follow_each_other_inside_the_shared_axes_and_fill_their_own_keys() {
+        let p = plan(
+            r#"
+            name = "s"
+            [[axis]]
+            key = "controller.kind"
+            values = ["oaca", "pd"]
+            [[part]]
+            name = "arm"
+            base = "arm.toml"
+            [[part.axis]]
+            key = "plant.payload"
+            values = [0, 10, 20]
+            [[part]]
+            name = "ur5"
+            base = "ur5.toml"
+            [[part.axis]]
+            key = "plant.payload"
+            values = [0.0, 1.5]
+            [part.random]
+            samples = 2
+            seed = 3
+            [[part.random.axis]]
+            key = "plant.mass_scale"
+            uniform = [0.8, 1.2]
+            "#,
+            BASE,
+        )
+        .unwrap();
+        assert_eq!(
+            p.keys(),
+            [
+                "part",
+                "controller.kind",
+                "plant.payload",
+                "plant.mass_scale"
+            ]
+        );
+        assert_eq!(p.runs(), 6 + 8);
+        let v = p.values(4);
+        assert_eq!(v[0].as_ref().and_then(|v| v.as_str()), Some("arm"));
+        assert_eq!(v[1].as_ref().and_then(|v| v.as_str()), Some("pd"));
+        assert_eq!(v[2].as_ref().and_then(|v| v.as_integer()), Some(10));
+        assert_eq!(v[3], None, "the arm part does not draw a mass scale");
+        // The ur5 part: kind outermost, then payload, then the samples.
+        let u = vals(&p, 6 + 7);
+        assert_eq!(u[0].as_str(), Some("ur5"));
+        assert_eq!(u[1].as_str(), Some("pd"));
+        assert_eq!(u[2].as_float(), Some(1.5));
+        assert!((0.8..1.2).contains(&u[3].as_float().unwrap()));
+        // Integers of one part and floats of the other: one number column.
+        assert_eq!(
+            p.shapes(),
+            [
+                KeyShape::Text,
+                KeyShape::Text,
+                KeyShape::Float,
+                KeyShape::Float
+            ]
+        );
+        assert!(p
+            .run_error(13, ConfigError::new("x", "y"))
+            .to_string()
+            .contains("part = \"ur5\""));
+    }
+
+    #[test]
+    fn common_draws_repeat_at_every_grid_point() {
+        let sweep = |common: bool| {
+            format!("name = \"s\"\nbase = \"b\"\n[[axis]]\nkey = \"controller.kind\"\nvalues = [\"oaca\", \"pd\"]\n[random]\nsamples = 3\nseed = 1\ncommon = {common}\n[[random.axis]]\nkey = \"plant.mass_scale\"\nuniform = [0.8, 1.2]\n")
+        };
+        let p = plan(&sweep(true), BASE).unwrap();
+        for s in 0..3 {
+            assert_eq!(vals(&p, s)[1], vals(&p, 3 + s)[1]);
+        }
+        assert_ne!(vals(&p, 0)[1], vals(&p, 1)[1]);
+        let q = plan(&sweep(false), BASE).unwrap();
+        assert_ne!(vals(&q, 0)[1], vals(&q, 3)[1]);
+    }
+
+    #[test]
+    fn bad_parts_name_the_field() {
+        let part = "[[part]]\nname = \"a\"\nbase = \"a.toml\"\n";
+        for (text, field) in [
+            ("name = \"s\"\n".to_string(), "base"),
+            (format!("name = \"s\"\nbase = \"b\"\n{part}"), "base"),
+            (
+                format!("name = \"s\"\n[random]\nsamples = 1\nseed = 1\n[[random.axis]]\nkey = \"x\"\nuniform = [0, 1]\n{part}"),
+                "random",
+            ),
+            (format!("name = \"s\"\n{part}{part}"), "part[1].name"),
+            ("name = \"s\"\n[[part]]\nname = \"a/b\"\nbase = \"a\"\n".to_string(), "part[0].name"),
+            (format!("name = \"s\"\n{part}[[part.axis]]\nkey = \"part\"\nvalues = [1]\n"), "part[0].axis[0].key"),
+            (format!("name = \"s\"\n{part}[[part.axis]]\nkey = \"x\"\nvalues = []\n"), "part[0].axis[0].values"),
+            (format!("name = \"s\"\n[[axis]]\nkey = \"x\"\nvalues = [1]\n{part}[[part.axis]]\nkey = \"x\"\nvalues = [2]\n"), "part[0].axis[0].key"),
+            (format!("name = \"s\"\n{part}[part.random]\nsamples = 0\nseed = 1\n"), "part[0].random.samples"),
+            (format!("name = \"s\"\n{part}[[figure]]\nkind = \"lines\"\nx = \"y\"\nmetric = \"mae_joint\"\n"), "figure[0].x"),
+        ] {
+            let e = plan(&text, BASE).unwrap_err();
+            assert_eq!(e.field, field, "{text}: {e}");
+        }
     }
 
     #[test]
@@ -669,7 +1019,7 @@ mod tests {
         );
         let mut seen = std::collections::HashSet::new();
         for r in 0..12 {
-            let v = p.values(r);
+            let v = vals(&p, r);
             assert_eq!(v[0].as_float(), Some([0.0, 0.5, 1.0][(r / 4) as usize]));
             let e: Vec<f64> = v[1]
                 .as_array()
@@ -692,7 +1042,7 @@ mod tests {
             assert!((1.0..2.0).contains(&a));
             assert!(seen.insert(a.to_bits()), "run {r} repeats a draw");
             // The same run, asked again or out of order, draws the same.
-            assert_eq!(p.values(r), v);
+            assert_eq!(vals(&p, r), v);
         }
         // Another seed draws otherwise.
         let other = plan(
@@ -700,7 +1050,7 @@ mod tests {
             BASE,
         )
         .unwrap();
-        assert_ne!(other.values(0)[0], p.values(0)[3]);
+        assert_ne!(vals(&other, 0)[0], vals(&p, 0)[3]);
     }
 
     #[test]

@@ -16,7 +16,7 @@
 //! When every chunk is done, `results.parquet` and then `results.csv` are written whole,
 //! and the chunks, the journal and the lock are removed.
 
-use crate::plan::Plan;
+use crate::plan::{Plan, PART};
 use crate::table::{csv_rows, parquet, read_rows, Layout};
 use crate::SweepError;
 use oaca_lab::config::TrajectoryConfig;
@@ -134,6 +134,8 @@ pub struct Outcome {
 struct Manifest {
     oaca: String,
     name: String,
+    /// The sweep file's text, for the report (its hash is `sweep_sha256`).
+    definition: String,
     sweep_sha256: String,
     base_sha256: String,
     runs: u64,
@@ -232,6 +234,7 @@ fn run_in_pool(
     let manifest = Manifest {
         oaca: env!("CARGO_PKG_VERSION").to_string(),
         name: plan.file.name.clone(),
+        definition: plan.text.clone(),
         sweep_sha256: plan.sweep_hash.clone(),
         base_sha256: plan.base_hash.clone(),
         runs: plan.runs(),
@@ -411,7 +414,9 @@ fn validate(plan: &Plan, arms: &Arms) -> Result<BTreeMap<String, String>, SweepE
 /// those is loaded.
 fn layout(plan: &Plan, arms: &Arms) -> Result<Layout, SweepError> {
     let robot_keys: Vec<usize> = (0..plan.keys().len())
-        .filter(|&i| ["robot", "robot.urdf", "robot.model"].contains(&plan.keys()[i].as_str()))
+        .filter(|&i| {
+            [PART, "robot", "robot.urdf", "robot.model"].contains(&plan.keys()[i].as_str())
+        })
         .collect();
     let mut robots: BTreeMap<String, u64> = BTreeMap::new();
     let runs = if robot_keys.is_empty() {
@@ -421,7 +426,10 @@ fn layout(plan: &Plan, arms: &Arms) -> Result<Layout, SweepError> {
     };
     for r in runs {
         let values = plan.values(r);
-        let id: Vec<String> = robot_keys.iter().map(|&i| values[i].to_string()).collect();
+        let id: Vec<String> = robot_keys
+            .iter()
+            .map(|&i| format!("{:?}", values[i]))
+            .collect();
         robots.entry(id.join("\u{0}")).or_insert(r);
     }
     let (mut dof, mut task_dim) = (0, 0);
@@ -502,6 +510,41 @@ fn parse_results(
         .strip_prefix(header.as_slice())
         .ok_or_else(|| corrupt("its header is not the sweep's columns".into()))?;
     read_rows(body, layout.columns.len()).map_err(corrupt)
+}
+
+/// A finished sweep's results, as its directory holds them.
+pub struct Results {
+    pub name: String,
+    /// The sweep file's text.
+    pub definition: String,
+    /// The shard they are, if not the whole sweep.
+    pub shard: Option<Shard>,
+    pub layout: Layout,
+    /// The rows of `results.csv`, in run order.
+    pub rows: Vec<csv::StringRecord>,
+}
+
+/// Reads the results of the sweep run (or merged) into `dir`; an unfinished sweep is an
+/// error that says so.
+pub fn results(dir: &Path) -> Result<Results, SweepError> {
+    let manifest = Manifest::read(&dir.join(MANIFEST))?.ok_or_else(|| SweepError::Corrupt {
+        path: dir.to_path_buf(),
+        reason: format!("holds no sweep ({MANIFEST} is missing)"),
+    })?;
+    if dir.join(JOURNAL).exists() || !dir.join(RESULTS_CSV).exists() {
+        return Err(SweepError::Corrupt {
+            path: dir.to_path_buf(),
+            reason: "the sweep is not finished: run it again to complete it".into(),
+        });
+    }
+    let rows = read_results(dir, &manifest.layout)?;
+    Ok(Results {
+        name: manifest.name,
+        definition: manifest.definition,
+        shard: manifest.shard,
+        layout: manifest.layout,
+        rows,
+    })
 }
 
 fn read_results(dir: &Path, layout: &Layout) -> Result<Vec<csv::StringRecord>, SweepError> {

@@ -41,7 +41,9 @@ pub struct Column {
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Layout {
     pub columns: Vec<Column>,
-    shapes: Vec<KeyShape>,
+    /// The swept keys and their shapes, in column order.
+    pub keys: Vec<String>,
+    pub shapes: Vec<KeyShape>,
     dof: usize,
     task_dim: usize,
 }
@@ -90,10 +92,14 @@ impl Layout {
         for (name, task) in PER_AXIS {
             columns.extend(per_axis(name, task));
         }
-        columns.push(column("command_over_limit", Kind::Float));
-        columns.push(column("violations", Kind::Int));
-        columns.push(column("position_violation", Kind::Float));
-        columns.push(column("velocity_violation", Kind::Float));
+        for name in SCALARS {
+            let kind = if name == "violations" {
+                Kind::Int
+            } else {
+                Kind::Float
+            };
+            columns.push(column(name, kind));
+        }
         columns.extend(per_axis("reference_beyond", false));
         for law in oaca_control_laws() {
             columns.push(column(&format!("law_share_{law}"), Kind::Float));
@@ -101,6 +107,7 @@ impl Layout {
         columns.push(column("stopped", Kind::Text));
         Self {
             columns,
+            keys: keys.to_vec(),
             shapes: shapes.to_vec(),
             dof,
             task_dim,
@@ -116,12 +123,21 @@ impl Layout {
     pub fn row(
         &self,
         run: u64,
-        values: &[toml::Value],
+        values: &[Option<toml::Value>],
         outcome: Result<&Summary, &str>,
     ) -> Vec<String> {
         let mut row = Vec::with_capacity(self.columns.len());
         row.push(run.to_string());
         for (value, shape) in values.iter().zip(&self.shapes) {
+            let Some(value) = value else {
+                // A key this run's part does not sweep.
+                let width = match shape {
+                    KeyShape::Floats(n) => *n,
+                    _ => 1,
+                };
+                row.extend(std::iter::repeat_n(String::new(), width));
+                continue;
+            };
             match shape {
                 KeyShape::Floats(n) => {
                     let list = value.as_array().map(Vec::as_slice).unwrap_or(&[]);
@@ -215,6 +231,33 @@ impl Layout {
         }
         row.push(stopped.clone().unwrap_or_default());
     }
+}
+
+/// The scalar metrics, after the per-axis ones.
+const SCALARS: [&str; 4] = [
+    "command_over_limit",
+    "violations",
+    "position_violation",
+    "velocity_violation",
+];
+
+/// Whether `name` is a metric of the results: a metric column (`overshoot_joint_2`,
+/// `command_over_limit`, `law_share_cea`), or a per-axis metric's name (`overshoot_joint`).
+pub fn is_metric(name: &str) -> bool {
+    let per_axis = |base: &str| {
+        base == name
+            || name
+                .strip_prefix(base)
+                .and_then(|rest| rest.strip_prefix('_'))
+                .is_some_and(|i| i.parse::<usize>().is_ok_and(|i| i >= 1))
+    };
+    PER_AXIS
+        .iter()
+        .map(|(n, _)| *n)
+        .chain(["reference_beyond"])
+        .any(per_axis)
+        || SCALARS.contains(&name)
+        || oaca_control_laws().any(|law| name.strip_prefix("law_share_") == Some(law))
 }
 
 fn column(name: &str, kind: Kind) -> Column {
@@ -377,9 +420,9 @@ mod tests {
         let shapes = [KeyShape::Float, KeyShape::Floats(3), KeyShape::Toml];
         let layout = Layout::new(&keys, &shapes, 2, 2);
         let values = [
-            V::Integer(10),
-            V::Array(vec![V::Integer(1), V::Float(0.5)]),
-            V::String("urdf".into()),
+            Some(V::Integer(10)),
+            Some(V::Array(vec![V::Integer(1), V::Float(0.5)])),
+            Some(V::String("urdf".into())),
         ];
         let row = layout.row(7, &values, Err("it could not run"));
         assert_eq!(row.len(), layout.columns.len());
