@@ -1,6 +1,7 @@
 //! `[[figure]]`: the figures a sweep file asks `oaca sweep report` for. They are checked
 //! with the sweep, before anything runs.
 
+use crate::plan::KeyShape;
 use crate::table::is_metric;
 use oaca_lab::config::ConfigError;
 use serde::Deserialize;
@@ -20,9 +21,12 @@ pub enum FigureSpec {
         #[serde(default)]
         stat: Stat,
         by: Option<String>,
+        /// A logarithmic colour scale.
+        #[serde(default)]
+        log: bool,
         title: Option<String>,
     },
-    /// `stat` of the metric against one swept key, one line per value of `by`.
+    /// `stat` of the metric against one swept key (a number), one line per value of `by`.
     Lines {
         x: String,
         metric: String,
@@ -135,12 +139,26 @@ impl FigureSpec {
     }
 
     /// Checks that it names swept keys and a metric; `field` is where it is written.
-    pub fn check(&self, field: &str, keys: &[String]) -> Result<(), ConfigError> {
+    pub fn check(
+        &self,
+        field: &str,
+        keys: &[String],
+        shapes: &[KeyShape],
+    ) -> Result<(), ConfigError> {
         for (name, key) in self.keys() {
             if !keys.iter().any(|k| k == key) {
                 return Err(ConfigError::new(
                     format!("{field}.{name}"),
                     format!("`{key}` is not a swept key (swept: {})", keys.join(", ")),
+                ));
+            }
+        }
+        if let Self::Lines { x, .. } = self {
+            let at = keys.iter().position(|k| k == x).expect("checked");
+            if !matches!(shapes[at], KeyShape::Int | KeyShape::Float) {
+                return Err(ConfigError::new(
+                    format!("{field}.x"),
+                    format!("`{x}` does not hold numbers: lines need a numeric key (a heatmap takes any)"),
                 ));
             }
         }
@@ -181,17 +199,23 @@ mod tests {
 
     #[test]
     fn a_figure_names_swept_keys_and_a_metric() {
-        let keys = vec!["controller.alpha".to_string(), "plant.payload".to_string()];
+        let keys = vec![
+            "controller.alpha".to_string(),
+            "plant.payload".to_string(),
+            "controller.kind".to_string(),
+        ];
+        let shapes = [KeyShape::Float, KeyShape::Float, KeyShape::Text];
         let fig = |text: &str| -> FigureSpec { toml::from_str(text).unwrap() };
         let ok = fig("kind = \"heatmap\"\nx = \"controller.alpha\"\ny = \"plant.payload\"\nmetric = \"overshoot_joint\"\n");
-        ok.check("figure[0]", &keys).unwrap();
+        ok.check("figure[0]", &keys, &shapes).unwrap();
         for (text, field) in [
             ("kind = \"heatmap\"\nx = \"controller.alpha\"\ny = \"plant.mass_scale\"\nmetric = \"mae_joint\"\n", "figure[0].y"),
             ("kind = \"heatmap\"\nx = \"controller.alpha\"\ny = \"controller.alpha\"\nmetric = \"mae_joint\"\n", "figure[0].y"),
             ("kind = \"lines\"\nx = \"plant.payload\"\nmetric = \"overshot\"\n", "figure[0].metric"),
-            ("kind = \"distribution\"\nmetric = \"growth_joint\"\nby = \"controller.kind\"\n", "figure[0].by"),
+            ("kind = \"distribution\"\nmetric = \"growth_joint\"\nby = \"plant.mass_scale\"\n", "figure[0].by"),
+            ("kind = \"lines\"\nx = \"controller.kind\"\nmetric = \"mae_joint\"\n", "figure[0].x"),
         ] {
-            assert_eq!(fig(text).check("figure[0]", &keys).unwrap_err().field, field, "{text}");
+            assert_eq!(fig(text).check("figure[0]", &keys, &shapes).unwrap_err().field, field, "{text}");
         }
         for metric in [
             "overshoot_joint_3",

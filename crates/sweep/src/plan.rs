@@ -255,9 +255,6 @@ impl Plan {
                 })?;
             parts.push(part);
         }
-        for (i, figure) in file.figures.iter().enumerate() {
-            figure.check(&format!("figure[{i}]"), &keys)?;
-        }
         let base_hash = match bases.as_slice() {
             [one] => one.hash.clone(),
             all => sha256_hex(
@@ -268,7 +265,7 @@ impl Plan {
                     .as_bytes(),
             ),
         };
-        Ok(Self {
+        let plan = Self {
             file,
             sweep_hash: sha256_hex(text.as_bytes()),
             base_hash,
@@ -277,7 +274,12 @@ impl Plan {
             parts,
             sweep_dir,
             runs: total,
-        })
+        };
+        let shapes = plan.shapes();
+        for (i, figure) in plan.file.figures.iter().enumerate() {
+            figure.check(&format!("figure[{i}]"), &plan.keys, &shapes)?;
+        }
+        Ok(plan)
     }
 
     /// The number of runs.
