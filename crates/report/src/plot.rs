@@ -1,7 +1,8 @@
 //! Static figures (PNG + SVG) for experiment reports.
 //!
-//! A [`Figure`] is a grid of [`Panel`]s, each with its own axes, title, axis
-//! labels and legend, holding any number of [`Series`]. [`render`] writes
+//! A [`Figure`] is a grid of [`Subplot`]s: [`Panel`]s, each with its own axes, title,
+//! axis labels and legend, holding any number of [`Series`], and [`Heatmap`]s, a grid
+//! of coloured cells with categorical axes and a colour bar. [`render`] writes
 //! `<stem>.png` and `<stem>.svg` atomically; [`render_svg_string`] returns the
 //! SVG text for inlining into HTML.
 //!
@@ -20,7 +21,10 @@
 //!   (constant values, a single point, no data) are widened;
 //! - series longer than [`DOWNSAMPLE_THRESHOLD`] points are reduced to at most
 //!   [`DOWNSAMPLE_TARGET`] points by min/max decimation (see [`downsample`]),
-//!   so peaks survive and SVGs stay small.
+//!   so peaks survive and SVGs stay small;
+//! - heatmap cells with a non-finite value are drawn light grey, without a number; on a
+//!   logarithmic colour scale, values at or below zero get the lowest colour (the colour
+//!   bar says so), and values outside a given range the colour of its nearest end.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -30,7 +34,9 @@ use image::ImageEncoder as _;
 use oaca_lab::output::write_atomic;
 use plotters::chart::SeriesAnno;
 use plotters::coord::combinators::{BindKeyPoints, IntoLogRange, LogCoord, WithKeyPoints};
-use plotters::coord::ranged1d::{BoldPoints, LightPoints, Ranged, ValueFormatter};
+use plotters::coord::ranged1d::{
+    BoldPoints, DefaultFormatting, KeyPointHint, LightPoints, Ranged, ValueFormatter,
+};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::{Drawable, PointCollection};
@@ -203,13 +209,155 @@ impl Panel {
     }
 }
 
+/// A heatmap: a grid of cells coloured by their values, with categorical axes and a
+/// colour bar. Cells are annotated with their values when they are large enough.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Heatmap {
+    /// Panel caption (may be empty).
+    pub title: String,
+    /// X axis description (may be empty).
+    pub x_label: String,
+    /// Y axis description (may be empty).
+    pub y_label: String,
+    /// Column labels, left to right; at least one.
+    pub x_ticks: Vec<String>,
+    /// Row labels, bottom to top (row 0 is drawn at the bottom); at least one.
+    pub y_ticks: Vec<String>,
+    /// Cell values, row-major: `values[row * x_ticks.len() + col]`. NaN marks a missing
+    /// cell.
+    pub values: Vec<f64>,
+    /// Logarithmic colour scale.
+    pub log: bool,
+    /// The values of the colour scale's ends (positive on a log scale), e.g. to give
+    /// several heatmaps one scale (see [`Figure::share_heatmap_range`]). `None`: the
+    /// smallest and largest finite values (positive ones on a log scale).
+    pub range: Option<(f64, f64)>,
+}
+
+impl Heatmap {
+    /// A heatmap with a linear colour scale over its own values.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+        x_ticks: impl IntoIterator<Item = impl Into<String>>,
+        y_ticks: impl IntoIterator<Item = impl Into<String>>,
+        values: Vec<f64>,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            x_ticks: x_ticks.into_iter().map(Into::into).collect(),
+            y_ticks: y_ticks.into_iter().map(Into::into).collect(),
+            values,
+            ..Self::default()
+        }
+    }
+
+    /// Sets the colour scale (builder style).
+    pub fn with_log(mut self, log: bool) -> Self {
+        self.log = log;
+        self
+    }
+
+    /// Sets the range of the colour scale (builder style).
+    pub fn with_range(mut self, lo: f64, hi: f64) -> Self {
+        self.range = Some((lo, hi));
+        self
+    }
+
+    /// Number of (rows, columns).
+    pub fn shape(&self) -> (usize, usize) {
+        (self.y_ticks.len(), self.x_ticks.len())
+    }
+
+    /// The value of a cell (`None` outside the grid).
+    pub fn get(&self, row: usize, col: usize) -> Option<f64> {
+        let (rows, cols) = self.shape();
+        if row < rows && col < cols {
+            self.values.get(row * cols + col).copied()
+        } else {
+            None
+        }
+    }
+
+    /// The smallest and largest finite values (positive ones on a log scale), if any.
+    pub fn data_range(&self) -> Option<(f64, f64)> {
+        self.values
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite() && (!self.log || *v > 0.0))
+            .fold(None, |r, v| match r {
+                None => Some((v, v)),
+                Some((lo, hi)) => Some((v.min(lo), v.max(hi))),
+            })
+    }
+
+    /// The range of the colour scale before widening: [`Self::range`] or the data's.
+    fn scale_range(&self) -> Option<(f64, f64)> {
+        self.range.or_else(|| self.data_range())
+    }
+
+    fn validate(&self) -> Result<(), PlotError> {
+        let invalid = |what: String| {
+            Err(PlotError::InvalidFigure(format!(
+                "heatmap {:?}: {what}",
+                self.title
+            )))
+        };
+        let (rows, cols) = self.shape();
+        if rows == 0 || cols == 0 {
+            return invalid(format!(
+                "{rows} rows and {cols} columns, at least one of each is needed"
+            ));
+        }
+        if rows.checked_mul(cols) != Some(self.values.len()) {
+            return invalid(format!(
+                "{} values for {rows} rows and {cols} columns",
+                self.values.len()
+            ));
+        }
+        if let Some((lo, hi)) = self.range {
+            if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                return invalid(format!("range {lo}..{hi} is not a finite interval"));
+            }
+            if self.log && lo <= 0.0 {
+                return invalid(format!("range {lo}..{hi} of a log scale is not positive"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One cell of a figure's grid.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Subplot {
+    /// Lines and markers on axes.
+    Lines(Panel),
+    /// A heatmap.
+    Heatmap(Heatmap),
+}
+
+impl From<Panel> for Subplot {
+    fn from(panel: Panel) -> Self {
+        Self::Lines(panel)
+    }
+}
+
+impl From<Heatmap> for Subplot {
+    fn from(map: Heatmap) -> Self {
+        Self::Heatmap(map)
+    }
+}
+
 /// A grid of panels with an overall title.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figure {
     /// Figure title (may be empty: no title band).
     pub title: String,
     /// Panels in row-major order.
-    pub panels: Vec<Panel>,
+    pub panels: Vec<Subplot>,
     /// Panels per row; 0 picks `ceil(sqrt(panels))`.
     pub columns: usize,
     /// Size of one panel in pixels (width, height).
@@ -236,9 +384,9 @@ impl Figure {
         }
     }
 
-    /// Adds a panel (builder style).
-    pub fn with_panel(mut self, panel: Panel) -> Self {
-        self.panels.push(panel);
+    /// Adds a panel or heatmap (builder style).
+    pub fn with_panel(mut self, panel: impl Into<Subplot>) -> Self {
+        self.panels.push(panel.into());
         self
     }
 
@@ -254,9 +402,39 @@ impl Figure {
         self
     }
 
-    /// Adds a panel.
-    pub fn push(&mut self, panel: Panel) {
-        self.panels.push(panel);
+    /// Adds a panel or heatmap.
+    pub fn push(&mut self, panel: impl Into<Subplot>) {
+        self.panels.push(panel.into());
+    }
+
+    /// Gives the heatmaps one colour scale: sets each one's [`Heatmap::range`] to the
+    /// union of their ranges (given or from their data), the log scales' apart from the
+    /// linear ones'. Call it after the last heatmap is added.
+    pub fn share_heatmap_range(&mut self) {
+        for log in [false, true] {
+            let maps = || {
+                self.panels.iter().filter_map(|p| match p {
+                    Subplot::Heatmap(m) if m.log == log => Some(m),
+                    _ => None,
+                })
+            };
+            let union = maps()
+                .filter_map(Heatmap::scale_range)
+                .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)));
+            for p in &mut self.panels {
+                if let Subplot::Heatmap(m) = p {
+                    if m.log == log && union.is_some() {
+                        m.range = union;
+                    }
+                }
+            }
+        }
+    }
+
+    /// [`Self::share_heatmap_range`] (builder style).
+    pub fn with_shared_heatmap_range(mut self) -> Self {
+        self.share_heatmap_range();
+        self
     }
 
     /// Number of (columns, rows) of the grid; there is always at least one row.
@@ -456,7 +634,22 @@ struct PreparedFigure<'a> {
     fig: &'a Figure,
     size: (u32, u32),
     grid: (usize, usize),
-    panels: Vec<PreparedPanel<'a>>,
+    panels: Vec<PreparedSubplot<'a>>,
+}
+
+enum PreparedSubplot<'a> {
+    Lines(PreparedPanel<'a>),
+    Heatmap(PreparedHeatmap<'a>),
+}
+
+struct PreparedHeatmap<'a> {
+    map: &'a Heatmap,
+    /// The colour scale: its ends, its ticks on the colour bar.
+    scale: Axis,
+    /// A log scale with values at or below zero, drawn in the lowest colour.
+    floor: bool,
+    /// Some cells have no (finite) value.
+    missing: bool,
 }
 
 struct PreparedPanel<'a> {
@@ -484,11 +677,15 @@ fn prepare(fig: &Figure) -> Result<PreparedFigure<'_>, PlotError> {
     let (pw, ph) = fig.panel_size;
     let n_x = (pw as usize / 90).clamp(2, 8);
     let n_y = (ph as usize / 55).clamp(2, 8);
+    let n_bar = (ph as usize / 70).clamp(2, 6);
     let panels = fig
         .panels
         .iter()
-        .map(|p| prepare_panel(p, n_x, n_y))
-        .collect();
+        .map(|p| match p {
+            Subplot::Lines(p) => Ok(PreparedSubplot::Lines(prepare_panel(p, n_x, n_y))),
+            Subplot::Heatmap(m) => prepare_heatmap(m, n_bar).map(PreparedSubplot::Heatmap),
+        })
+        .collect::<Result<_, _>>()?;
     Ok(PreparedFigure {
         fig,
         size,
@@ -593,6 +790,117 @@ fn prepare_panel(panel: &Panel, n_x: usize, n_y: usize) -> PreparedPanel<'_> {
         series,
         has_data,
         legend,
+    }
+}
+
+fn prepare_heatmap(map: &Heatmap, n: usize) -> Result<PreparedHeatmap<'_>, PlotError> {
+    map.validate()?;
+    // As on log axes, at most the top LOG_DECADES decades (plotters' log coordinate,
+    // which places the colour bar's ticks, needs a finite ratio of the ends).
+    let range = map.scale_range().map(|(lo, hi)| {
+        if map.log {
+            (lo.max(hi * 10f64.powi(-LOG_DECADES)), hi)
+        } else {
+            (lo, hi)
+        }
+    });
+    Ok(PreparedHeatmap {
+        map,
+        scale: Axis::from_data(range, map.log, 0.0, n),
+        floor: map.log && map.values.iter().any(|v| v.is_finite() && *v <= 0.0),
+        missing: map.values.iter().any(|v| !v.is_finite()),
+    })
+}
+
+impl PreparedHeatmap<'_> {
+    /// The colour of a cell's value; `None` for a missing (non-finite) one.
+    fn color(&self, v: f64) -> Option<RGBColor> {
+        if !v.is_finite() {
+            None
+        } else if self.scale.log && v <= 0.0 {
+            Some(colormap(0.0))
+        } else {
+            Some(colormap(self.scale.unit(v)))
+        }
+    }
+}
+
+/// Viridis (matplotlib's perceptually uniform colour map), 9 stops from dark purple to
+/// yellow, its lightness increasing throughout.
+const VIRIDIS: [RGBColor; 9] = [
+    RGBColor(0x44, 0x01, 0x54),
+    RGBColor(0x47, 0x2D, 0x7B),
+    RGBColor(0x3B, 0x52, 0x8B),
+    RGBColor(0x2C, 0x72, 0x8E),
+    RGBColor(0x21, 0x90, 0x8C),
+    RGBColor(0x27, 0xAD, 0x81),
+    RGBColor(0x5D, 0xC8, 0x63),
+    RGBColor(0xAA, 0xDC, 0x32),
+    RGBColor(0xFD, 0xE7, 0x25),
+];
+
+/// Heatmap cells without a value.
+const MISSING: RGBColor = RGBColor(221, 221, 221);
+
+/// The colour at `t` in `[0, 1]` (clamped; NaN gives the middle) of [`VIRIDIS`],
+/// interpolated between its stops.
+fn colormap(t: f64) -> RGBColor {
+    let t = if t.is_nan() { 0.5 } else { t.clamp(0.0, 1.0) };
+    let x = t * (VIRIDIS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(VIRIDIS.len() - 2);
+    let f = x - i as f64;
+    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
+    let mix = |a: u8, b: u8| (f64::from(a) + (f64::from(b) - f64::from(a)) * f).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Relative luminance (WCAG 2) of an sRGB colour, in `[0, 1]`.
+fn luminance(c: RGBColor) -> f64 {
+    let linear = |u: u8| {
+        let s = f64::from(u) / 255.0;
+        if s <= 0.04045 {
+            s / 12.92
+        } else {
+            ((s + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    0.2126 * linear(c.0) + 0.7152 * linear(c.1) + 0.0722 * linear(c.2)
+}
+
+/// Black or white, whichever contrasts more with `background`.
+fn text_color(background: RGBColor) -> RGBColor {
+    let l = luminance(background);
+    if (l + 0.05) / 0.05 >= 1.05 / (l + 0.05) {
+        BLACK
+    } else {
+        WHITE
+    }
+}
+
+/// A cell's value in at most about 3 significant digits: `0`, `0.45`, `12.3`, `1234`,
+/// `1.2e-3`, `5e6`.
+fn short_number(v: f64) -> String {
+    let trim = |s: &str| {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s.to_string()
+        }
+    };
+    let a = v.abs();
+    if !v.is_finite() {
+        String::new()
+    } else if a == 0.0 {
+        "0".into()
+    } else if (1e-2..1e4).contains(&a) {
+        let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
+        trim(&format!("{v:.decimals$}"))
+    } else {
+        let s = format!("{v:.1e}");
+        match s.split_once('e') {
+            Some((m, e)) => format!("{}e{e}", trim(m)),
+            None => s,
+        }
     }
 }
 
@@ -739,6 +1047,15 @@ impl Axis {
         let f = |v: f64| if self.log { v.log10() } else { v };
         let (t, lo, hi) = (f(v), f(self.lo), f(self.hi));
         (t / 2.0 - lo / 2.0) / (hi / 2.0 - lo / 2.0)
+    }
+
+    /// The labelled ticks: plotters' positions (see [`Self::log_coord`]).
+    fn ticks(&self) -> Vec<f64> {
+        if self.log {
+            self.log_coord().key_points(BoldPoints(self.n))
+        } else {
+            self.linear().key_points(BoldPoints(self.n))
+        }
     }
 
     fn linear(&self) -> RangedCoordf64 {
@@ -918,9 +1235,28 @@ fn draw_figure<DB: DrawingBackend>(
     let (columns, rows) = prepared.grid;
     let areas = body.split_evenly((rows, columns));
     for (panel, area) in prepared.panels.iter().zip(areas.iter()) {
-        draw_panel(area, panel, bitmap)?;
+        match panel {
+            PreparedSubplot::Lines(p) => draw_panel(area, p, bitmap)?,
+            PreparedSubplot::Heatmap(h) => draw_heatmap(area, h)?,
+        }
     }
     Ok(())
+}
+
+/// A panel's area inside its grid cell: margins and caption taken off (as plotters'
+/// ChartBuilder would lay them), so that the plotting area's size is known before the
+/// axes are.
+fn panel_area<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<DrawingArea<DB, Shift>, PlotError> {
+    let area = area.margin(10, 10, 10, 18);
+    if title.trim().is_empty() {
+        Ok(area)
+    } else {
+        area.titled(title.trim(), font(CAPTION_FONT_SIZE))
+            .map_err(draw_err)
+    }
 }
 
 fn draw_panel<DB: DrawingBackend>(
@@ -929,19 +1265,12 @@ fn draw_panel<DB: DrawingBackend>(
     bitmap: bool,
 ) -> Result<(), PlotError> {
     let panel = p.panel;
-    // Margins and caption before the chart (as plotters' ChartBuilder would lay them), so
-    // that the plotting area's size is known before the axes are: an equal aspect needs it.
-    let area = area.margin(10, 10, 10, 18);
-    let area = if panel.title.trim().is_empty() {
-        area
-    } else {
-        area.titled(panel.title.trim(), font(CAPTION_FONT_SIZE))
-            .map_err(draw_err)?
-    };
+    // An equal aspect needs the plotting area's size.
+    let area = panel_area(area, &panel.title)?;
     let (mut x, mut y) = (p.x, p.y);
     if panel.equal_aspect && !x.log && !y.log {
         let (w, h) = area.dim_in_pixel();
-        let x_area = x_label_area(panel);
+        let x_area = x_label_area(&panel.x_label);
         let mut y_area = y_label_area(panel, &y.linear(), &y)?;
         // The y labels' width depends on the range it sets: a few rounds settle it.
         for _ in 0..3 {
@@ -963,13 +1292,9 @@ fn draw_panel<DB: DrawingBackend>(
     }
 }
 
-/// Height of the x label area: tick labels and the axis description.
-fn x_label_area(panel: &Panel) -> u32 {
-    24 + if panel.x_label.trim().is_empty() {
-        0
-    } else {
-        22
-    }
+/// Height of the x label area: tick labels and the axis description `x_label`.
+fn x_label_area(x_label: &str) -> u32 {
+    24 + if x_label.trim().is_empty() { 0 } else { 22 }
 }
 
 /// Width of the y label area: the widest tick label and the axis description.
@@ -980,21 +1305,25 @@ fn y_label_area<R: Ranged<ValueType = f64>>(
 ) -> Result<u32, PlotError> {
     let ticks = coord.key_points(BoldPoints(axis.n));
     let label = tick_labels(&ticks, axis.log);
-    let mut width = 0;
-    for t in &ticks {
-        width = width.max(
-            font(TICK_FONT_SIZE)
-                .box_size(&label(t))
-                .map_err(draw_err)?
-                .0,
-        );
-    }
-    let desc = if panel.y_label.trim().is_empty() {
-        0
-    } else {
-        24
-    };
+    let labels: Vec<String> = ticks.iter().map(label).collect();
+    label_area_width(&labels, &panel.y_label)
+}
+
+/// Width of a y label area with these tick labels and axis description `y_label`.
+fn label_area_width(labels: &[String], y_label: &str) -> Result<u32, PlotError> {
+    let width = text_width(labels, TICK_FONT_SIZE)?;
+    let desc = if y_label.trim().is_empty() { 0 } else { 24 };
     Ok(width.max(10) + 14 + desc)
+}
+
+/// Width in pixels of the widest of `texts` at font size `size`.
+fn text_width(texts: &[String], size: f64) -> Result<u32, PlotError> {
+    let font = font(size);
+    let mut width = 0;
+    for t in texts {
+        width = width.max(font.box_size(t).map_err(draw_err)?.0);
+    }
+    Ok(width)
 }
 
 fn draw_chart<DB, X, Y>(
@@ -1014,7 +1343,7 @@ where
     let y_label = tick_labels(&y_coord.key_points(BoldPoints(y.n)), y.log);
     let y_area = y_label_area(panel, &y_coord, y)?;
     let mut chart = ChartBuilder::on(area)
-        .x_label_area_size(x_label_area(panel))
+        .x_label_area_size(x_label_area(&panel.x_label))
         .y_label_area_size(y_area)
         .build_cartesian_2d(x_coord, y_coord)
         .map_err(draw_err)?;
@@ -1204,9 +1533,233 @@ impl<DB: DrawingBackend> Drawable<DB> for LegendGlyph {
     }
 }
 
+/// Width of a heatmap's colour bar, and its distance from the cells.
+const COLOUR_BAR_WIDTH: i32 = 14;
+const COLOUR_BAR_GAP: i32 = 14;
+/// Height of a sample below the colour bar ("≤ 0", "missing").
+const SWATCH_HEIGHT: i32 = 18;
+/// Narrowest cell annotated with its value, in pixels.
+const MIN_ANNOTATED_CELL: f64 = 28.0;
+/// Font sizes tried for cell annotations, largest first: the first at which all fit.
+const CELL_FONT_SIZES: [f64; 4] = [13.0, 12.0, 11.0, 10.0];
+
+/// The label of the category at `v` (a cell's centre) on a heatmap axis.
+fn category(ticks: &[String], v: f64) -> String {
+    ticks
+        .get(v.floor().max(0.0) as usize)
+        .cloned()
+        .unwrap_or_default()
+}
+
+/// A heatmap axis: `n` cells over `0..n`, labelled at the centres of every `stride`-th.
+/// (plotters' `WithKeyPoints` over an f64 range has no formatter hook for the mesh.)
+struct Cells {
+    n: usize,
+    stride: usize,
+}
+
+impl Ranged for Cells {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    /// As plotters maps f64 ranges.
+    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
+        let t = v / self.n as f64;
+        let length = f64::from(limit.1 - limit.0);
+        if length >= 0.0 {
+            limit.0 + (length * t + 1e-3).floor() as i32
+        } else {
+            limit.0 + (length * t - 1e-3).ceil() as i32
+        }
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            return Vec::new();
+        }
+        (0..self.n)
+            .step_by(self.stride.max(1))
+            .map(|i| i as f64 + 0.5)
+            .collect()
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        0.0..self.n as f64
+    }
+}
+
+/// A heatmap: categorical axes as plotters' mesh on cells `0..cols` by `0..rows`, the
+/// cells as rectangles, the colour bar beside them in pixels.
+fn draw_heatmap<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &PreparedHeatmap<'_>,
+) -> Result<(), PlotError> {
+    let map = p.map;
+    let (rows, cols) = map.shape();
+    let area = panel_area(area, &map.title)?;
+
+    // The colour bar's labels set its width.
+    let ticks = p.scale.ticks();
+    let label = tick_labels(&ticks, p.scale.log);
+    let mut swatches = Vec::new();
+    if p.floor {
+        swatches.push((colormap(0.0), "≤ 0".to_string()));
+    }
+    if p.missing {
+        swatches.push((MISSING, "missing".to_string()));
+    }
+    let mut texts: Vec<String> = ticks.iter().map(&label).collect();
+    texts.extend(swatches.iter().map(|s| s.1.clone()));
+    let bar_width =
+        (COLOUR_BAR_GAP + COLOUR_BAR_WIDTH + 7) as u32 + text_width(&texts, TICK_FONT_SIZE)?;
+    let (w, h) = area.dim_in_pixel();
+    let (main, bar) = area.split_horizontally(w.saturating_sub(bar_width));
+
+    // Every label that fits: a stride over the categories, from the cells' size.
+    let x_area = x_label_area(&map.x_label);
+    let y_area = label_area_width(&map.y_ticks, &map.y_label)?;
+    let plot = (
+        f64::from(main.dim_in_pixel().0.saturating_sub(y_area)),
+        f64::from(h.saturating_sub(x_area)),
+    );
+    let stride = |needed: f64, cell: f64| (needed / cell).ceil().max(1.0) as usize;
+    let x_stride = stride(
+        f64::from(text_width(&map.x_ticks, TICK_FONT_SIZE)?) + 8.0,
+        plot.0 / cols as f64,
+    );
+    let y_stride = stride(TICK_FONT_SIZE + 4.0, plot.1 / rows as f64);
+    let mut chart = ChartBuilder::on(&main)
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(
+            Cells {
+                n: cols,
+                stride: x_stride,
+            },
+            Cells {
+                n: rows,
+                stride: y_stride,
+            },
+        )
+        .map_err(draw_err)?;
+    {
+        let x_label = |v: &f64| category(&map.x_ticks, *v);
+        let y_label = |v: &f64| category(&map.y_ticks, *v);
+        let mut mesh = chart.configure_mesh();
+        mesh.disable_mesh()
+            .x_labels(cols)
+            .y_labels(rows)
+            .x_label_formatter(&x_label)
+            .y_label_formatter(&y_label)
+            .axis_style(BLACK.mix(0.8))
+            .label_style(font(TICK_FONT_SIZE))
+            .axis_desc_style(font(DESC_FONT_SIZE));
+        if !map.x_label.trim().is_empty() {
+            mesh.x_desc(map.x_label.trim());
+        }
+        if !map.y_label.trim().is_empty() {
+            mesh.y_desc(map.y_label.trim());
+        }
+        mesh.draw().map_err(draw_err)?;
+    }
+
+    let cells = || (0..rows).flat_map(move |r| (0..cols).map(move |c| (r, c)));
+    chart
+        .draw_series(cells().map(|(r, c)| {
+            let color = p.color(map.values[r * cols + c]).unwrap_or(MISSING);
+            let (x, y) = (c as f64, r as f64);
+            Rectangle::new([(x, y), (x + 1.0, y + 1.0)], color.filled())
+        }))
+        .map_err(draw_err)?;
+
+    // The values, if the cells are large enough for all of them.
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
+    let cell = (f64::from(pw) / cols as f64, f64::from(ph) / rows as f64);
+    if cell.0 >= MIN_ANNOTATED_CELL {
+        let numbers: Vec<String> = map.values.iter().map(|v| short_number(*v)).collect();
+        let mut size = None;
+        for s in CELL_FONT_SIZES {
+            if s + 4.0 <= cell.1 && f64::from(text_width(&numbers, s)?) + 4.0 <= cell.0 {
+                size = Some(s);
+                break;
+            }
+        }
+        if let Some(size) = size {
+            for (r, c) in cells() {
+                let i = r * cols + c;
+                let Some(background) = p.color(map.values[i]) else {
+                    continue;
+                };
+                let style = font(size)
+                    .color(&text_color(background))
+                    .pos(Pos::new(HPos::Center, VPos::Center));
+                let at = (c as f64 + 0.5, r as f64 + 0.5);
+                chart
+                    .plotting_area()
+                    .draw(&Text::new(numbers[i].as_str(), at, style))
+                    .map_err(draw_err)?;
+            }
+        }
+    }
+
+    // The colour bar, level with the cells, the samples at its foot.
+    let (_, plot_y) = chart.plotting_area().get_pixel_range();
+    let base_y = bar.get_base_pixel().1;
+    let (x0, x1) = (COLOUR_BAR_GAP, COLOUR_BAR_GAP + COLOUR_BAR_WIDTH);
+    let foot = plot_y.end - base_y;
+    let top = plot_y.start - base_y;
+    let bottom = foot - swatches.len() as i32 * SWATCH_HEIGHT;
+    let frame = BLACK.mix(0.8).stroke_width(1);
+    let text = |s: &str, at: (i32, i32)| {
+        let style = font(TICK_FONT_SIZE)
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Left, VPos::Center));
+        bar.draw_text(s, &style, at).map_err(draw_err)
+    };
+    let height = bottom - top;
+    if height >= 20 {
+        let bands = height.min(96);
+        for k in 0..bands {
+            let (a, b) = (top + height * k / bands, top + height * (k + 1) / bands);
+            let t = 1.0 - (f64::from(k) + 0.5) / f64::from(bands);
+            bar.draw(&Rectangle::new([(x0, a), (x1, b)], colormap(t).filled()))
+                .map_err(draw_err)?;
+        }
+        bar.draw(&Rectangle::new([(x0, top), (x1, bottom)], frame))
+            .map_err(draw_err)?;
+        for t in &ticks {
+            let u = p.scale.unit(*t);
+            if !(-1e-6..=1.0 + 1e-6).contains(&u) {
+                continue;
+            }
+            let y = bottom - (u * f64::from(height)).round() as i32;
+            bar.draw(&PathElement::new(vec![(x1, y), (x1 + 4, y)], frame))
+                .map_err(draw_err)?;
+            text(&label(t), (x1 + 7, y))?;
+        }
+    }
+    for (i, (color, name)) in swatches.iter().enumerate() {
+        let y = bottom + i as i32 * SWATCH_HEIGHT + 6;
+        bar.draw(&Rectangle::new([(x0, y), (x1, y + 12)], color.filled()))
+            .map_err(draw_err)?;
+        bar.draw(&Rectangle::new([(x0, y), (x1, y + 12)], frame))
+            .map_err(draw_err)?;
+        text(name, (x1 + 7, y + 6))?;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The `i`-th subplot, a panel of lines.
+    fn lines<'b, 'a>(prepared: &'b PreparedFigure<'a>, i: usize) -> &'b PreparedPanel<'a> {
+        match &prepared.panels[i] {
+            PreparedSubplot::Lines(p) => p,
+            PreparedSubplot::Heatmap(_) => panic!("subplot {i} is a heatmap"),
+        }
+    }
 
     fn sine(n: usize, amp: f64, phase: f64) -> Vec<(f64, f64)> {
         (0..n)
@@ -1390,7 +1943,7 @@ mod tests {
         render_svg_string(&empty).unwrap();
         let auto = Figure {
             columns: 0,
-            panels: vec![Panel::default(); 5],
+            panels: vec![Panel::default().into(); 5],
             ..Figure::default()
         };
         assert_eq!(auto.grid(), (3, 2));
@@ -1407,7 +1960,7 @@ mod tests {
             Err(PlotError::InvalidFigure(_))
         ));
         let huge = Figure {
-            panels: vec![Panel::default(); 100],
+            panels: vec![Panel::default().into(); 100],
             columns: 100,
             panel_size: (u32::MAX, u32::MAX),
             ..Figure::default()
@@ -1456,20 +2009,17 @@ mod tests {
                 .with_series(Series::markers("b", pts.clone())),
         );
         let prepared = prepare(&fig).unwrap();
-        let drawn = &prepared.panels[0].series[0].points;
+        let drawn = &lines(&prepared, 0).series[0].points;
         assert!(drawn.len() <= DOWNSAMPLE_TARGET);
         assert!(drawn.contains(&(1234.0, 50.0)));
-        assert!(prepared.panels[0].y.hi > 50.0 && prepared.panels[0].y.lo < -40.0);
+        let y = lines(&prepared, 0).y;
+        assert!(y.hi > 50.0 && y.lo < -40.0);
         let svg = render_svg_string(&fig).unwrap();
         assert!(svg.len() < 400_000, "{}", svg.len());
     }
 
     fn labels(axis: &Axis) -> Vec<String> {
-        let ticks = if axis.log {
-            axis.log_coord().key_points(BoldPoints(axis.n))
-        } else {
-            axis.linear().key_points(BoldPoints(axis.n))
-        };
+        let ticks = axis.ticks();
         let label = tick_labels(&ticks, axis.log);
         ticks.iter().map(label).collect()
     }
@@ -1602,13 +2152,13 @@ mod tests {
                 .with_series(Series::line("b", vec![(0.0, 0.1), (1.0, 0.9), (2.0, 0.4)])),
         );
         let prepared = prepare(&fig).unwrap();
-        let refs: Vec<bool> = prepared.panels[0]
+        let refs: Vec<bool> = lines(&prepared, 0)
             .series
             .iter()
             .map(|s| s.reference)
             .collect();
         assert_eq!(refs, [true, false, false]);
-        assert_eq!(prepared.panels[0].series[0].color, BLACK);
+        assert_eq!(lines(&prepared, 0).series[0].color, BLACK);
         let svg = render_svg_string(&fig).unwrap();
         // The reference's dashes come after both series' lines, its legend entry before theirs.
         let b_line = svg
@@ -1656,6 +2206,267 @@ mod tests {
         assert_eq!(outside, 0);
     }
 
+    /// The i-th subplot, a heatmap.
+    fn heatmap<'b, 'a>(prepared: &'b PreparedFigure<'a>, i: usize) -> &'b PreparedHeatmap<'a> {
+        match &prepared.panels[i] {
+            PreparedSubplot::Heatmap(h) => h,
+            PreparedSubplot::Lines(_) => panic!("subplot {i} is a panel of lines"),
+        }
+    }
+
+    /// Whether `text` is the content of a text element of `svg`.
+    fn has_text(svg: &str, text: &str) -> bool {
+        svg.contains(&format!("\n{text}\n"))
+    }
+
+    #[test]
+    fn the_colour_map_is_viridis_and_grows_lighter() {
+        assert_eq!(colormap(0.0), RGBColor(0x44, 0x01, 0x54));
+        assert_eq!(colormap(1.0), RGBColor(0xFD, 0xE7, 0x25));
+        assert_eq!(colormap(0.5), RGBColor(0x21, 0x90, 0x8C));
+        assert_eq!(colormap(-3.0), colormap(0.0));
+        assert_eq!(colormap(7.0), colormap(1.0));
+        assert_eq!(colormap(f64::NAN), colormap(0.5));
+        let l: Vec<f64> = (0..=64)
+            .map(|i| luminance(colormap(i as f64 / 64.0)))
+            .collect();
+        assert!(l.windows(2).all(|w| w[0] < w[1]), "{l:?}");
+        // Black or white text, whichever reads better, always reads well (WCAG AA: 4.5).
+        for i in 0..=64 {
+            let bg = colormap(i as f64 / 64.0);
+            let (a, b) = (luminance(bg), luminance(text_color(bg)));
+            let contrast = (a.max(b) + 0.05) / (a.min(b) + 0.05);
+            assert!(contrast >= 4.5, "{bg:?}: {contrast}");
+        }
+        assert_eq!(text_color(colormap(0.0)), WHITE);
+        assert_eq!(text_color(colormap(1.0)), BLACK);
+    }
+
+    #[test]
+    fn cell_numbers_are_short() {
+        let cases = [
+            (0.0, "0"),
+            (-0.0, "0"),
+            (0.45, "0.45"),
+            (1.0, "1"),
+            (0.01, "0.01"),
+            (12.34, "12.3"),
+            (-123.4, "-123"),
+            (1234.0, "1234"),
+            (1.2e-3, "1.2e-3"),
+            (-1.234e-3, "-1.2e-3"),
+            (5e6, "5e6"),
+            (f64::NAN, ""),
+        ];
+        for (v, text) in cases {
+            assert_eq!(short_number(v), text, "{v}");
+        }
+    }
+
+    #[test]
+    fn a_log_scale_gives_each_decade_the_same_share_of_colours() {
+        let values: Vec<f64> = (0..=6).map(|k| 10f64.powi(k - 6)).collect();
+        let ticks: Vec<String> = (0..=6).map(|k| format!("c{k}")).collect();
+        let log = Heatmap::new("log", "", "", ticks.clone(), ["r"], values.clone()).with_log(true);
+        let linear = Heatmap {
+            log: false,
+            ..log.clone()
+        };
+        let fig = Figure::new("").with_panel(log).with_panel(linear);
+        let prepared = prepare(&fig).unwrap();
+        let (log, linear) = (heatmap(&prepared, 0), heatmap(&prepared, 1));
+        for (k, v) in values.iter().enumerate() {
+            let t = k as f64 / 6.0;
+            assert!((log.scale.unit(*v) - t).abs() < 1e-9, "{v}");
+            assert_eq!(log.color(*v), Some(colormap(t)), "{v}");
+        }
+        // On a linear scale the four lowest decades share the lowest colour.
+        assert!(values[..4]
+            .iter()
+            .all(|v| linear.color(*v) == Some(colormap(0.0))));
+        // Values at or below zero get the lowest colour, and the colour bar says so.
+        assert_eq!(log.color(0.0), Some(colormap(0.0)));
+        assert_eq!(log.color(-1.0), Some(colormap(0.0)));
+        assert!(!log.floor);
+        let mut with_zero = values.clone();
+        with_zero[3] = 0.0;
+        let map = Heatmap::new("z", "", "", ticks, ["r"], with_zero).with_log(true);
+        let fig = Figure::new("").with_panel(map);
+        assert!(heatmap(&prepare(&fig).unwrap(), 0).floor);
+        let svg = render_svg_string(&fig).unwrap();
+        assert!(has_text(&svg, "≤ 0"));
+        assert!(
+            has_text(&svg, "1e-6") && has_text(&svg, "1e0"),
+            "colour bar ticks"
+        );
+    }
+
+    fn two_heatmaps_and_lines() -> Figure {
+        let gains = ["Kp = 1", "Kp = 10", "Kp = 100"];
+        let alphas = ["alpha 1", "alpha 5"];
+        let error = Heatmap::new(
+            "MAE (m)",
+            "gain",
+            "alpha",
+            gains,
+            alphas,
+            vec![0.45, 1.2e-3, 0.0, 3.5e-2, f64::NAN, 0.2],
+        );
+        let error_2 = Heatmap::new(
+            "MAE, second arm (m)",
+            "gain",
+            "alpha",
+            gains,
+            alphas,
+            vec![0.5, 0.25, 0.125, 0.0625, 0.03125, 0.9],
+        );
+        Figure::new("Sweep")
+            .with_columns(3)
+            .with_panel(error)
+            .with_panel(error_2)
+            .with_panel(
+                Panel::new("a line", "t (s)", "m")
+                    .with_series(Series::line("q", sine(100, 1.0, 0.0))),
+            )
+            .with_shared_heatmap_range()
+    }
+
+    #[test]
+    fn heatmaps_and_lines_share_a_figure() {
+        let fig = two_heatmaps_and_lines();
+        for p in &fig.panels[..2] {
+            let Subplot::Heatmap(m) = p else {
+                panic!("not a heatmap")
+            };
+            assert_eq!(m.range, Some((0.0, 0.9)));
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let [png, svg] = render(&fig, &dir.path().join("sweep")).unwrap();
+        let img = image::open(&png).unwrap();
+        assert_eq!(img.width(), 3 * 560);
+        let svg = std::fs::read_to_string(svg).unwrap();
+        for text in [
+            "Sweep", "MAE (m)", "a line", "Kp = 1", "Kp = 10", "Kp = 100", "alpha 1", "alpha 5",
+            "gain", "0.45", "1.2e-3", "0", "0.035", "0.2", "0.0625", "0.9", "missing", "q",
+        ] {
+            assert!(has_text(&svg, text), "missing {text:?} in SVG");
+        }
+        // The colour bar's ticks, with the axes' labels.
+        for text in ["0.0", "0.2", "0.4", "0.6", "0.8"] {
+            assert!(has_text(&svg, text), "missing colour bar tick {text:?}");
+        }
+        assert!(!svg.contains("NaN") && !svg.contains("inf"));
+        // Both ends of the scale, and the missing cell.
+        for colour in ["#440154", "#FDE725", "#DDDDDD"] {
+            assert!(svg.contains(colour), "missing {colour}");
+        }
+        // Light text on the darkest cell, dark text on the lightest.
+        let fill_of = |text: &str| {
+            let at = svg.find(&format!("\n{text}\n")).unwrap();
+            let element = &svg[svg[..at].rfind("<text").unwrap()..at];
+            element.split("fill=\"").nth(1).unwrap()[..7].to_string()
+        };
+        assert_eq!(fill_of("1.2e-3"), "#FFFFFF");
+        assert_eq!(fill_of("0.9"), "#000000");
+        assert_eq!(render_svg_string(&fig).unwrap(), svg, "deterministic");
+    }
+
+    #[test]
+    fn small_cells_are_not_annotated() {
+        let n = 40;
+        let cols: Vec<String> = (0..n).map(|i| i.to_string()).collect();
+        let map = Heatmap::new("", "", "", cols, ["a", "b"], vec![0.45; 2 * n]);
+        let svg = render_svg_string(&Figure::new("").with_panel(map)).unwrap();
+        assert!(!has_text(&svg, "0.45"));
+        // Labels thinned out to fit: the first one stays, not every one.
+        assert!(has_text(&svg, "0") && !(0..n).all(|i| has_text(&svg, &i.to_string())));
+    }
+
+    #[test]
+    fn malformed_heatmaps_are_errors() {
+        let ok = Heatmap::new("m", "", "", ["a", "b"], ["r"], vec![1.0, 2.0]);
+        render_svg_string(&Figure::new("").with_panel(ok.clone())).unwrap();
+        let bad = [
+            Heatmap {
+                values: vec![1.0, 2.0, 3.0],
+                ..ok.clone()
+            },
+            Heatmap {
+                values: vec![],
+                ..ok.clone()
+            },
+            Heatmap {
+                x_ticks: vec![],
+                values: vec![],
+                ..ok.clone()
+            },
+            Heatmap {
+                y_ticks: vec![],
+                values: vec![],
+                ..ok.clone()
+            },
+            ok.clone().with_range(2.0, 1.0),
+            ok.clone().with_range(f64::NAN, 1.0),
+            ok.clone().with_range(0.0, f64::INFINITY),
+            ok.clone().with_log(true).with_range(0.0, 1.0),
+        ];
+        let dir = tempfile::tempdir().unwrap();
+        for map in bad {
+            let fig = Figure::new("")
+                .with_panel(Panel::new("", "", ""))
+                .with_panel(map.clone());
+            let err = render_svg_string(&fig).unwrap_err();
+            assert!(matches!(err, PlotError::InvalidFigure(_)), "{map:?}: {err}");
+            assert!(err.to_string().contains("heatmap \"m\""), "{err}");
+            assert!(render(&fig, &dir.path().join("bad")).is_err());
+        }
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn degenerate_heatmaps_render() {
+        let map = |title: &str, values: Vec<f64>| {
+            let cols: Vec<String> = (0..values.len()).map(|i| format!("c{i}")).collect();
+            Heatmap::new(title, "x", "y", cols, ["row"], values)
+        };
+        let cases = [
+            map("all nan", vec![f64::NAN; 3]),
+            map("constant", vec![3.5; 3]),
+            map("zero constant", vec![0.0; 3]),
+            map("single", vec![-2.0]),
+            map("infinities", vec![f64::INFINITY, 1.0, f64::NEG_INFINITY]),
+            map("huge", vec![f64::MAX, -f64::MAX, 0.0]),
+            map("log constant", vec![5.0; 3]).with_log(true),
+            map("log nothing positive", vec![0.0, -1.0, f64::NAN]).with_log(true),
+            map("log wide", vec![1e-300, 1.0, 1e300]).with_log(true),
+            map("subnormal", vec![5e-324, 1e-310]).with_log(true),
+            map("given range", vec![-5.0, 0.5, 7.0]).with_range(0.0, 1.0),
+            map("constant range", vec![1.0, 2.0]).with_range(1.5, 1.5),
+        ];
+        for case in cases {
+            let title = case.title.clone();
+            let fig = Figure::new("degenerate")
+                .with_panel(case)
+                .with_panel_size(300, 200);
+            let svg = render_svg_string(&fig).unwrap_or_else(|e| panic!("{title}: {e}"));
+            assert!(has_text(&svg, &title), "{title}");
+            for text in ["NaN", "inf", "-inf"] {
+                assert!(!has_text(&svg, text), "{title}: {text}");
+            }
+            draw_png(&prepare(&fig).unwrap()).unwrap_or_else(|e| panic!("{title}: {e}"));
+        }
+        // A constant heatmap is drawn in the middle colour, with its number.
+        let fig = Figure::new("").with_panel(map("constant", vec![3.5; 3]));
+        let prepared = prepare(&fig).unwrap();
+        assert_eq!(heatmap(&prepared, 0).color(3.5), Some(colormap(0.5)));
+        assert!(has_text(&render_svg_string(&fig).unwrap(), "3.5"));
+        // Missing cells: grey, no number, and the colour bar says what grey is.
+        let fig = Figure::new("").with_panel(map("gap", vec![1.0, f64::NAN, 2.0]));
+        let svg = render_svg_string(&fig).unwrap();
+        assert!(svg.contains("#DDDDDD") && has_text(&svg, "missing"));
+        assert!(has_text(&svg, "1") && has_text(&svg, "2") && !svg.contains("NaN"));
+    }
+
     /// Writes sample figures to the temp dir and times a large render:
     /// `cargo test -p oaca-lab --release --lib plot -- --ignored --nocapture`.
     #[test]
@@ -1665,11 +2476,43 @@ mod tests {
         render(&sample_figure(), &out.join("oaca_plot_sample")).unwrap();
         let fig = Figure {
             title: "degenerate".into(),
-            panels: degenerate_panels(),
+            panels: degenerate_panels().into_iter().map(Into::into).collect(),
             columns: 4,
             panel_size: (420, 300),
         };
         render(&fig, &out.join("oaca_plot_degenerate")).unwrap();
+        render(&two_heatmaps_and_lines(), &out.join("oaca_plot_heatmaps")).unwrap();
+        let (cols, rows) = (24, 10);
+        let values = (0..rows * cols)
+            .map(|i| match i % 37 {
+                0 => 0.0,
+                5 => f64::NAN,
+                _ => 10f64.powf(-6.0 * ((i * 7919) % 101) as f64 / 100.0),
+            })
+            .collect();
+        let log = Heatmap::new(
+            "log scale, small cells",
+            "column",
+            "row",
+            (0..cols).map(|c| format!("c{c}")),
+            (0..rows).map(|r| format!("r{r}")),
+            values,
+        )
+        .with_log(true);
+        let small = Heatmap::new(
+            "",
+            "",
+            "",
+            ["a", "b"],
+            ["x", "y"],
+            vec![1e-5, 0.3, 12.0, -4.0],
+        )
+        .with_log(true);
+        let fig = Figure::new("log heatmaps")
+            .with_panel(log)
+            .with_panel(small)
+            .with_panel_size(640, 400);
+        render(&fig, &out.join("oaca_plot_heatmaps_log")).unwrap();
 
         let mut big = Figure::new("4 panels x 6 series x 10k points");
         for p in 0..4 {
