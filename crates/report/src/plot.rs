@@ -272,16 +272,6 @@ impl Heatmap {
         (self.y_ticks.len(), self.x_ticks.len())
     }
 
-    /// The value of a cell (`None` outside the grid).
-    pub fn get(&self, row: usize, col: usize) -> Option<f64> {
-        let (rows, cols) = self.shape();
-        if row < rows && col < cols {
-            self.values.get(row * cols + col).copied()
-        } else {
-            None
-        }
-    }
-
     /// The smallest and largest finite values (positive ones on a log scale), if any.
     pub fn data_range(&self) -> Option<(f64, f64)> {
         self.values
@@ -2455,6 +2445,22 @@ mod tests {
             }
             draw_png(&prepare(&fig).unwrap()).unwrap_or_else(|e| panic!("{title}: {e}"));
         }
+        // The smallest panel, with long labels and a big grid.
+        let long = |n: usize| (0..n).map(|i| format!("a rather long label {i}"));
+        let cramped = Heatmap::new(
+            "cramped",
+            "a long x description",
+            "a long y description",
+            long(200),
+            long(150),
+            (0..30_000).map(|i| i as f64 * 1e-7).collect(),
+        )
+        .with_log(true);
+        let fig = Figure::new("")
+            .with_panel(cramped)
+            .with_panel_size(MIN_PANEL_SIZE.0, MIN_PANEL_SIZE.1);
+        render_svg_string(&fig).unwrap();
+        draw_png(&prepare(&fig).unwrap()).unwrap();
         // A constant heatmap is drawn in the middle colour, with its number.
         let fig = Figure::new("").with_panel(map("constant", vec![3.5; 3]));
         let prepared = prepare(&fig).unwrap();
