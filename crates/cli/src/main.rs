@@ -92,12 +92,25 @@ enum SweepCommand {
         /// Discard the earlier work in the output directory first.
         #[arg(long)]
         restart: bool,
+        /// Then write the report, as `oaca sweep report` does.
+        #[arg(long)]
+        report: bool,
     },
     /// Merge the directories of every shard of a sweep into OUT, as if run whole.
     Merge {
         out: PathBuf,
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
+    },
+    /// Write DIR/report.md and a self-contained DIR/report.html from a finished sweep's
+    /// results: the worst cases, OACA against the others run for run, and figures.
+    Report { dir: PathBuf },
+    /// Print one run's config as TOML, to rerun it with `oaca run`.
+    Config {
+        sweep: PathBuf,
+        /// The run's number (the results' `run` column).
+        #[arg(long)]
+        run: u64,
     },
 }
 
@@ -278,8 +291,12 @@ fn main() -> ExitCode {
             jobs,
             shard,
             restart,
-        }) => sweep_run(&sweep, out, jobs.map(usize::from), shard, restart),
+            report,
+        }) => sweep_run(&sweep, out, jobs.map(usize::from), shard, restart)
+            .and_then(|dir| if report { sweep_report(&dir) } else { Ok(()) }),
         Command::Sweep(SweepCommand::Merge { out, dirs }) => sweep_merge(&out, &dirs),
+        Command::Sweep(SweepCommand::Report { dir }) => sweep_report(&dir),
+        Command::Sweep(SweepCommand::Config { sweep, run }) => sweep_config(&sweep, run),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -340,7 +357,7 @@ fn sweep_run(
     jobs: Option<usize>,
     shard: Option<oaca_sweep::Shard>,
     restart: bool,
-) -> Result<(), String> {
+) -> Result<PathBuf, String> {
     let plan = oaca_sweep::Plan::load(sweep).map_err(|e| e.to_string())?;
     let name = plan.file.name.clone();
     let opts = oaca_sweep::Options {
@@ -362,6 +379,29 @@ fn sweep_run(
         o.seconds,
         o.dir.display()
     );
+    Ok(o.dir)
+}
+
+fn sweep_report(dir: &Path) -> Result<(), String> {
+    let w = oaca_report::sweep::write_sweep_report(dir).map_err(|e| e.to_string())?;
+    say!(
+        "wrote {} and {} ({} figures)",
+        w.markdown.display(),
+        w.html.display(),
+        w.figures
+    );
+    Ok(())
+}
+
+fn sweep_config(sweep: &Path, run: u64) -> Result<(), String> {
+    let plan = oaca_sweep::Plan::load(sweep).map_err(|e| e.to_string())?;
+    if run >= plan.runs() {
+        return Err(format!(
+            "--run: the sweep has runs 0 to {}, not {run}",
+            plan.runs().saturating_sub(1)
+        ));
+    }
+    print!("{}", plan.config(run).map_err(|e| e.to_string())?);
     Ok(())
 }
 

@@ -11,6 +11,7 @@ pub mod figures;
 pub mod paper;
 pub mod plot;
 pub mod report;
+pub mod sweep;
 
 use figures::run_figure;
 use oaca_lab::output::{run_csv, write_atomic, Summary};

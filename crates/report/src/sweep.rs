@@ -621,8 +621,8 @@ impl Data {
                             label(part, &group),
                             x.as_str(),
                             y.as_str(),
-                            xs.iter().map(Level::label).collect(),
-                            ys.iter().map(Level::label).collect(),
+                            xs.iter().map(Level::label),
+                            ys.iter().map(Level::label),
                             values,
                         ));
                     }

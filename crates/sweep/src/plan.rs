@@ -330,6 +330,31 @@ impl Plan {
     /// Run `run`'s experiment: its base config with the swept keys set. Paths among the
     /// values are relative to the sweep file, the base's to the base.
     pub fn experiment(&self, run: u64) -> Result<Experiment, SweepError> {
+        let (table, base_dir) = self.table(run)?;
+        Experiment::from_table(table, base_dir).map_err(|e| self.run_error(run, e))
+    }
+
+    /// Run `run`'s config as TOML, its paths absolute: `oaca run` runs it from anywhere.
+    pub fn config(&self, run: u64) -> Result<String, SweepError> {
+        let (mut table, base_dir) = self.table(run)?;
+        for key in Experiment::PATH_KEYS {
+            if let Some(toml::Value::String(s)) = lookup(&table, key) {
+                let path = base_dir.join(s).display().to_string();
+                set(&mut table, key, toml::Value::String(path))
+                    .map_err(|e| self.run_error(run, e))?;
+            }
+        }
+        let text = toml::to_string(&table).map_err(|e| {
+            self.run_error(run, ConfigError::new("config", e.to_string()))
+        })?;
+        Ok(format!(
+            "# Run {run} of the sweep {}.\n{text}",
+            self.file.name
+        ))
+    }
+
+    /// Run `run`'s config table, and the directory its base's paths are relative to.
+    fn table(&self, run: u64) -> Result<(toml::Table, &Path), SweepError> {
         let (part, local) = self.part(run);
         let mut table = part.base.clone();
         let fail = |error: ConfigError| self.run_error(run, error);
@@ -345,7 +370,7 @@ impl Plan {
             }
             set(&mut table, key, value).map_err(fail)?;
         }
-        Experiment::from_table(table, &part.base_dir).map_err(fail)
+        Ok((table, &part.base_dir))
     }
 }
 
