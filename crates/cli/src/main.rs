@@ -292,8 +292,13 @@ fn main() -> ExitCode {
             shard,
             restart,
             report,
-        }) => sweep_run(&sweep, out, jobs.map(usize::from), shard, restart)
-            .and_then(|dir| if report { sweep_report(&dir) } else { Ok(()) }),
+        }) => sweep_run(&sweep, out, jobs.map(usize::from), shard, restart).and_then(|dir| {
+            if report {
+                sweep_report(&dir)
+            } else {
+                Ok(())
+            }
+        }),
         Command::Sweep(SweepCommand::Merge { out, dirs }) => sweep_merge(&out, &dirs),
         Command::Sweep(SweepCommand::Report { dir }) => sweep_report(&dir),
         Command::Sweep(SweepCommand::Config { sweep, run }) => sweep_config(&sweep, run),

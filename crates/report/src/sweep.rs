@@ -85,7 +85,10 @@ pub fn write_sweep_report(dir: &Path) -> Result<Written, SweepReportError> {
             .shard
             .map_or(String::new(), |s| format!(", shard {s}"))
     ));
-    d.p(format!("~~~~toml\n{}\n~~~~", data.results.definition.trim_end()));
+    d.p(format!(
+        "~~~~toml\n{}\n~~~~",
+        data.results.definition.trim_end()
+    ));
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |error| SweepReportError::Io { path, error }
@@ -180,10 +183,7 @@ impl Data {
     }
 
     fn is_numeric(&self, key: &str) -> bool {
-        matches!(
-            self.shapes.get(key),
-            Some(KeyShape::Int | KeyShape::Float)
-        )
+        matches!(self.shapes.get(key), Some(KeyShape::Int | KeyShape::Float))
     }
 
     /// The rows by the value of `key`, in order of first appearance; all rows in one
@@ -316,10 +316,20 @@ impl Data {
         ];
         let mut rows = Vec::new();
         for (part, part_rows) in self.parts() {
-            // Runs by everything else they set.
+            // Runs by everything else they set, but the keys that move with the
+            // controller (such as OACA's margin).
+            let along = self.determined_by(&part_rows, by);
             let mut sets: HashMap<String, Vec<usize>> = HashMap::new();
             for &r in &part_rows {
-                sets.entry(self.values(r)).or_default().push(r);
+                let set: Vec<String> = self
+                    .results
+                    .layout
+                    .keys
+                    .iter()
+                    .filter(|k| !along.contains(k))
+                    .map(|k| self.key(r, k))
+                    .collect();
+                sets.entry(set.join("\u{0}")).or_default().push(r);
             }
             let others: Vec<String> = self
                 .groups(&part_rows, Some(by))
@@ -399,6 +409,23 @@ impl Data {
             ],
             rows,
         );
+    }
+
+    /// The keys whose value over `rows` follows from `by`'s (`by` too).
+    fn determined_by(&self, rows: &[usize], by: &str) -> Vec<String> {
+        self.results
+            .layout
+            .keys
+            .iter()
+            .filter(|k| {
+                let mut seen: HashMap<String, String> = HashMap::new();
+                rows.iter().all(|&r| {
+                    let v = self.key(r, k);
+                    seen.entry(self.key(r, by)).or_insert_with(|| v.clone()) == &v
+                })
+            })
+            .cloned()
+            .collect()
     }
 
     fn worst_cases(&self, d: &mut Document) {
@@ -546,17 +573,19 @@ impl Data {
                 .join(", ")
         };
         let caption = match spec {
-            FigureSpec::Lines {
-                x, stat, log_y, ..
-            } => {
+            FigureSpec::Lines { x, stat, log_y, .. } => {
                 for (part, rows) in &parts {
                     let rows = self.with_key(rows, x);
                     if rows.is_empty() {
                         continue;
                     }
                     let levels = self.levels(&rows, x);
-                    let mut panel = Panel::new(label(part, ""), x.as_str(), format!("{metric}, {}", stat.name()))
-                        .with_log(false, *log_y);
+                    let mut panel = Panel::new(
+                        label(part, ""),
+                        x.as_str(),
+                        format!("{metric}, {}", stat.name()),
+                    )
+                    .with_log(false, *log_y);
                     for (group, g) in self.groups(&rows, by) {
                         let points = levels
                             .iter()
@@ -569,12 +598,17 @@ impl Data {
                     }
                     fig.push(panel);
                 }
-                format!("{} of {metric} against {x}, per {}.", stat.name(), by.unwrap_or("run"))
+                format!(
+                    "{} of {metric} against {x}, per {}.",
+                    stat.name(),
+                    by.unwrap_or("run")
+                )
             }
             FigureSpec::Distribution { log_x, .. } => {
                 for (part, rows) in &parts {
                     let mut panel =
-                        Panel::new(label(part, ""), metric, "share of runs at or below").with_log(*log_x, false);
+                        Panel::new(label(part, ""), metric, "share of runs at or below")
+                            .with_log(*log_x, false);
                     for (group, g) in self.groups(rows, by) {
                         let mut v: Vec<f64> = g
                             .iter()
@@ -597,7 +631,10 @@ impl Data {
                 } else {
                     ""
                 };
-                format!("The distribution of {metric} over the runs, per {}.{zeros}", by.unwrap_or("run"))
+                format!(
+                    "The distribution of {metric} over the runs, per {}.{zeros}",
+                    by.unwrap_or("run")
+                )
             }
             FigureSpec::Heatmap {
                 x, y, stat, log, ..
@@ -614,7 +651,11 @@ impl Data {
                         for ly in &ys {
                             let in_y = self.level_rows(&g, y, ly);
                             for lx in &xs {
-                                values.push(self.stat(&self.level_rows(&in_y, x, lx), metric, *stat));
+                                values.push(self.stat(
+                                    &self.level_rows(&in_y, x, lx),
+                                    metric,
+                                    *stat,
+                                ));
                             }
                         }
                         heat.push(Heatmap::new(
@@ -632,7 +673,11 @@ impl Data {
                 }
                 // One colour scale for all panels, so they compare.
                 fig.share_heatmap_range();
-                format!("{} of {metric} over {x} and {y}, per {}; one colour scale for all panels.", stat.name(), by.unwrap_or("run"))
+                format!(
+                    "{} of {metric} over {x} and {y}, per {}; one colour scale for all panels.",
+                    stat.name(),
+                    by.unwrap_or("run")
+                )
             }
         };
         if fig.panels.is_empty() {

@@ -7,7 +7,12 @@ use oaca_sweep::Plan;
 use std::path::Path;
 
 fn study(name: &str) -> Plan {
-    Plan::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies").join(name)).unwrap()
+    Plan::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../studies")
+            .join(name),
+    )
+    .unwrap()
 }
 
 /// The robustness study's torque limits are `beyond`'s rule: each share of PD's peak
@@ -26,7 +31,11 @@ fn the_robustness_torque_limits_follow_the_rule() {
         for share in TORQUE_SHARES {
             let want = planned
                 .iter()
-                .find(|p| p.robot == robot && p.case == Case::Torque(share) && p.experiment.controller.kind == ControllerKind::Pd)
+                .find(|p| {
+                    p.robot == robot
+                        && p.case == Case::Torque(share)
+                        && p.experiment.controller.kind == ControllerKind::Pd
+                })
                 .map(|p| match &p.experiment.limits.torque {
                     Some(LimitSource::Values(v)) => v.clone(),
                     other => panic!("{other:?}"),
@@ -35,7 +44,9 @@ fn the_robustness_torque_limits_follow_the_rule() {
             let name = format!("{part}-torque-{:.0}", 100.0 * share);
             let rounded: Vec<f64> = want.iter().map(|w| (w * 10.0).ceil() / 10.0).collect();
             let run = (0..plan.runs())
-                .find(|&r| plan.values(r)[0].as_ref().and_then(|v| v.as_str()) == Some(name.as_str()))
+                .find(|&r| {
+                    plan.values(r)[0].as_ref().and_then(|v| v.as_str()) == Some(name.as_str())
+                })
                 .unwrap_or_else(|| panic!("no part {name}; want limits {rounded:?}"));
             let got = match plan.experiment(run).unwrap().limits.torque {
                 Some(LimitSource::Values(v)) => v,
@@ -43,7 +54,10 @@ fn the_robustness_torque_limits_follow_the_rule() {
             };
             assert_eq!(got.len(), want.len(), "{name}");
             for (g, w) in got.iter().zip(&want) {
-                assert!(*g >= *w && *g <= w + 0.1 + 1e-9, "{name}: {got:?}, want {rounded:?}");
+                assert!(
+                    *g >= *w && *g <= w + 0.1 + 1e-9,
+                    "{name}: {got:?}, want {rounded:?}"
+                );
             }
         }
     }

@@ -344,9 +344,8 @@ impl Plan {
                     .map_err(|e| self.run_error(run, e))?;
             }
         }
-        let text = toml::to_string(&table).map_err(|e| {
-            self.run_error(run, ConfigError::new("config", e.to_string()))
-        })?;
+        let text = toml::to_string(&table)
+            .map_err(|e| self.run_error(run, ConfigError::new("config", e.to_string())))?;
         Ok(format!(
             "# Run {run} of the sweep {}.\n{text}",
             self.file.name
