@@ -17,6 +17,7 @@ mod error;
 mod independent;
 mod limits;
 mod record;
+mod shaped;
 mod simulator;
 pub mod trajectory;
 

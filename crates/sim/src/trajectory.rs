@@ -2,6 +2,8 @@
 
 use oaca_robot::{Elbow, TwoLinkArm};
 
+pub use crate::shaped::{MotionLimits, Shaped};
+
 /// A reference in some space, sampled at any time without allocating.
 pub trait Trajectory: Send + Sync {
     fn dim(&self) -> usize;
@@ -9,8 +11,18 @@ pub trait Trajectory: Send + Sync {
     /// Writes the position, velocity and acceleration at time `t`.
     fn sample(&self, t: f64, pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]);
 
-    /// Times at which the position or velocity jumps, in increasing order. Metrics
-    /// measure overshoot separately on each stretch between them.
+    /// The target at time `t`, for a reference shaped from targets it does not jump to
+    /// ([`Shaped`]): writes it into `pos` and returns `true`. Metrics measure the errors
+    /// against the target, not the shaped reference. The default (every reference that is
+    /// its own target) writes nothing and returns `false`: the target is `sample`'s `pos`.
+    /// Must not allocate.
+    fn target(&self, _t: f64, _pos: &mut [f64]) -> bool {
+        false
+    }
+
+    /// Times at which the position or velocity jumps (of the target, where it differs
+    /// from the reference), in increasing order. Metrics measure overshoot separately on
+    /// each stretch between them.
     fn discontinuities(&self) -> &[f64] {
         &[]
     }
@@ -24,6 +36,10 @@ impl<T: Trajectory + ?Sized> Trajectory for Box<T> {
 
     fn sample(&self, t: f64, pos: &mut [f64], vel: &mut [f64], acc: &mut [f64]) {
         (**self).sample(t, pos, vel, acc)
+    }
+
+    fn target(&self, t: f64, pos: &mut [f64]) -> bool {
+        (**self).target(t, pos)
     }
 
     fn discontinuities(&self) -> &[f64] {
@@ -89,6 +105,20 @@ pub enum TrajectoryError {
     NearSingularity { t: f64 },
     #[error("the tip path leaves the workspace at t = {t} s: ({x}, {y})")]
     OutOfReach { t: f64, x: f64, y: f64 },
+    #[error("{what} needs {expected} values, one per axis, got {got}")]
+    LimitLength {
+        what: &'static str,
+        expected: usize,
+        got: usize,
+    },
+    #[error("{what}[{axis}] must be finite and positive, got {value}")]
+    Limit {
+        what: &'static str,
+        axis: usize,
+        value: f64,
+    },
+    #[error("Ruckig cannot compute the motion to waypoint {point}: {message}")]
+    Ruckig { point: usize, message: String },
 }
 
 /// How a waypoint trajectory moves between its points.
@@ -164,8 +194,18 @@ impl Waypoints {
         })
     }
 
-    fn point(&self, i: usize) -> &[f64] {
+    pub(crate) fn point(&self, i: usize) -> &[f64] {
         &self.points[i * self.dim..(i + 1) * self.dim]
+    }
+
+    pub(crate) fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// The point held at `t` as [`Interpolation::Hold`] has it: the last whose time is at
+    /// or before `t`, the first before it.
+    pub(crate) fn held(&self, t: f64) -> &[f64] {
+        self.point(self.times.partition_point(|&ti| ti <= t).max(1) - 1)
     }
 }
 
@@ -279,6 +319,20 @@ impl<T: Trajectory> Trajectory for TwoLinkJointPath<T> {
         pos.copy_from_slice(&q);
         vel.copy_from_slice(dq.as_slice());
         acc.copy_from_slice(ddq.as_slice());
+    }
+
+    /// The tip's target, where it has one, in joint space by the same inverse kinematics.
+    fn target(&self, t: f64, pos: &mut [f64]) -> bool {
+        let mut x = [0.0; 2];
+        if !self.tip.target(t, &mut x) {
+            return false;
+        }
+        let q = self
+            .arm
+            .inverse_kinematics(x[0], x[1], self.elbow)
+            .unwrap_or([f64::NAN; 2]);
+        pos.copy_from_slice(&q);
+        true
     }
 
     fn discontinuities(&self) -> &[f64] {
