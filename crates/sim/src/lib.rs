@@ -29,7 +29,7 @@ pub use independent::IndependentJoint;
 pub use limits::{
     box_centre, centre_shrink, Dynamics, Limits, TorqueBox, Violation, ViolationKind, CENTRE_SHARE,
 };
-pub use record::Record;
+pub use record::{Record, Target};
 pub use simulator::{
     samples, simulate, PeriodError, Plant, Run, SimOptions, State, DEFAULT_SUBSTEPS, MAX_SUBSTEPS,
     MAX_VALUES,

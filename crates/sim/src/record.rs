@@ -23,6 +23,11 @@ pub struct Record {
     pub q_ref: Vec<f64>,
     pub x: Vec<f64>,
     pub x_ref: Vec<f64>,
+    /// The target the reference was shaped from ([`Trajectory::target`]), kept only where
+    /// it differs from the reference; `None` where the reference is its own target.
+    ///
+    /// [`Trajectory::target`]: crate::Trajectory::target
+    pub target: Option<Target>,
     /// The torque applied: the command clipped to the torque limits.
     pub tau: Vec<f64>,
     /// The controller's command, before the plant clips it.
@@ -40,6 +45,16 @@ pub struct Record {
     pub reference_beyond: Vec<f64>,
 }
 
+/// The target of a shaped reference at every sample, as `q_ref` and `x_ref` hold the
+/// reference: in joint space (NaN where the run is in task space and no inverse kinematics
+/// was given) and the tool point. A joint-space target is clamped to the position limits
+/// like the reference.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Target {
+    pub q: Vec<f64>,
+    pub x: Vec<f64>,
+}
+
 impl Record {
     pub(crate) fn with_capacity(
         joint_names: Vec<String>,
@@ -47,6 +62,7 @@ impl Record {
         space: Space,
         period: f64,
         samples: usize,
+        shaped: bool,
         limits: Limits,
     ) -> Self {
         let dof = joint_names.len();
@@ -66,6 +82,10 @@ impl Record {
             q_ref: Vec::with_capacity(samples * dof),
             x: Vec::with_capacity(samples * task_dim),
             x_ref: Vec::with_capacity(samples * task_dim),
+            target: shaped.then(|| Target {
+                q: Vec::with_capacity(samples * dof),
+                x: Vec::with_capacity(samples * task_dim),
+            }),
             tau: Vec::with_capacity(samples * dof),
             tau_cmd: Vec::with_capacity(samples * dof),
             laws: Vec::with_capacity(samples * axes),
@@ -80,6 +100,23 @@ impl Record {
     /// and one law per axis.
     pub fn width(dof: usize, task_dim: usize, axes: usize) -> usize {
         1 + 5 * dof + 2 * task_dim + axes
+    }
+
+    /// The values a sample holds besides those of [`width`](Self::width) for a shaped
+    /// reference: its target, `q_target` and `x_target`.
+    pub fn target_width(dof: usize, task_dim: usize) -> usize {
+        dof + task_dim
+    }
+
+    /// The joint target the metrics measure against: the target where the reference was
+    /// shaped, else the reference itself.
+    pub fn q_target(&self) -> &[f64] {
+        self.target.as_ref().map_or(&self.q_ref, |t| &t.q)
+    }
+
+    /// The tool point's target, likewise.
+    pub fn x_target(&self) -> &[f64] {
+        self.target.as_ref().map_or(&self.x_ref, |t| &t.x)
     }
 
     /// Records the sample at `t`: the state, the tool point, and the reference `pos` in the
@@ -108,6 +145,30 @@ impl Record {
             Space::Task => {
                 self.q_ref.extend(std::iter::repeat_n(f64::NAN, self.dof));
                 self.x_ref.extend_from_slice(pos);
+            }
+        }
+    }
+
+    /// Records the target of a shaped reference at the sample just recorded, `target` in
+    /// the run's space; `x_target` as `x_ref` for [`sample`](Self::sample).
+    pub(crate) fn sample_target<R: Robot + ?Sized>(
+        &mut self,
+        robot: &mut R,
+        target: &[f64],
+        x_target: &mut ToolOf,
+    ) {
+        let (space, dof) = (self.space, self.dof);
+        let Some(t) = &mut self.target else {
+            return;
+        };
+        match space {
+            Space::Joint => {
+                t.q.extend_from_slice(target);
+                t.x.extend_from_slice(x_target.get(robot, target));
+            }
+            Space::Task => {
+                t.q.extend(std::iter::repeat_n(f64::NAN, dof));
+                t.x.extend_from_slice(target);
             }
         }
     }
@@ -149,6 +210,10 @@ impl Record {
             v.truncate(samples * w);
         }
         self.laws.truncate(samples * axes);
+        if let Some(t) = &mut self.target {
+            t.q.truncate(samples * self.dof);
+            t.x.truncate(samples * self.task_dim);
+        }
     }
 }
 

@@ -346,13 +346,23 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
         limits.check(dof)?;
     }
     let substeps = plant.substeps(period)?;
-    let samples = samples(opts.duration, period, Record::width(dof, task_dim, axes))?;
+    // A shaped reference's target is recorded beside it.
+    let mut target = vec![0.0; axes];
+    let shaped = reference.target(0.0, &mut target);
+    let width = Record::width(dof, task_dim, axes)
+        + if shaped {
+            Record::target_width(dof, task_dim)
+        } else {
+            0
+        };
+    let samples = samples(opts.duration, period, width)?;
     let mut record = Record::with_capacity(
         plant.robot.joint_names().to_vec(),
         task_dim,
         space,
         period,
         samples,
+        shaped,
         opts.limits.clone().unwrap_or_else(|| Limits::none(dof)),
     );
     // The plant's limits, if any: the loop clamps, clips and watches only with them.
@@ -363,6 +373,7 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
     let (mut pos, mut vel, mut acc) = (vec![0.0; axes], vec![0.0; axes], vec![0.0; axes]);
     let (mut pos_mid, mut vel_mid) = (vec![0.0; axes], vec![0.0; axes]);
     let (mut x, mut x_ref) = (vec![0.0; task_dim], ToolOf::new(dof, task_dim));
+    let mut x_target = ToolOf::new(dof, task_dim);
     let mut out = Output::for_controller(controller);
     let dt = plant.timestep;
 
@@ -375,6 +386,18 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
             clamp_reference(limits, &mut pos, &mut vel, &mut acc, &pos_mid, &mut record);
         }
         record.sample(plant.robot(), t, &state, &pos, &mut x, &mut x_ref);
+        if shaped {
+            reference.target(t, &mut target);
+            if let (Some(limits), Space::Joint) = (limits, space) {
+                for (v, (lower, upper)) in target
+                    .iter_mut()
+                    .zip(limits.lower.iter().zip(&limits.upper))
+                {
+                    *v = v.clamp(*lower, *upper);
+                }
+            }
+            record.sample_target(plant.robot(), &target, &mut x_target);
+        }
         let input = Input {
             q: &state.q,
             dq: &state.dq,

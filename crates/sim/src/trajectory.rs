@@ -15,7 +15,7 @@ pub trait Trajectory: Send + Sync {
     /// ([`Shaped`]): writes it into `pos` and returns `true`. Metrics measure the errors
     /// against the target, not the shaped reference. The default (every reference that is
     /// its own target) writes nothing and returns `false`: the target is `sample`'s `pos`.
-    /// Must not allocate.
+    /// The answer is the same at every `t`. Must not allocate.
     fn target(&self, _t: f64, _pos: &mut [f64]) -> bool {
         false
     }

@@ -4,9 +4,10 @@
 
 use oaca_control::Oaca;
 use oaca_dynamics::UrdfRobot;
-use oaca_sim::trajectory::{Interpolation, Waypoints};
+use oaca_sim::trajectory::{Interpolation, MotionLimits, Shaped, Waypoints};
 use oaca_sim::{
-    simulate, ComputedTorque, Controller, ErrorLaw, Input, Limits, Output, Plant, SimOptions, Space,
+    simulate, ComputedTorque, Controller, ErrorLaw, Input, Limits, Output, Plant, SimOptions,
+    Space, Trajectory,
 };
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -122,6 +123,54 @@ fn a_run_allocates_the_same_however_long_it_is() {
         let before = allocations();
         let run = simulate(&mut plant, &mut ctl, &reference, &start, &opts).unwrap();
         assert!(run.stop.is_none() && run.record.violations.is_empty());
+        allocations() - before
+    };
+    assert_eq!(count(0.05), count(0.5));
+}
+
+#[test]
+fn a_shaped_reference_samples_without_allocating_and_its_run_allocates_the_same_however_long() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../dynamics/tests/urdf/ur5_robot.urdf"
+    );
+    let ur5 = || UrdfRobot::from_urdf_file(urdf).unwrap();
+    let h = 1e-3;
+    let q = [0.3, -1.2, 1.4, -1.6, -1.5, 0.2];
+    let pos = [0.35, -1.15, 1.38, -1.58, -1.52, 0.25];
+    let points: Vec<f64> = (0..4)
+        .flat_map(|k| if k % 2 == 0 { pos } else { q })
+        .collect();
+    let limits = MotionLimits {
+        velocity: vec![3.15; 6],
+        acceleration: vec![10.0; 6],
+        jerk: vec![100.0; 6],
+    };
+    let reference = Shaped::new(vec![0.0, 0.05, 0.1, 0.15], points, 6, limits).unwrap();
+    let (mut p, mut v, mut a, mut target) = ([0.0; 6], [0.0; 6], [0.0; 6], [0.0; 6]);
+    let before = allocations();
+    for k in 0..400 {
+        let t = k as f64 * 1e-3 - 0.05;
+        reference.sample(t, &mut p, &mut v, &mut a);
+        assert!(reference.target(t, &mut target));
+    }
+    assert_eq!(allocations() - before, 0);
+
+    let law = Oaca::new(30.0, h).unwrap();
+    let mut plant = Plant::new(ur5(), h).unwrap();
+    let start = plant.state(&q, &[0.0; 6]).unwrap();
+    let mut count = |duration: f64| {
+        let mut ctl =
+            ComputedTorque::new("oaca", ur5(), Space::Joint, ErrorLaw::oaca(vec![law; 6]), h)
+                .unwrap();
+        let opts = SimOptions {
+            duration,
+            limits: None,
+        };
+        let before = allocations();
+        let run = simulate(&mut plant, &mut ctl, &reference, &start, &opts).unwrap();
+        assert!(run.stop.is_none());
+        assert!(run.record.target.is_some());
         allocations() - before
     };
     assert_eq!(count(0.05), count(0.5));
