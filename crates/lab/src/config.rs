@@ -237,6 +237,21 @@ pub enum TrajectoryConfig {
         points: Option<Vec<Vec<f64>>>,
         file: Option<PathBuf>,
     },
+    /// The points of `waypoints` with `interpolation = "hold"` (inline or from a file) as
+    /// targets, the reference shaped by Ruckig ([`oaca_sim::trajectory::Shaped`]): before
+    /// the first time the first point holds; from each later point's time the reference
+    /// follows Ruckig's time-optimal, jerk-limited motion from its own position, velocity
+    /// and acceleration there to that point at rest, every axis time-synchronised. The
+    /// limits are per axis, or one value for all. Metrics measure against the raw targets.
+    Ruckig {
+        #[serde(default)]
+        space: Space,
+        points: Option<Vec<Vec<f64>>>,
+        file: Option<PathBuf>,
+        max_velocity: PerAxis,
+        max_acceleration: PerAxis,
+        max_jerk: PerAxis,
+    },
 }
 
 fn default_interpolation() -> Interpolation {
@@ -247,7 +262,47 @@ impl TrajectoryConfig {
     pub fn space(&self) -> Space {
         match self {
             TrajectoryConfig::Circle { .. } => Space::Task,
-            TrajectoryConfig::Waypoints { space, .. } => *space,
+            TrajectoryConfig::Waypoints { space, .. } | TrajectoryConfig::Ruckig { space, .. } => {
+                *space
+            }
+        }
+    }
+
+    /// The CSV file the points come from, if they do.
+    pub fn file(&self) -> Option<&PathBuf> {
+        match self {
+            TrajectoryConfig::Waypoints { file, .. } | TrajectoryConfig::Ruckig { file, .. } => {
+                file.as_ref()
+            }
+            TrajectoryConfig::Circle { .. } => None,
+        }
+    }
+
+    fn file_mut(&mut self) -> Option<&mut PathBuf> {
+        match self {
+            TrajectoryConfig::Waypoints { file, .. } | TrajectoryConfig::Ruckig { file, .. } => {
+                file.as_mut()
+            }
+            TrajectoryConfig::Circle { .. } => None,
+        }
+    }
+}
+
+/// Values per axis, given as a list (`[1.0, 2.0]`) or as one number for every axis
+/// (`2.0`, read as `[2.0]`); [`Experiment::expand`] widens one value to every axis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PerAxis(pub Vec<f64>);
+
+impl<'de> Deserialize<'de> for PerAxis {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        match toml::Value::deserialize(d)? {
+            toml::Value::Float(v) => Ok(Self(vec![v])),
+            toml::Value::Integer(v) => Ok(Self(vec![v as f64])),
+            v @ toml::Value::Array(_) => v
+                .try_into()
+                .map(Self)
+                .map_err(|e: toml::de::Error| D::Error::custom(e.message())),
+            _ => Err(D::Error::custom("expected a number or a list of numbers")),
         }
     }
 }
@@ -301,11 +356,7 @@ impl Experiment {
     pub const PATH_KEYS: [&'static str; 2] = ["robot.urdf", "trajectory.file"];
 
     fn resolved(mut self, base: &Path) -> Result<Self, ConfigError> {
-        let trajectory_file = match &mut self.trajectory {
-            TrajectoryConfig::Waypoints { file, .. } => file.as_mut(),
-            TrajectoryConfig::Circle { .. } => None,
-        };
-        for f in [self.robot.urdf.as_mut(), trajectory_file]
+        for f in [self.robot.urdf.as_mut(), self.trajectory.file_mut()]
             .into_iter()
             .flatten()
         {

@@ -49,9 +49,11 @@ pub const SETTLING_BAND: f64 = 0.02;
 pub const WITHIN: f64 = 1e-3;
 
 impl RunMetrics {
+    /// The errors are measured against the target ([`Record::q_target`],
+    /// [`Record::x_target`]): the raw target of a shaped reference, else the reference.
     pub fn of(record: &Record) -> Self {
-        let joint = axis_metrics(record, &record.q_ref, &record.q, record.dof);
-        let task = axis_metrics(record, &record.x_ref, &record.x, record.task_dim);
+        let joint = axis_metrics(record, record.q_target(), &record.q, record.dof);
+        let task = axis_metrics(record, record.x_target(), &record.x, record.task_dim);
         let n = record.len().max(1) as f64;
         let mut peak_torque = vec![0.0; record.dof];
         let mut rms_torque = vec![0.0; record.dof];

@@ -146,7 +146,8 @@ fn remove_temps(dir: &Path, exclusive: bool) {
 
 /// Column names of a run CSV: `t, q1.., dq1.., q1_ref.., x, y[, z], x_ref.., tau1..,
 /// tau_cmd1.., law1..`: `tau` is the torque applied, `tau_cmd` the controller's command
-/// before the plant clipped it to the torque limits.
+/// before the plant clipped it to the torque limits. A shaped reference (`kind = "ruckig"`)
+/// adds its raw target last, `q1_target.., x_target..`, which the metrics measure against.
 pub fn run_csv_header(record: &Record) -> Vec<String> {
     let task = ["x", "y", "z"];
     let n = record.dof;
@@ -159,13 +160,22 @@ pub fn run_csv_header(record: &Record) -> Vec<String> {
     h.extend((1..=n).map(|i| format!("tau{i}")));
     h.extend((1..=n).map(|i| format!("tau_cmd{i}")));
     h.extend((1..=record.axes()).map(|i| format!("law{i}")));
+    if record.target.is_some() {
+        h.extend((1..=n).map(|i| format!("q{i}_target")));
+        h.extend(
+            task[..record.task_dim]
+                .iter()
+                .map(|s| format!("{s}_target")),
+        );
+    }
     h
 }
 
 /// The run as CSV text. The `law` columns name the law each axis held (`Law::name`).
 pub fn run_csv(record: &Record) -> Vec<u8> {
     // About 24 bytes a value.
-    let width = Record::width(record.dof, record.task_dim, record.axes());
+    let width = Record::width(record.dof, record.task_dim, record.axes())
+        + (record.target.as_ref()).map_or(0, |_| Record::target_width(record.dof, record.task_dim));
     let mut out = Vec::with_capacity(record.len() * 24 * width);
     out.extend_from_slice(run_csv_header(record).join(",").as_bytes());
     out.push(b'\n');
@@ -201,6 +211,13 @@ pub fn run_csv(record: &Record) -> Vec<u8> {
         for law in &record.laws[k * a..(k + 1) * a] {
             out.push(b',');
             out.extend_from_slice(law.name().as_bytes());
+        }
+        if let Some(target) = &record.target {
+            for (values, w) in [(&target.q, n), (&target.x, m)] {
+                for &v in &values[k * w..(k + 1) * w] {
+                    put(&mut out, v);
+                }
+            }
         }
         out.push(b'\n');
     }

@@ -87,12 +87,19 @@ pub fn integration_error(
     Ok(worst)
 }
 
-/// For a task-space run of the two-link arm, the joint reference by inverse kinematics.
+/// For a task-space run of the two-link arm, the joint reference (and the target of a
+/// shaped one) by inverse kinematics.
 fn fill_joint_reference(record: &mut Record, arm: &TwoLinkArm) {
-    for k in 0..record.len() {
-        let (x, y) = (record.x_ref[2 * k], record.x_ref[2 * k + 1]);
-        let q = arm.inverse_kinematics(x, y, ELBOW).unwrap_or([f64::NAN; 2]);
-        record.q_ref[2 * k..2 * k + 2].copy_from_slice(&q);
+    let fill = |q_of: &mut [f64], x_of: &[f64]| {
+        for k in 0..x_of.len() / 2 {
+            let (x, y) = (x_of[2 * k], x_of[2 * k + 1]);
+            let q = arm.inverse_kinematics(x, y, ELBOW).unwrap_or([f64::NAN; 2]);
+            q_of[2 * k..2 * k + 2].copy_from_slice(&q);
+        }
+    };
+    fill(&mut record.q_ref, &record.x_ref);
+    if let Some(target) = &mut record.target {
+        fill(&mut target.q, &target.x);
     }
 }
 

@@ -3,12 +3,15 @@
 //! The runner receives only values that are already valid.
 
 use crate::config::{
-    finite, positive, ConfigError, ControllerKind, Experiment, LimitSource, TrajectoryConfig,
+    finite, positive, ConfigError, ControllerKind, Experiment, LimitSource, PerAxis,
+    TrajectoryConfig,
 };
 use crate::robot::{Arm, Arms};
 use oaca_control::Oaca;
 use oaca_robot::{Elbow, Robot, TwoLinkArm};
-use oaca_sim::trajectory::{Ellipse, TrajectoryError, TwoLinkJointPath, Waypoints};
+use oaca_sim::trajectory::{
+    Ellipse, MotionLimits, Shaped, TrajectoryError, TwoLinkJointPath, Waypoints,
+};
 use oaca_sim::{
     ComputedTorque, Controller, ErrorLaw, IndependentJoint, Limits, Plant, Posture, Record,
     SimOptions, Space, State, Trajectory,
@@ -234,58 +237,34 @@ fn reference(
             points,
             file,
         } => {
-            let dim = match space {
-                Space::Joint => model.dof(),
-                Space::Task => model.task_dim(),
-            };
-            let rows = match (points, file) {
-                (Some(_), Some(_)) => {
-                    return Err(ConfigError::new(
-                        "trajectory",
-                        "give either points or file, not both",
-                    ))
-                }
-                (None, None) => {
-                    return Err(ConfigError::new(
-                        "trajectory",
-                        "waypoints need points or a file",
-                    ))
-                }
-                (None, Some(f)) => read_waypoints(f, dim)?,
-                (Some(p), None) => {
-                    if p.is_empty() {
-                        return Err(ConfigError::new(
-                            "trajectory.points",
-                            "needs at least one point",
-                        ));
-                    }
-                    if let Some(i) = p.iter().position(|row| row.len() != dim + 1) {
-                        return Err(ConfigError::new(
-                            format!("trajectory.points[{i}]"),
-                            format!("needs [t, {dim} values], got {} values", p[i].len()),
-                        ));
-                    }
-                    p.clone()
-                }
-            };
-            let times = rows.iter().map(|r| r[0]).collect();
-            let values = rows.iter().flat_map(|r| r[1..].iter().copied()).collect();
-            let w = Waypoints::new(times, values, dim, *interpolation).map_err(|e| {
-                // A point's problem names the point, in the file or the list.
-                let point = match e {
-                    TrajectoryError::NonFiniteTime { point }
-                    | TrajectoryError::NonFiniteValue { point }
-                    | TrajectoryError::NotIncreasing { point, .. } => Some(point - 1),
-                    _ => None,
-                };
-                let field = match (file, point) {
-                    (Some(_), _) => "trajectory.file".to_string(),
-                    (None, Some(i)) => format!("trajectory.points[{i}]"),
-                    (None, None) => "trajectory.points".to_string(),
-                };
-                ConfigError::new(field, e.to_string())
-            })?;
+            let dim = space_dim(*space, model);
+            let (times, values) = waypoint_rows(points.as_deref(), file.as_deref(), dim)?;
+            let w = Waypoints::new(times, values, dim, *interpolation)
+                .map_err(|e| trajectory_error(file.as_deref(), e))?;
             (Box::new(w), *space)
+        }
+        TrajectoryConfig::Ruckig {
+            space,
+            points,
+            file,
+            max_velocity,
+            max_acceleration,
+            max_jerk,
+        } => {
+            let dim = space_dim(*space, model);
+            let (times, values) = waypoint_rows(points.as_deref(), file.as_deref(), dim)?;
+            let per_axis = |name: &str, v: &PerAxis| {
+                per_axis(&format!("trajectory.{name}"), &v.0, dim, true)
+                    .map(|()| Experiment::expand(&v.0, dim))
+            };
+            let limits = MotionLimits {
+                velocity: per_axis("max_velocity", max_velocity)?,
+                acceleration: per_axis("max_acceleration", max_acceleration)?,
+                jerk: per_axis("max_jerk", max_jerk)?,
+            };
+            let shaped = Shaped::new(times, values, dim, limits)
+                .map_err(|e| trajectory_error(file.as_deref(), e))?;
+            (Box::new(shaped), *space)
         }
     };
     match (space, traj_space, arm.two_link()) {
@@ -300,6 +279,86 @@ fn reference(
         )),
         _ => Ok(traj),
     }
+}
+
+/// The axes of a reference in `space`.
+fn space_dim(space: Space, model: &dyn Robot) -> usize {
+    match space {
+        Space::Joint => model.dof(),
+        Space::Task => model.task_dim(),
+    }
+}
+
+/// The times and the points (row after row) of a waypoint list: inline `points` rows of
+/// `[t, dim values]` or a CSV `file`, exactly one of them.
+fn waypoint_rows(
+    points: Option<&[Vec<f64>]>,
+    file: Option<&Path>,
+    dim: usize,
+) -> Result<(Vec<f64>, Vec<f64>), ConfigError> {
+    let rows = match (points, file) {
+        (Some(_), Some(_)) => {
+            return Err(ConfigError::new(
+                "trajectory",
+                "give either points or file, not both",
+            ))
+        }
+        (None, None) => {
+            return Err(ConfigError::new(
+                "trajectory",
+                "waypoints need points or a file",
+            ))
+        }
+        (None, Some(f)) => read_waypoints(f, dim)?,
+        (Some(p), None) => {
+            if p.is_empty() {
+                return Err(ConfigError::new(
+                    "trajectory.points",
+                    "needs at least one point",
+                ));
+            }
+            if let Some(i) = p.iter().position(|row| row.len() != dim + 1) {
+                return Err(ConfigError::new(
+                    format!("trajectory.points[{i}]"),
+                    format!("needs [t, {dim} values], got {} values", p[i].len()),
+                ));
+            }
+            p.to_vec()
+        }
+    };
+    let times = rows.iter().map(|r| r[0]).collect();
+    let values = rows.iter().flat_map(|r| r[1..].iter().copied()).collect();
+    Ok((times, values))
+}
+
+/// A waypoint trajectory that cannot be built, as a config error: a point's problem names
+/// the point, in the file or the list; a limit's names the limit.
+fn trajectory_error(file: Option<&Path>, e: TrajectoryError) -> ConfigError {
+    match e {
+        TrajectoryError::Limit { what, axis, value } => {
+            return ConfigError::new(
+                format!("trajectory.{what}[{axis}]"),
+                format!("must be finite and positive, got {value}"),
+            )
+        }
+        TrajectoryError::LimitLength { what, .. } => {
+            return ConfigError::new(format!("trajectory.{what}"), e.to_string())
+        }
+        _ => {}
+    }
+    let point = match e {
+        TrajectoryError::NonFiniteTime { point }
+        | TrajectoryError::NonFiniteValue { point }
+        | TrajectoryError::NotIncreasing { point, .. }
+        | TrajectoryError::Ruckig { point, .. } => Some(point - 1),
+        _ => None,
+    };
+    let field = match (file, point) {
+        (Some(_), _) => "trajectory.file".to_string(),
+        (None, Some(i)) => format!("trajectory.points[{i}]"),
+        (None, None) => "trajectory.points".to_string(),
+    };
+    ConfigError::new(field, e.to_string())
 }
 
 /// Reads `t, v1, v2, ...` rows after a header line.

@@ -64,7 +64,8 @@ struct Motion {
 /// velocity and acceleration, so it stays continuous in all three even when the motion
 /// before has not arrived) to point `k` at rest, every axis time-synchronised (Ruckig's
 /// default) and within the [`MotionLimits`]. Once a motion has arrived, the point holds
-/// exactly, at rest.
+/// exactly, at rest (Ruckig's own final state is within 1e-8 of it, so this moves the
+/// reference by at most that).
 ///
 /// Every motion is computed by [`Shaped::new`]; [`Trajectory::sample`] only evaluates
 /// them and does not allocate. [`Trajectory::target`] is the held point (the raw target)

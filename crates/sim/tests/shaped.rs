@@ -126,10 +126,12 @@ fn check(times: &[f64], points: &[f64], limits: &MotionLimits) {
         assert_eq!(p, point(last), "t = {t}");
         assert!(v.iter().chain(&a).all(|&x| x == 0.0), "t = {t}");
     }
-    // Just before: nearly there.
-    let (p, _, _) = sample(&s, end - 1e-7);
+    // Just before: there within Ruckig's precision of the final state (1e-8), which is as
+    // far as holding the point exactly moves the reference.
+    let (p, v, _) = sample(&s, end - 1e-7);
     for i in 0..dim {
-        assert!((p[i] - point(last)[i]).abs() < 1e-9, "axis {i}: {p:?}");
+        assert!((p[i] - point(last)[i]).abs() < 1e-8, "axis {i}: {p:?}");
+        assert!(v[i].abs() < 1e-8, "axis {i}: {v:?}");
     }
 }
 

@@ -19,7 +19,6 @@
 use crate::plan::Plan;
 use crate::table::{csv_rows, parquet, read_rows, Layout};
 use crate::SweepError;
-use oaca_lab::config::TrajectoryConfig;
 use oaca_lab::output::{run_csv, write_atomic, write_atomic_unsynced, Summary};
 use oaca_lab::robot::Arms;
 use oaca_lab::setup::Setup;
@@ -357,7 +356,7 @@ fn validate(plan: &Plan, arms: &Arms) -> Result<BTreeMap<String, String>, SweepE
             });
             match checked {
                 Ok(exp) => {
-                    if let TrajectoryConfig::Waypoints { file: Some(f), .. } = &exp.trajectory {
+                    if let Some(f) = exp.trajectory.file() {
                         found.files.insert(f.clone());
                     }
                     found.files.extend(exp.robot.urdf);
