@@ -236,6 +236,9 @@ pub enum TrajectoryConfig {
         interpolation: Interpolation,
         points: Option<Vec<Vec<f64>>>,
         file: Option<PathBuf>,
+        /// Every point's offset from the first point, times this: the jumps' size.
+        #[serde(default = "one")]
+        scale: f64,
     },
     /// The points of `waypoints` with `interpolation = "hold"` (inline or from a file) as
     /// targets, the reference shaped by Ruckig ([`oaca_sim::trajectory::Shaped`]): before
@@ -248,10 +251,17 @@ pub enum TrajectoryConfig {
         space: Space,
         points: Option<Vec<Vec<f64>>>,
         file: Option<PathBuf>,
+        /// As for `waypoints`.
+        #[serde(default = "one")]
+        scale: f64,
         max_velocity: PerAxis,
         max_acceleration: PerAxis,
         max_jerk: PerAxis,
     },
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 fn default_interpolation() -> Interpolation {

@@ -236,9 +236,10 @@ fn reference(
             interpolation,
             points,
             file,
+            scale,
         } => {
             let dim = space_dim(*space, model);
-            let (times, values) = waypoint_rows(points.as_deref(), file.as_deref(), dim)?;
+            let (times, values) = waypoint_rows(points.as_deref(), file.as_deref(), dim, *scale)?;
             let w = Waypoints::new(times, values, dim, *interpolation)
                 .map_err(|e| trajectory_error(file.as_deref(), e))?;
             (Box::new(w), *space)
@@ -247,12 +248,13 @@ fn reference(
             space,
             points,
             file,
+            scale,
             max_velocity,
             max_acceleration,
             max_jerk,
         } => {
             let dim = space_dim(*space, model);
-            let (times, values) = waypoint_rows(points.as_deref(), file.as_deref(), dim)?;
+            let (times, values) = waypoint_rows(points.as_deref(), file.as_deref(), dim, *scale)?;
             let per_axis = |name: &str, v: &PerAxis| {
                 per_axis(&format!("trajectory.{name}"), &v.0, dim, true)
                     .map(|()| Experiment::expand(&v.0, dim))
@@ -290,12 +292,15 @@ fn space_dim(space: Space, model: &dyn Robot) -> usize {
 }
 
 /// The times and the points (row after row) of a waypoint list: inline `points` rows of
-/// `[t, dim values]` or a CSV `file`, exactly one of them.
+/// `[t, dim values]` or a CSV `file`, exactly one of them; each point's offset from the
+/// first `scale`d.
 fn waypoint_rows(
     points: Option<&[Vec<f64>]>,
     file: Option<&Path>,
     dim: usize,
+    scale: f64,
 ) -> Result<(Vec<f64>, Vec<f64>), ConfigError> {
+    finite("trajectory.scale", scale)?;
     let rows = match (points, file) {
         (Some(_), Some(_)) => {
             return Err(ConfigError::new(
@@ -327,7 +332,19 @@ fn waypoint_rows(
         }
     };
     let times = rows.iter().map(|r| r[0]).collect();
-    let values = rows.iter().flat_map(|r| r[1..].iter().copied()).collect();
+    let first = rows[0][1..].to_vec();
+    // Unscaled points are kept as written, to the bit.
+    let scaled = |(v, f): (&f64, &f64)| {
+        if scale == 1.0 {
+            *v
+        } else {
+            f + scale * (v - f)
+        }
+    };
+    let values = rows
+        .iter()
+        .flat_map(|r| r[1..].iter().zip(&first).map(scaled))
+        .collect();
     Ok((times, values))
 }
 

@@ -95,6 +95,7 @@ pub fn experiment(robot: &RobotConfig, limits: bool) -> Result<Experiment, Confi
             interpolation: Interpolation::Hold,
             points: Some(vec![point]),
             file: None,
+            scale: 1.0,
         },
         initial: InitialConfig {
             q: Some(q0),

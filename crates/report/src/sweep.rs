@@ -262,6 +262,8 @@ impl Data {
             "worst peak command (run)",
             "median MAE",
             "worst MAE (run)",
+            "median time to 1e-3 rad",
+            "runs never within",
         ];
         let mut rows = Vec::new();
         for (part, part_rows) in self.parts() {
@@ -291,12 +293,17 @@ impl Data {
                     worst("peak_command"),
                     f(Stat::Median.of(&mut mae)),
                     worst("mae_joint"),
+                    f(self.stat(&g, "time_within_joint", Stat::Median)),
+                    share(
+                        count(&|r| self.metric(r, "time_within_joint").is_nan()),
+                        g.len(),
+                    ),
                 ]);
             }
         }
         d.table(&header, rows);
         d.p(format!(
-            "A run overshoots here when some joint passes its target by more than {} rad. Violations are samples beyond a position or velocity limit, as the plant saw them.",
+            "A run overshoots here when some joint passes its target by more than {} rad. Violations are samples beyond a position or velocity limit, as the plant saw them. The time to 1e-3 rad is the longest any stretch of the reference took to bring every joint within 1e-3 rad of its target for good; a run that ends outside is never within.",
             f(OVERSHOOT_COUNTED)
         ));
     }
