@@ -259,3 +259,150 @@ fn paths_in_values_are_relative_to_the_sweep_file_wherever_it_is_run_from() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
 }
+
+/// Two parts (the two-link arm with and without a payload), OACA and PD in pairs: the
+/// report's tables agree with results.csv, its page is self-contained, and every run's
+/// printed config reruns to the same metrics.
+#[test]
+fn the_report_agrees_with_the_results_and_any_run_reruns_from_its_config() {
+    let dir = fixture();
+    let d = dir.path();
+    std::fs::write(
+        d.join("parts.toml"),
+        r#"
+name = "parts"
+[[axis]]
+key = "controller.kind"
+values = ["oaca", "pd"]
+[[axis]]
+key = "controller.alpha"
+values = [20.0, 80.0]
+[[part]]
+name = "light"
+base = "base.toml"
+[part.random]
+samples = 3
+seed = 1
+common = true
+[[part.random.axis]]
+key = "initial.error"
+uniform = [-0.5, 0.5]
+length = 2
+[[part]]
+name = "heavy"
+base = "base.toml"
+[[part.axis]]
+key = "plant.payload"
+values = [5.0]
+[[figure]]
+kind = "heatmap"
+x = "controller.alpha"
+y = "controller.kind"
+metric = "mae_joint"
+[[figure]]
+kind = "lines"
+x = "controller.alpha"
+metric = "overshoot_joint"
+"#,
+    )
+    .unwrap();
+    let out = oaca(d, &["sweep", "run", "parts.toml", "--out", "r", "--report"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r = d.join("r");
+    for f in ["report.md", "report.html", "report-1.png", "report-2.svg"] {
+        assert!(r.join(f).exists(), "{f}");
+    }
+    assert!(
+        !r.join("report-3.png").exists(),
+        "two figures asked for, two drawn"
+    );
+    let md = std::fs::read_to_string(r.join("report.md")).unwrap();
+    let html = std::fs::read_to_string(r.join("report.html")).unwrap();
+    assert!(!html.contains("src=\"report-"), "figures are embedded");
+    assert_eq!(html.matches("data:image/png;base64,").count(), 2);
+    // The worst overshoot of each part and controller, found independently in results.csv.
+    let csv = std::fs::read_to_string(r.join("results.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert_eq!(rows.len(), 2 * 2 * 3 + 2 * 2);
+    for part in ["light", "heavy"] {
+        for kind in ["oaca", "pd"] {
+            let worst = rows
+                .iter()
+                .filter(|row| row[col("part")] == part && row[col("controller.kind")] == kind)
+                .map(|row| {
+                    let ov = |j: &str| {
+                        row[col(&format!("overshoot_joint_{j}"))]
+                            .parse::<f64>()
+                            .unwrap()
+                    };
+                    (ov("1").max(ov("2")), row[0].clone())
+                })
+                .max_by(|a, b| a.0.total_cmp(&b.0))
+                .unwrap();
+            let line = md
+                .lines()
+                .find(|l| l.starts_with(&format!("| {part} | {kind} |")))
+                .unwrap();
+            let cell = line.split(" | ").nth(4).unwrap();
+            assert!(
+                cell.ends_with(&format!("({})", worst.1)),
+                "{line}: worst run {}",
+                worst.1
+            );
+            assert_eq!(
+                cell.split(' ').next().unwrap(),
+                oaca_report::report::number(worst.0),
+                "{line}"
+            );
+        }
+    }
+    // Each part pairs OACA with PD on every run but the controller.
+    assert!(md.contains("| light | pd | overshoot | 6 |"), "{md}");
+    assert!(md.contains("| heavy | pd | overshoot | 2 |"), "{md}");
+    // A run's config, printed and run elsewhere, gives its row's metrics to the bit.
+    let run = 7;
+    let out = oaca(
+        d,
+        &["sweep", "config", "parts.toml", "--run", &run.to_string()],
+    );
+    assert!(out.status.success());
+    let elsewhere = tempfile::tempdir().unwrap();
+    std::fs::write(elsewhere.path().join("run.toml"), &out.stdout).unwrap();
+    let done = oaca(elsewhere.path(), &["run", "run.toml", "--out", "o"]);
+    assert!(
+        done.status.success(),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
+    // Read as text: serde_json's default float parsing may miss the last bit.
+    let summary = std::fs::read_to_string(elsewhere.path().join("o/summary.json")).unwrap();
+    let list = summary.split("\"mae_joint\": [").nth(1).unwrap();
+    let mae: Vec<f64> = list[..list.find(']').unwrap()]
+        .split(',')
+        .map(|x| x.trim().parse().unwrap())
+        .collect();
+    let row = &rows[run];
+    assert_eq!(mae.len(), 2);
+    for (j, v) in mae.iter().enumerate() {
+        let cell: f64 = row[col(&format!("mae_joint_{}", j + 1))].parse().unwrap();
+        assert_eq!(cell, *v, "joint {}", j + 1);
+    }
+    // Not a finished sweep, and a run that is not there: errors, no panic.
+    for args in [
+        vec!["sweep", "report", "."],
+        vec!["sweep", "config", "parts.toml", "--run", "16"],
+    ] {
+        let out = oaca(d, &args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).starts_with("error: "));
+    }
+}

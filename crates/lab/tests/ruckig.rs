@@ -269,3 +269,38 @@ fn a_hold_run_keeps_no_target_and_its_csv_no_target_columns() {
         .iter()
         .any(|c| c.contains("target")));
 }
+
+/// `scale` multiplies each point's offset from the first, for held steps and shaped ones
+/// alike; 1 keeps the points to the bit, and a scale that is not finite names its field.
+#[test]
+fn scale_sizes_the_jumps_from_the_first_point() {
+    let points = "[[0.0, 0.1, 0.9], [0.1, 1.0, 0.7]]";
+    let hold = config(points, "interpolation = \"hold\"")
+        .replace("kind = \"ruckig\"", "kind = \"waypoints\"")
+        .replace("duration = 2.0", "duration = 0.2");
+    let target = |text: &str, t: f64| {
+        let out = setup(text).unwrap().run().unwrap();
+        let k = out.record.t.iter().position(|&s| s >= t).unwrap();
+        [
+            out.record.q_target()[2 * k],
+            out.record.q_target()[2 * k + 1],
+        ]
+    };
+    assert_eq!(target(&hold, 0.15), [1.0, 0.7]);
+    let double = hold.replace("interpolation", "scale = 2.0\ninterpolation");
+    let [a, b] = target(&double, 0.15);
+    assert!(
+        (a - 1.9).abs() < 1e-15 && (b - 0.5).abs() < 1e-15,
+        "{a} {b}"
+    );
+    let shaped = config(points, &format!("{LIMITS}\nscale = 0.5"));
+    let [a, b] = target(&shaped, 1.5);
+    assert!(
+        (a - 0.55).abs() < 1e-15 && (b - 0.8).abs() < 1e-15,
+        "{a} {b}"
+    );
+    for bad in ["nan", "inf"] {
+        let text = hold.replace("interpolation", &format!("scale = {bad}\ninterpolation"));
+        assert_eq!(setup(&text).err().unwrap().0, "trajectory.scale");
+    }
+}

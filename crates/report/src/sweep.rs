@@ -653,7 +653,10 @@ impl Data {
                         continue;
                     }
                     let (xs, ys) = (self.levels(&rows, x), self.levels(&rows, y));
-                    for (group, g) in self.groups(&rows, by) {
+                    let groups = self.groups(&rows, by);
+                    // A row of panels per part.
+                    fig.columns = groups.len().clamp(1, 4);
+                    for (group, g) in groups {
                         let mut values = Vec::with_capacity(xs.len() * ys.len());
                         for ly in &ys {
                             let in_y = self.level_rows(&g, y, ly);
@@ -714,7 +717,8 @@ impl Level {
     fn label(&self) -> String {
         match self {
             Level::Text(t) => t.clone(),
-            Level::Value(v) => f(*v),
+            // Shortest round trip: a swept value as written.
+            Level::Value(v) => format!("{v}"),
             Level::Bin(a, b, _) => format!("{}–{}", f(*a), f(*b)),
         }
     }
