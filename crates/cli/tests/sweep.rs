@@ -406,3 +406,74 @@ metric = "overshoot_joint"
         assert!(String::from_utf8_lossy(&out.stderr).starts_with("error: "));
     }
 }
+
+/// What the review found: runs that differ in a random draw are not pairs; a figure's metric
+/// must exist for the sweep's robots; a table value's path is the sweep file's; a report
+/// refuses results that are not the sweep's.
+#[test]
+fn reports_pair_only_like_runs_and_refuse_what_is_not_the_sweep() {
+    let dir = fixture();
+    let d = dir.path();
+    let sweep = |extra: &str| {
+        format!(
+            "name = \"r\"\nbase = \"base.toml\"\n[[axis]]\nkey = \"controller.kind\"\nvalues = [\"oaca\", \"pd\"]\n[random]\nsamples = 1\nseed = 1\n[[random.axis]]\nkey = \"plant.mass_scale\"\nuniform = [0.5, 1.5]\n{extra}"
+        )
+    };
+    std::fs::write(d.join("own.toml"), sweep("")).unwrap();
+    let out = oaca(d, &["sweep", "run", "own.toml", "--out", "own", "--report"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let md = std::fs::read_to_string(d.join("own/report.md")).unwrap();
+    assert!(
+        !md.contains("run for run"),
+        "runs with their own draws are no pairs"
+    );
+    let common = sweep("").replace("seed = 1\n", "seed = 1\ncommon = true\n");
+    std::fs::write(d.join("common.toml"), common).unwrap();
+    let out = oaca(
+        d,
+        &["sweep", "run", "common.toml", "--out", "common", "--report"],
+    );
+    assert!(out.status.success());
+    let md = std::fs::read_to_string(d.join("common/report.md")).unwrap();
+    assert!(md.contains("| pd | overshoot | 1 |"), "{md}");
+    // The two-link arm has no third joint.
+    let third = sweep("[[figure]]\nkind = \"distribution\"\nmetric = \"overshoot_joint_3\"\n");
+    std::fs::write(d.join("third.toml"), third).unwrap();
+    let out = oaca(d, &["sweep", "run", "third.toml", "--out", "third"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("figure[0].metric"), "{err}");
+    assert!(!d.join("third").exists(), "nothing is written");
+    // A table's path, relative to the sweep file in another directory than the base.
+    std::fs::create_dir(d.join("sub")).unwrap();
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("../dynamics/tests/urdf/ur5_robot.urdf");
+    std::fs::copy(urdf, d.join("sub/arm.urdf")).unwrap();
+    std::fs::write(
+        d.join("sub/ur5.toml"),
+        "name = \"u\"\nbase = \"../ur5_base.toml\"\n[[axis]]\nkey = \"robot\"\nvalues = [{ urdf = \"arm.urdf\" }]\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("ur5_base.toml"),
+        "name = \"b\"\nduration = 0.01\n[robot]\nurdf = \"sub/arm.urdf\"\n[controller]\nkind = \"pd\"\nalpha = 20.0\n[trajectory]\nkind = \"waypoints\"\ninterpolation = \"hold\"\npoints = [[0.0, 0.0, -1.2, 1.6, -1.97, -1.57, 0.0]]\n",
+    )
+    .unwrap();
+    let out = oaca(d, &["sweep", "run", "sub/ur5.toml", "--out", "u"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Results cut short, or edited, are not the sweep's.
+    let csv = d.join("common/results.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let cut: Vec<&str> = text.lines().take(2).collect();
+    std::fs::write(&csv, cut.join("\n") + "\n").unwrap();
+    let out = oaca(d, &["sweep", "report", "common"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("has 1 rows, not the 2 runs"));
+}

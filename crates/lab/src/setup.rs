@@ -54,7 +54,7 @@ impl Setup {
         check_sizes(exp, model.dof(), model.task_dim())?;
         let space = exp.controller.space;
         let limits = arm.limits(&exp.limits)?;
-        let reference = reference(exp, &arm, model.as_ref())?;
+        let reference = reference(exp, &arm, model.as_ref(), &limits)?;
         let (q0, dq0) = initial_state(exp, &arm, reference.as_ref())?;
         check_start(&limits, &q0, &dq0, model.joint_names())?;
         let controller = controller(exp, model, reference.as_ref(), &q0, &limits)?;
@@ -191,6 +191,7 @@ fn reference(
     exp: &Experiment,
     arm: &Arm,
     model: &dyn Robot,
+    joint_limits: &Limits,
 ) -> Result<Box<dyn Trajectory>, ConfigError> {
     let space = exp.controller.space;
     let (traj, traj_space): (Box<dyn Trajectory>, Space) = match &exp.trajectory {
@@ -264,6 +265,26 @@ fn reference(
                 acceleration: per_axis("max_acceleration", max_acceleration)?,
                 jerk: per_axis("max_jerk", max_jerk)?,
             };
+            if *space == Space::Joint {
+                // The run clamps a joint reference to the position limits: a shaped one
+                // clamped would break the shaper's own limits, so its targets stay inside.
+                for (k, row) in values.chunks(dim).enumerate() {
+                    for (j, &v) in row.iter().enumerate() {
+                        let (lo, hi) = (joint_limits.lower[j], joint_limits.upper[j]);
+                        if !(lo..=hi).contains(&v) {
+                            let field = match file {
+                                Some(_) => "trajectory.file".to_string(),
+                                None => format!("trajectory.points[{k}]"),
+                            };
+                            return Err(ConfigError::new(field, format!(
+                                "point {} has joint {} at {v}, beyond its position limits [{lo}, {hi}]: a shaped reference must stay inside them",
+                                k + 1,
+                                model.joint_names()[j]
+                            )));
+                        }
+                    }
+                }
+            }
             let shaped = Shaped::new(times, values, dim, limits)
                 .map_err(|e| trajectory_error(file.as_deref(), e))?;
             (Box::new(shaped), *space)
@@ -325,7 +346,7 @@ fn waypoint_rows(
             if let Some(i) = p.iter().position(|row| row.len() != dim + 1) {
                 return Err(ConfigError::new(
                     format!("trajectory.points[{i}]"),
-                    format!("needs [t, {dim} values], got {} values", p[i].len()),
+                    format!("needs [t, {dim} values], got {} numbers", p[i].len()),
                 ));
             }
             p.to_vec()

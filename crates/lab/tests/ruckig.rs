@@ -304,3 +304,19 @@ fn scale_sizes_the_jumps_from_the_first_point() {
         assert_eq!(setup(&text).err().unwrap().0, "trajectory.scale");
     }
 }
+
+/// A shaped target beyond a position limit is refused: the run's clamp would break the
+/// shaper's limits.
+#[test]
+fn a_shaped_target_beyond_a_position_limit_is_refused() {
+    let limits = format!("{LIMITS}\n[limits]\nposition = [[-1.0, 1.0], [-1.0, 2.0]]");
+    let inside = config("[[0.0, 0.1, 0.9], [0.1, 0.9, 0.7]]", &limits);
+    assert!(setup(&inside).is_ok());
+    let beyond = config("[[0.0, 0.1, 0.9], [0.1, 1.2, 0.7]]", &limits);
+    let (field, message) = setup(&beyond).err().unwrap();
+    assert_eq!(field, "trajectory.points[1]");
+    assert!(
+        message.contains("beyond its position limits [-1, 1]"),
+        "{message}"
+    );
+}

@@ -291,11 +291,14 @@ impl Data {
                     worst("growth_joint"),
                     share(violating, g.len()),
                     worst("peak_command"),
-                    f(Stat::Median.of(&mut mae)),
+                    or_dash(Stat::Median.of(&mut mae)),
                     worst("mae_joint"),
-                    f(self.stat(&g, "time_within_joint", Stat::Median)),
+                    or_dash(self.stat(&g, "time_within_joint", Stat::Median)),
                     share(
-                        count(&|r| self.metric(r, "time_within_joint").is_nan()),
+                        count(&|r| {
+                            self.metric(r, "time_within_joint").is_nan()
+                                && self.metric(r, "mae_joint").is_finite()
+                        }),
                         g.len(),
                     ),
                 ]);
@@ -324,8 +327,15 @@ impl Data {
         let mut rows = Vec::new();
         for (part, part_rows) in self.parts() {
             // Runs by everything else they set, but the keys that move with the
-            // controller (such as OACA's margin).
-            let along = self.determined_by(&part_rows, by);
+            // controller on its axis (such as OACA's margin).
+            let along: Vec<String> = self
+                .results
+                .layout
+                .together
+                .iter()
+                .find(|group| group.iter().any(|k| k == by))
+                .cloned()
+                .unwrap_or_else(|| vec![by.to_string()]);
             let mut sets: HashMap<String, Vec<usize>> = HashMap::new();
             for &r in &part_rows {
                 let set: Vec<String> = self
@@ -356,13 +366,14 @@ impl Data {
                     continue;
                 }
                 for (metric, label) in metrics {
-                    let (mut wins, mut losses, mut ratios) = (0, 0, Vec::new());
+                    let (mut wins, mut losses, mut n, mut ratios) = (0, 0, 0, Vec::new());
                     let mut worst_loss: Option<(f64, usize, usize)> = None;
                     for &(o, p) in &pairs {
                         let (a, b) = (self.metric(o, metric), self.metric(p, metric));
                         if !(a.is_finite() && b.is_finite()) {
                             continue;
                         }
+                        n += 1;
                         let tie = TIE.0 + TIE.1 * a.abs().max(b.abs());
                         if a < b - tie {
                             wins += 1;
@@ -376,7 +387,9 @@ impl Data {
                             ratios.push(a / b);
                         }
                     }
-                    let n = pairs.len();
+                    if n == 0 {
+                        continue;
+                    }
                     rows.push(vec![
                         part.clone(),
                         other.clone(),
@@ -385,7 +398,7 @@ impl Data {
                         share(wins, n),
                         share(n - wins - losses, n),
                         share(losses, n),
-                        f(Stat::Median.of(&mut ratios)),
+                        or_dash(Stat::Median.of(&mut ratios)),
                         worst_loss.map_or("–".into(), |(w, o, p)| {
                             format!("{} ({} vs {})", f(w), self.run(o), self.run(p))
                         }),
@@ -416,23 +429,6 @@ impl Data {
             ],
             rows,
         );
-    }
-
-    /// The keys whose value over `rows` follows from `by`'s (`by` too).
-    fn determined_by(&self, rows: &[usize], by: &str) -> Vec<String> {
-        self.results
-            .layout
-            .keys
-            .iter()
-            .filter(|k| {
-                let mut seen: HashMap<String, String> = HashMap::new();
-                rows.iter().all(|&r| {
-                    let v = self.key(r, k);
-                    seen.entry(self.key(r, by)).or_insert_with(|| v.clone()) == &v
-                })
-            })
-            .cloned()
-            .collect()
     }
 
     fn worst_cases(&self, d: &mut Document) {
@@ -730,6 +726,14 @@ impl Level {
             Level::Value(v) => Some(*v),
             Level::Bin(a, b, _) => Some(0.5 * (a + b)),
         }
+    }
+}
+
+/// A number, or a dash for none.
+fn or_dash(v: f64) -> String {
+    match v.is_finite() {
+        true => f(v),
+        false => "–".into(),
     }
 }
 

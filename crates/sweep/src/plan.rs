@@ -157,6 +157,8 @@ pub enum KeyShape {
 #[derive(Clone, Debug)]
 pub struct Plan {
     pub file: SweepFile,
+    /// The sweep file's path, as given.
+    pub path: PathBuf,
     /// SHA-256 of the sweep file's bytes, and of its base configs' (one base, or the hash
     /// of the parts' hashes in order).
     pub sweep_hash: String,
@@ -227,7 +229,10 @@ impl Plan {
                 hash: sha256_hex(base_text.as_bytes()),
             });
         }
-        Self::new(file, text, bases, sweep_dir).map_err(|e| SweepError::config(path, e))
+        let mut plan =
+            Self::new(file, text, bases, sweep_dir).map_err(|e| SweepError::config(path, e))?;
+        plan.path = path.to_path_buf();
+        Ok(plan)
     }
 
     fn new(
@@ -267,6 +272,7 @@ impl Plan {
         };
         let plan = Self {
             file,
+            path: PathBuf::new(),
             sweep_hash: sha256_hex(text.as_bytes()),
             base_hash,
             text,
@@ -327,6 +333,26 @@ impl Plan {
             .collect()
     }
 
+    /// The keys that one grid axis sets together (`keys = [...]`), axis by axis.
+    pub fn together(&self) -> Vec<Vec<String>> {
+        let mut groups: Vec<Vec<String>> = Vec::new();
+        for part in &self.parts {
+            let mut at = usize::from(part.name.is_some());
+            for points in &part.grid {
+                let n = points[0].len();
+                let group: Vec<String> = part.columns[at..at + n]
+                    .iter()
+                    .map(|&c| self.keys[c].clone())
+                    .collect();
+                at += n;
+                if n > 1 && !groups.contains(&group) {
+                    groups.push(group);
+                }
+            }
+        }
+        groups
+    }
+
     /// Run `run`'s experiment: its base config with the swept keys set. Paths among the
     /// values are relative to the sweep file, the base's to the base.
     pub fn experiment(&self, run: u64) -> Result<Experiment, SweepError> {
@@ -362,9 +388,22 @@ impl Plan {
             if part.name.is_some() && at == 0 {
                 continue;
             }
-            if Experiment::PATH_KEYS.contains(&key.as_str()) {
-                if let toml::Value::String(s) = &value {
-                    value = toml::Value::String(self.sweep_dir.join(s).display().to_string());
+            // A path among the values, set directly or inside a table, is the sweep file's.
+            for path_key in Experiment::PATH_KEYS {
+                let rest = match path_key.strip_prefix(key.as_str()) {
+                    Some("") => None,
+                    Some(rest) => match rest.strip_prefix('.') {
+                        Some(rest) => Some(rest),
+                        None => continue,
+                    },
+                    None => continue,
+                };
+                let slot = match rest {
+                    None => Some(&mut value),
+                    Some(rest) => value.as_table_mut().and_then(|t| lookup_mut(t, rest)),
+                };
+                if let Some(toml::Value::String(s)) = slot {
+                    *s = self.sweep_dir.join(&*s).display().to_string();
                 }
             }
             set(&mut table, key, value).map_err(fail)?;
@@ -777,6 +816,16 @@ fn lookup<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
     t.get(last)
 }
 
+/// The value at a dotted key, to change it.
+fn lookup_mut<'a>(table: &'a mut toml::Table, key: &str) -> Option<&'a mut toml::Value> {
+    let mut parts = key.split('.');
+    let mut value = table.get_mut(parts.next()?)?;
+    for part in parts {
+        value = value.as_table_mut()?.get_mut(part)?;
+    }
+    Some(value)
+}
+
 /// Sets a dotted key, creating the tables on the way.
 fn set(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), ConfigError> {
     let mut parts: Vec<&str> = key.split('.').collect();
@@ -885,6 +934,7 @@ mod tests {
             ["robot.urdf", "initial.error", "controller.alpha"]
         );
         assert_eq!(p.runs(), 6);
+        assert_eq!(p.together(), [["robot.urdf", "initial.error"]]);
         let v = vals(&p, 4);
         assert_eq!(v[0].as_str(), Some("b.urdf"));
         assert_eq!(v[1].as_array().unwrap().len(), 2);

@@ -19,6 +19,7 @@
 use crate::plan::{Plan, PART};
 use crate::table::{csv_rows, parquet, read_rows, Layout};
 use crate::SweepError;
+use oaca_lab::config::ConfigError;
 use oaca_lab::output::{run_csv, write_atomic, write_atomic_unsynced, Summary};
 use oaca_lab::robot::Arms;
 use oaca_lab::setup::Setup;
@@ -441,7 +442,21 @@ fn layout(plan: &Plan, arms: &Arms) -> Result<Layout, SweepError> {
         dof = dof.max(model.dof());
         task_dim = task_dim.max(model.task_dim());
     }
-    Ok(Layout::new(plan.keys(), &plan.shapes(), dof, task_dim))
+    let layout = Layout::new(plan.keys(), &plan.shapes(), plan.together(), dof, task_dim);
+    // A figure's metric must be a column of these robots' results.
+    for (i, figure) in plan.file.figures.iter().enumerate() {
+        let metric = figure.metric();
+        if !layout.has_metric(metric) {
+            return Err(SweepError::Config {
+                path: plan.path.clone(),
+                error: ConfigError::new(
+                    format!("figure[{i}].metric"),
+                    format!("the results have no `{metric}`: the sweep's robots have {dof} joints and {task_dim} task axes"),
+                ),
+            });
+        }
+    }
+    Ok(layout)
 }
 
 /// Runs run `r` and gives its row; a run that stops early, or cannot run, is a row too.
@@ -536,7 +551,33 @@ pub fn results(dir: &Path) -> Result<Results, SweepError> {
             reason: "the sweep is not finished: run it again to complete it".into(),
         });
     }
+    let corrupt = |reason: String| SweepError::Corrupt {
+        path: dir.to_path_buf(),
+        reason,
+    };
+    if crate::plan::sha256_hex(manifest.definition.as_bytes()) != manifest.sweep_sha256 {
+        return Err(corrupt(format!(
+            "{MANIFEST}'s sweep definition is not the sweep that ran"
+        )));
+    }
     let rows = read_results(dir, &manifest.layout)?;
+    let share = Share::new(manifest.runs, manifest.shard);
+    if rows.len() as u64 != share.len {
+        return Err(corrupt(format!(
+            "{RESULTS_CSV} has {} rows, not the {} runs of {MANIFEST}",
+            rows.len(),
+            share.len
+        )));
+    }
+    for (p, row) in rows.iter().enumerate() {
+        let run = share.run(p as u64);
+        if row.get(0) != Some(run.to_string().as_str()) {
+            return Err(corrupt(format!(
+                "{RESULTS_CSV}'s row {} is not run {run}",
+                p + 1
+            )));
+        }
+    }
     Ok(Results {
         name: manifest.name,
         definition: manifest.definition,

@@ -44,6 +44,9 @@ pub struct Layout {
     /// The swept keys and their shapes, in column order.
     pub keys: Vec<String>,
     pub shapes: Vec<KeyShape>,
+    /// The keys one grid axis sets together.
+    #[serde(default)]
+    pub together: Vec<Vec<String>>,
     dof: usize,
     task_dim: usize,
 }
@@ -71,7 +74,13 @@ const PER_AXIS: [(&str, bool); 16] = [
 impl Layout {
     /// The columns for these keys, over runs of at most `dof` joints and `task_dim` task
     /// axes.
-    pub fn new(keys: &[String], shapes: &[KeyShape], dof: usize, task_dim: usize) -> Self {
+    pub fn new(
+        keys: &[String],
+        shapes: &[KeyShape],
+        together: Vec<Vec<String>>,
+        dof: usize,
+        task_dim: usize,
+    ) -> Self {
         let mut columns = vec![column("run", Kind::Int)];
         for (key, shape) in keys.iter().zip(shapes) {
             match shape {
@@ -109,9 +118,18 @@ impl Layout {
             columns,
             keys: keys.to_vec(),
             shapes: shapes.to_vec(),
+            together,
             dof,
             task_dim,
         }
+    }
+
+    /// Whether the results have `metric`: its column, or a per-axis metric's first.
+    pub fn has_metric(&self, metric: &str) -> bool {
+        let first = format!("{metric}_1");
+        self.columns
+            .iter()
+            .any(|c| c.name == metric || c.name == first)
     }
 
     /// The header row.
@@ -249,7 +267,9 @@ pub fn is_metric(name: &str) -> bool {
             || name
                 .strip_prefix(base)
                 .and_then(|rest| rest.strip_prefix('_'))
-                .is_some_and(|i| i.parse::<usize>().is_ok_and(|i| i >= 1))
+                .is_some_and(|i| {
+                    i.bytes().all(|b| b.is_ascii_digit()) && !i.starts_with('0') && !i.is_empty()
+                })
     };
     PER_AXIS
         .iter()
@@ -418,7 +438,7 @@ mod tests {
         use toml::Value as V;
         let keys = ["a".to_string(), "b".to_string(), "c".to_string()];
         let shapes = [KeyShape::Float, KeyShape::Floats(3), KeyShape::Toml];
-        let layout = Layout::new(&keys, &shapes, 2, 2);
+        let layout = Layout::new(&keys, &shapes, Vec::new(), 2, 2);
         let values = [
             Some(V::Integer(10)),
             Some(V::Array(vec![V::Integer(1), V::Float(0.5)])),
