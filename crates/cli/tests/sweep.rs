@@ -313,17 +313,21 @@ metric = "overshoot_joint"
         String::from_utf8_lossy(&out.stderr)
     );
     let r = d.join("r");
-    for f in ["report.md", "report.html", "report-1.png", "report-2.svg"] {
+    // The heatmap once per part, then the lines.
+    for f in [
+        "report.md",
+        "report.html",
+        "report-1.png",
+        "report-2.png",
+        "report-3.svg",
+    ] {
         assert!(r.join(f).exists(), "{f}");
     }
-    assert!(
-        !r.join("report-3.png").exists(),
-        "two figures asked for, two drawn"
-    );
+    assert!(!r.join("report-4.png").exists(), "three figures drawn");
     let md = std::fs::read_to_string(r.join("report.md")).unwrap();
     let html = std::fs::read_to_string(r.join("report.html")).unwrap();
     assert!(!html.contains("src=\"report-"), "figures are embedded");
-    assert_eq!(html.matches("data:image/png;base64,").count(), 2);
+    assert_eq!(html.matches("data:image/png;base64,").count(), 3);
     // The worst overshoot of each part and controller, found independently in results.csv.
     let csv = std::fs::read_to_string(r.join("results.csv")).unwrap();
     let mut lines = csv.lines();

@@ -68,14 +68,14 @@ pub fn write_sweep_report(dir: &Path) -> Result<Written, SweepReportError> {
     }
     let mut figures = 0;
     for spec in &specs {
-        let Some((fig, caption)) = data.figure(spec) else {
-            continue;
-        };
-        figures += 1;
-        let stem = format!("report-{figures}");
-        render(&fig, &dir.join(&stem))?;
-        d.figure(stem, caption);
+        for (fig, caption) in data.figure(spec) {
+            figures += 1;
+            let stem = format!("report-{figures}");
+            render(&fig, &dir.join(&stem))?;
+            d.figure(stem, caption);
+        }
     }
+    remove_stale_figures(dir, figures);
     data.worst_cases(&mut d);
     d.h(1, "The sweep");
     d.p(format!(
@@ -103,6 +103,25 @@ pub fn write_sweep_report(dir: &Path) -> Result<Written, SweepReportError> {
         html,
         figures,
     })
+}
+
+/// Removes the figures of an earlier report that this one does not have.
+fn remove_stale_figures(dir: &Path, figures: usize) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let stale = name
+            .to_str()
+            .and_then(|n| n.strip_prefix("report-"))
+            .and_then(|n| n.strip_suffix(".png").or_else(|| n.strip_suffix(".svg")))
+            .and_then(|k| k.parse::<usize>().ok())
+            .is_some_and(|k| k > figures);
+        if stale {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
 }
 
 /// The results with their columns by name.
@@ -561,8 +580,9 @@ impl Data {
         stat.of(&mut v)
     }
 
-    /// A figure and its caption, or none if no part sweeps its keys.
-    fn figure(&self, spec: &FigureSpec) -> Option<(Figure, String)> {
+    /// The figures of a spec with their captions: one (a heatmap: one per part), or none
+    /// if no part sweeps its keys.
+    fn figure(&self, spec: &FigureSpec) -> Vec<(Figure, String)> {
         let by = spec.by().or(self.by.as_deref());
         let metric = spec.metric();
         let mut fig = Figure::new(spec.title().unwrap_or_default());
@@ -642,17 +662,17 @@ impl Data {
             FigureSpec::Heatmap {
                 x, y, stat, log, ..
             } => {
-                let mut heat = Vec::new();
+                // One figure per part, a row of panels each: a tall grid of every part's
+                // panels would make one image too large to view.
+                let mut figures: Vec<(String, Vec<Heatmap>)> = Vec::new();
                 for (part, rows) in &parts {
                     let rows = self.with_key(&self.with_key(rows, x), y);
                     if rows.is_empty() {
                         continue;
                     }
                     let (xs, ys) = (self.levels(&rows, x), self.levels(&rows, y));
-                    let groups = self.groups(&rows, by);
-                    // A row of panels per part.
-                    fig.columns = groups.len().clamp(1, 4);
-                    for (group, g) in groups {
+                    let mut heat = Vec::new();
+                    for (group, g) in self.groups(&rows, by) {
                         let mut values = Vec::with_capacity(xs.len() * ys.len());
                         for ly in &ys {
                             let in_y = self.level_rows(&g, y, ly);
@@ -664,32 +684,54 @@ impl Data {
                                 ));
                             }
                         }
-                        heat.push(Heatmap::new(
-                            label(part, &group),
-                            x.as_str(),
-                            y.as_str(),
-                            xs.iter().map(Level::label),
-                            ys.iter().map(Level::label),
-                            values,
-                        ));
+                        heat.push(
+                            Heatmap::new(
+                                label(part, &group),
+                                x.as_str(),
+                                y.as_str(),
+                                xs.iter().map(Level::label),
+                                ys.iter().map(Level::label),
+                                values,
+                            )
+                            .with_log(*log),
+                        );
                     }
+                    figures.push((part.clone(), heat));
                 }
-                for h in heat {
-                    fig.push(h.with_log(*log));
-                }
-                // One colour scale for all panels, so they compare.
-                fig.share_heatmap_range();
-                format!(
-                    "{} of {metric} over {x} and {y}, per {}; one colour scale for all panels.",
+                // One colour scale for every panel of every part, so they compare.
+                let range = figures
+                    .iter()
+                    .flat_map(|(_, h)| h.iter().filter_map(Heatmap::data_range))
+                    .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)));
+                let caption = format!(
+                    "{} of {metric} over {x} and {y}, per {}; one colour scale for every part.",
                     stat.name(),
                     by.unwrap_or("run")
-                )
+                );
+                return figures
+                    .into_iter()
+                    .map(|(part, heat)| {
+                        let mut fig = Figure::new(spec.title().unwrap_or_default());
+                        fig.columns = heat.len().clamp(1, 4);
+                        for h in heat {
+                            fig.push(match range {
+                                Some((lo, hi)) => h.with_range(lo, hi),
+                                None => h,
+                            });
+                        }
+                        let caption = match part.is_empty() {
+                            true => caption.clone(),
+                            false => format!("{caption} Part {part}."),
+                        };
+                        (fig, caption)
+                    })
+                    .collect();
             }
         };
-        if fig.panels.is_empty() {
-            return None;
+        match fig.panels.is_empty() {
+            true => Vec::new(),
+            false => vec![(fig, caption)],
         }
-        Some((fig, caption))
     }
 
     /// The rows that set `key`.
