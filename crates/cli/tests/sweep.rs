@@ -203,6 +203,11 @@ fn the_slurm_script_runs_shards_that_merge_to_the_whole_sweep() {
 #[test]
 fn bad_sweep_arguments_fail_cleanly() {
     let dir = fixture();
+    std::fs::write(
+        dir.path().join("nobase.toml"),
+        "name = \"n\"\n[[part]]\nname = \"a\"\nbase = \"missing.toml\"\n",
+    )
+    .unwrap();
     for (args, needle) in [
         (
             &["sweep", "run", "sweep.toml", "--shard", "0/2"][..],
@@ -220,6 +225,10 @@ fn bad_sweep_arguments_fail_cleanly() {
         (
             &["sweep", "run", "nowhere.toml"][..],
             "nowhere.toml: No such file",
+        ),
+        (
+            &["sweep", "run", "nobase.toml"][..],
+            "part[0].base: cannot read",
         ),
         (&["sweep", "merge", "m"][..], "DIRS"),
         (

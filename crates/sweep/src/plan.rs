@@ -211,9 +211,16 @@ impl Plan {
         let sweep_dir = parent(&std::path::absolute(path).map_err(|e| SweepError::io(path, e))?);
         let specs = part_specs(&file).map_err(|e| SweepError::config(path, e))?;
         let mut bases = Vec::new();
-        for spec in &specs {
+        for (k, spec) in specs.iter().enumerate() {
             let base_path = sweep_dir.join(spec.base);
-            let base_text = read(&base_path)?;
+            let base_text = std::fs::read_to_string(&base_path).map_err(|e| {
+                let field = match spec.name {
+                    Some(_) => format!("part[{k}].base"),
+                    None => "base".to_string(),
+                };
+                let message = format!("cannot read {}: {e}", base_path.display());
+                SweepError::config(path, ConfigError::new(field, message))
+            })?;
             let fail = |error| SweepError::Base {
                 path: base_path.clone(),
                 error,
