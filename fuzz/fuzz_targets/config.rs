@@ -13,7 +13,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use oaca_lab::config::{ConfigError, Experiment, TrajectoryConfig};
+use oaca_lab::config::{ConfigError, Experiment};
 use oaca_lab::setup::Setup;
 use std::path::Path;
 
@@ -27,11 +27,7 @@ fuzz_target!(|data: &[u8]| {
                 Ok(_) => assert!(exp.validate().is_ok(), "a setup from an invalid {exp:#?}"),
                 Err(e) => says_something(&e, text),
             }
-            let file = match &exp.trajectory {
-                TrajectoryConfig::Waypoints { file, .. } => file.as_ref(),
-                TrajectoryConfig::Circle { .. } => None,
-            };
-            for path in file.into_iter().chain(&exp.robot.urdf) {
+            for path in exp.trajectory.file().into_iter().chain(&exp.robot.urdf) {
                 assert!(path.is_absolute(), "path not resolved: {path:?}");
             }
         }
