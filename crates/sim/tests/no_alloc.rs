@@ -36,24 +36,42 @@ fn allocations() -> usize {
     ALLOCATIONS.with(|c| c.get())
 }
 
-#[test]
-fn oaca_with_its_limits_does_not_allocate() {
+fn ur5() -> UrdfRobot {
     let urdf = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../dynamics/tests/urdf/ur5_robot.urdf"
     );
-    let ur5 = || UrdfRobot::from_urdf_file(urdf).unwrap();
-    let h = 1e-3;
-    let law = Oaca::new(30.0, h).unwrap().with_margin(0.2).unwrap();
-    let limits = Limits {
+    UrdfRobot::from_urdf_file(urdf).unwrap()
+}
+
+/// The UR5's URDF limits.
+fn ur5_limits() -> Limits {
+    Limits {
         torque: vec![150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
         lower: vec![-std::f64::consts::TAU; 6],
         upper: vec![std::f64::consts::TAU; 6],
         velocity: vec![3.15, 3.15, 3.15, 3.2, 3.2, 3.2],
-    };
-    let q = [0.3, -1.2, 1.4, -1.6, -1.5, 0.2];
+    }
+}
+
+/// A posture, and one a little away from it.
+const Q: [f64; 6] = [0.3, -1.2, 1.4, -1.6, -1.5, 0.2];
+const POS: [f64; 6] = [0.35, -1.15, 1.38, -1.58, -1.52, 0.25];
+
+/// Joint steps from `Q` to `POS` and back, twice: the points of four waypoints.
+fn steps() -> Vec<f64> {
+    (0..4)
+        .flat_map(|k| if k % 2 == 0 { POS } else { Q })
+        .collect()
+}
+
+#[test]
+fn oaca_with_its_limits_does_not_allocate() {
+    let h = 1e-3;
+    let law = Oaca::new(30.0, h).unwrap().with_margin(0.2).unwrap();
+    let limits = ur5_limits();
     let dq = [0.5, -0.4, 0.8, 0.3, -0.6, 1.0];
-    let pos = [0.35, -1.15, 1.38, -1.58, -1.52, 0.25];
+    let pos = POS;
     let zero = [0.0; 6];
     let (x, v3, a3) = ([0.4, 0.1, 0.5], [0.0; 3], [0.0; 3]);
     let mut plant = Plant::new(ur5(), h).unwrap();
@@ -68,7 +86,7 @@ fn oaca_with_its_limits_does_not_allocate() {
             ctl = ctl.with_limits(&limits, 0.2).unwrap();
         }
         let mut out = Output::for_controller(&ctl);
-        let mut state = plant.state(&q, &dq).unwrap();
+        let mut state = plant.state(&Q, &dq).unwrap();
         let before = allocations();
         for _ in 0..3 {
             let input = Input {
@@ -87,29 +105,15 @@ fn oaca_with_its_limits_does_not_allocate() {
 
 #[test]
 fn a_run_allocates_the_same_however_long_it_is() {
-    let urdf = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../dynamics/tests/urdf/ur5_robot.urdf"
-    );
-    let ur5 = || UrdfRobot::from_urdf_file(urdf).unwrap();
     let h = 1e-3;
     let law = Oaca::new(30.0, h).unwrap().with_margin(0.2).unwrap();
-    let limits = Limits {
-        torque: vec![150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
-        lower: vec![-std::f64::consts::TAU; 6],
-        upper: vec![std::f64::consts::TAU; 6],
-        velocity: vec![3.15, 3.15, 3.15, 3.2, 3.2, 3.2],
-    };
-    let q = [0.3, -1.2, 1.4, -1.6, -1.5, 0.2];
-    let pos = [0.35, -1.15, 1.38, -1.58, -1.52, 0.25];
+    let limits = ur5_limits();
     // Joint steps there and back, every 50 ms.
-    let points: Vec<f64> = (0..4)
-        .flat_map(|k| if k % 2 == 0 { pos } else { q })
-        .collect();
+    let points = steps();
     let reference =
         Waypoints::new(vec![0.0, 0.05, 0.1, 0.15], points, 6, Interpolation::Hold).unwrap();
     let mut plant = Plant::new(ur5(), h).unwrap();
-    let start = plant.state(&q, &[0.0; 6]).unwrap();
+    let start = plant.state(&Q, &[0.0; 6]).unwrap();
     let mut count = |duration: f64| {
         let mut ctl =
             ComputedTorque::new("oaca", ur5(), Space::Joint, ErrorLaw::oaca(vec![law; 6]), h)
@@ -130,17 +134,8 @@ fn a_run_allocates_the_same_however_long_it_is() {
 
 #[test]
 fn a_shaped_reference_samples_without_allocating_and_its_run_allocates_the_same_however_long() {
-    let urdf = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../dynamics/tests/urdf/ur5_robot.urdf"
-    );
-    let ur5 = || UrdfRobot::from_urdf_file(urdf).unwrap();
     let h = 1e-3;
-    let q = [0.3, -1.2, 1.4, -1.6, -1.5, 0.2];
-    let pos = [0.35, -1.15, 1.38, -1.58, -1.52, 0.25];
-    let points: Vec<f64> = (0..4)
-        .flat_map(|k| if k % 2 == 0 { pos } else { q })
-        .collect();
+    let points = steps();
     let limits = MotionLimits {
         velocity: vec![3.15; 6],
         acceleration: vec![10.0; 6],
@@ -158,7 +153,7 @@ fn a_shaped_reference_samples_without_allocating_and_its_run_allocates_the_same_
 
     let law = Oaca::new(30.0, h).unwrap();
     let mut plant = Plant::new(ur5(), h).unwrap();
-    let start = plant.state(&q, &[0.0; 6]).unwrap();
+    let start = plant.state(&Q, &[0.0; 6]).unwrap();
     let mut count = |duration: f64| {
         let mut ctl =
             ComputedTorque::new("oaca", ur5(), Space::Joint, ErrorLaw::oaca(vec![law; 6]), h)

@@ -813,14 +813,12 @@ fn describe(keys: &[String], values: &[Option<toml::Value>]) -> String {
 
 /// The value at a dotted key, if the table has one.
 fn lookup<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
-    let (path, last) = key
-        .rsplit_once('.')
-        .map_or((None, key), |(p, l)| (Some(p), l));
-    let mut t = table;
-    for part in path.into_iter().flat_map(|p| p.split('.')) {
-        t = t.get(part)?.as_table()?;
+    let mut parts = key.split('.');
+    let mut value = table.get(parts.next()?)?;
+    for part in parts {
+        value = value.as_table()?.get(part)?;
     }
-    t.get(last)
+    Some(value)
 }
 
 /// The value at a dotted key, to change it.
