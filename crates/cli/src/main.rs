@@ -128,6 +128,9 @@ struct AxisArgs {
     /// Arrival box: |e| ≤ T and |ė| ≤ α T count as arrived (PD applies).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     position_tolerance: f64,
+    /// Share of the braking bound held back for model error (0 to 0.5).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    margin: f64,
     /// Initial error.
     #[arg(long, allow_hyphen_values = true)]
     e0: f64,
@@ -613,6 +616,7 @@ fn axis(args: &AxisArgs) -> Result<(), String> {
     let law = Oaca::new(args.alpha, args.period)
         .and_then(|l| l.with_accel_bound(args.accel_bound.unwrap_or(f64::INFINITY)))
         .and_then(|l| l.with_position_tolerance(args.position_tolerance))
+        .and_then(|l| l.with_margin(args.margin))
         .map_err(flag)?;
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());

@@ -146,6 +146,57 @@ pub struct LimitsConfig {
     pub velocity: Option<LimitSource<Vec<f64>>>,
 }
 
+impl LimitsConfig {
+    /// Checks the values; `urdf` tells whether the robot has a URDF to take them from.
+    pub fn validate(&self, urdf: bool) -> Result<(), ConfigError> {
+        let l = self;
+        for (name, is_urdf) in [
+            ("limits.torque", matches!(l.torque, Some(LimitSource::Urdf))),
+            (
+                "limits.position",
+                matches!(l.position, Some(LimitSource::Urdf)),
+            ),
+            (
+                "limits.velocity",
+                matches!(l.velocity, Some(LimitSource::Urdf)),
+            ),
+        ] {
+            if is_urdf && !urdf {
+                return Err(ConfigError::new(
+                    name,
+                    "\"urdf\" needs a URDF robot: give a list or \"none\"",
+                ));
+            }
+        }
+        if let Some(LimitSource::Values(v)) = &l.torque {
+            for (i, &t) in v.iter().enumerate() {
+                positive(&format!("limits.torque[{i}]"), t)?;
+            }
+        }
+        if let Some(LimitSource::Values(v)) = &l.velocity {
+            for (i, &t) in v.iter().enumerate() {
+                if t.is_nan() || t <= 0.0 {
+                    return Err(ConfigError::new(
+                        format!("limits.velocity[{i}]"),
+                        format!("must be positive, got {t}"),
+                    ));
+                }
+            }
+        }
+        if let Some(LimitSource::Values(v)) = &l.position {
+            for (i, &[lo, hi]) in v.iter().enumerate() {
+                if lo.is_nan() || hi.is_nan() || lo >= hi {
+                    return Err(ConfigError::new(
+                        format!("limits.position[{i}]"),
+                        format!("needs lower < upper, got [{lo}, {hi}]"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControllerKind {
@@ -208,6 +259,77 @@ pub struct ControllerConfig {
     /// Task space: damping λ of the pseudo-inverse `Jᵀ(J Jᵀ + λ² I)⁻¹` (default 0 for a
     /// square Jacobian, 1e-3 for a redundant arm).
     pub damping: Option<f64>,
+}
+
+impl ControllerConfig {
+    /// Checks the values for control period `period`.
+    pub fn validate(&self, period: f64) -> Result<(), ConfigError> {
+        let c = self;
+        positive("controller.alpha", c.alpha)?;
+        let alpha_period = c.alpha * period;
+        if c.kind == ControllerKind::Oaca {
+            if Oaca::new(c.alpha, period).is_err() {
+                return Err(ConfigError::new(
+                    "controller.alpha",
+                    format!("α h = {alpha_period} must be at most {MAX_ALPHA_PERIOD}, the range of OACA's guarantee (docs/guarantee.md §8)"),
+                ));
+            }
+        } else if alpha_period >= 2.0 {
+            return Err(ConfigError::new(
+                "controller.alpha",
+                format!(
+                    "α h = {alpha_period} must be below 2, or the sampled PD loop is unstable (docs/paper.md §5)"
+                ),
+            ));
+        }
+        if let Some(bound) = &c.accel_bound {
+            if c.kind != ControllerKind::Oaca {
+                return Err(ConfigError::new(
+                    "controller.accel_bound",
+                    "applies to OACA only",
+                ));
+            }
+            for (i, &v) in bound.iter().enumerate() {
+                if v.is_nan() || v <= 0.0 {
+                    return Err(ConfigError::new(
+                        format!("controller.accel_bound[{i}]"),
+                        format!("must be positive, got {v}"),
+                    ));
+                }
+            }
+        }
+        non_negative("controller.position_tolerance", c.position_tolerance)?;
+        if c.margin != 0.0 {
+            if c.kind != ControllerKind::Oaca {
+                return Err(ConfigError::new(
+                    "controller.margin",
+                    "applies to OACA only",
+                ));
+            }
+            if let Err(e) = Oaca::new(c.alpha, period).and_then(|o| o.with_margin(c.margin)) {
+                return Err(ConfigError::new(format!("controller.{}", e.name), e.reason));
+            }
+        }
+        if let Some(d) = c.damping {
+            non_negative("controller.damping", d)?;
+            if c.space != Space::Task {
+                return Err(ConfigError::new(
+                    "controller.damping",
+                    "applies to task space only",
+                ));
+            }
+        }
+        if !c.kind.is_model_based() && c.space == Space::Task {
+            return Err(ConfigError::new(
+                "controller.space",
+                format!(
+                    "{} is an independent-joint controller: it needs space = \"joint\"",
+                    c.kind.name()
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
 
 fn default_tolerance() -> f64 {
@@ -359,7 +481,7 @@ impl Experiment {
     /// As [`from_toml`](Self::from_toml), from a parsed TOML table (a sweep's run: the
     /// base config with the swept keys set).
     pub fn from_table(table: toml::Table, base: &Path) -> Result<Self, ConfigError> {
-        deserialize_named::<Experiment, _>(toml::Value::Table(table), None)?.resolved(base)
+        parse_table::<Experiment>(table)?.resolved(base)
     }
 
     /// The keys that hold file paths, resolved against the config's directory.
@@ -406,11 +528,17 @@ impl Experiment {
                 "moved to [limits]: torque = [N m per joint], \"urdf\" or \"none\"",
             ));
         }
-        self.validate_limits()?;
+        self.limits.validate(self.robot.urdf.is_some())?;
         for (i, &v) in self.plant.damping.iter().flatten().enumerate() {
             non_negative(&format!("plant.damping[{i}]"), v)?;
         }
-        self.validate_controller()?;
+        self.controller.validate(self.period)?;
+        if self.controller.space == Space::Task && self.trajectory.space() == Space::Joint {
+            return Err(ConfigError::new(
+                "trajectory.space",
+                "a task-space controller needs a task-space trajectory",
+            ));
+        }
         let i = &self.initial;
         if i.dq.is_some() && i.q.is_none() {
             return Err(ConfigError::new("initial.dq", "needs initial.q"));
@@ -458,129 +586,6 @@ impl Experiment {
         Ok(())
     }
 
-    fn validate_limits(&self) -> Result<(), ConfigError> {
-        let l = &self.limits;
-        let urdf = self.robot.urdf.is_some();
-        for (name, is_urdf) in [
-            ("limits.torque", matches!(l.torque, Some(LimitSource::Urdf))),
-            (
-                "limits.position",
-                matches!(l.position, Some(LimitSource::Urdf)),
-            ),
-            (
-                "limits.velocity",
-                matches!(l.velocity, Some(LimitSource::Urdf)),
-            ),
-        ] {
-            if is_urdf && !urdf {
-                return Err(ConfigError::new(
-                    name,
-                    "\"urdf\" needs a URDF robot: give a list or \"none\"",
-                ));
-            }
-        }
-        if let Some(LimitSource::Values(v)) = &l.torque {
-            for (i, &t) in v.iter().enumerate() {
-                positive(&format!("limits.torque[{i}]"), t)?;
-            }
-        }
-        if let Some(LimitSource::Values(v)) = &l.velocity {
-            for (i, &t) in v.iter().enumerate() {
-                if t.is_nan() || t <= 0.0 {
-                    return Err(ConfigError::new(
-                        format!("limits.velocity[{i}]"),
-                        format!("must be positive, got {t}"),
-                    ));
-                }
-            }
-        }
-        if let Some(LimitSource::Values(v)) = &l.position {
-            for (i, &[lo, hi]) in v.iter().enumerate() {
-                if lo.is_nan() || hi.is_nan() || lo >= hi {
-                    return Err(ConfigError::new(
-                        format!("limits.position[{i}]"),
-                        format!("needs lower < upper, got [{lo}, {hi}]"),
-                    ));
-                }
-            }
-        }
-        Ok(())
-    }
-
-    fn validate_controller(&self) -> Result<(), ConfigError> {
-        let c = &self.controller;
-        positive("controller.alpha", c.alpha)?;
-        let alpha_period = c.alpha * self.period;
-        if c.kind == ControllerKind::Oaca {
-            if Oaca::new(c.alpha, self.period).is_err() {
-                return Err(ConfigError::new(
-                    "controller.alpha",
-                    format!("α h = {alpha_period} must be at most {MAX_ALPHA_PERIOD}, the range of OACA's guarantee (docs/guarantee.md §8)"),
-                ));
-            }
-        } else if alpha_period >= 2.0 {
-            return Err(ConfigError::new(
-                "controller.alpha",
-                format!(
-                    "α h = {alpha_period} must be below 2, or the sampled PD loop is unstable (docs/paper.md §5)"
-                ),
-            ));
-        }
-        if let Some(bound) = &c.accel_bound {
-            if c.kind != ControllerKind::Oaca {
-                return Err(ConfigError::new(
-                    "controller.accel_bound",
-                    "applies to OACA only",
-                ));
-            }
-            for (i, &v) in bound.iter().enumerate() {
-                if v.is_nan() || v <= 0.0 {
-                    return Err(ConfigError::new(
-                        format!("controller.accel_bound[{i}]"),
-                        format!("must be positive, got {v}"),
-                    ));
-                }
-            }
-        }
-        non_negative("controller.position_tolerance", c.position_tolerance)?;
-        if c.margin != 0.0 {
-            if c.kind != ControllerKind::Oaca {
-                return Err(ConfigError::new(
-                    "controller.margin",
-                    "applies to OACA only",
-                ));
-            }
-            if let Err(e) = Oaca::new(c.alpha, self.period).and_then(|o| o.with_margin(c.margin)) {
-                return Err(ConfigError::new(format!("controller.{}", e.name), e.reason));
-            }
-        }
-        if let Some(d) = c.damping {
-            non_negative("controller.damping", d)?;
-            if c.space != Space::Task {
-                return Err(ConfigError::new(
-                    "controller.damping",
-                    "applies to task space only",
-                ));
-            }
-        }
-        if !c.kind.is_model_based() && c.space == Space::Task {
-            return Err(ConfigError::new(
-                "controller.space",
-                format!(
-                    "{} is an independent-joint controller: it needs space = \"joint\"",
-                    c.kind.name()
-                ),
-            ));
-        }
-        if c.space == Space::Task && self.trajectory.space() == Space::Joint {
-            return Err(ConfigError::new(
-                "trajectory.space",
-                "a task-space controller needs a task-space trajectory",
-            ));
-        }
-        Ok(())
-    }
-
     /// A per-axis list that may be given as one value for all axes, expanded.
     pub fn expand(values: &[f64], axes: usize) -> Vec<f64> {
         if values.len() == 1 {
@@ -599,6 +604,11 @@ pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, ConfigError> {
     };
     let de = toml::Deserializer::parse(text).map_err(syntax)?;
     deserialize_named(de, Some(text))
+}
+
+/// Deserializes `T` from a table of a config's keys; an error names the key.
+pub fn parse_table<T: DeserializeOwned>(table: toml::Table) -> Result<T, ConfigError> {
+    deserialize_named(toml::Value::Table(table), None)
 }
 
 /// Deserializes `T`, naming the key that failed: serde_path_to_error tracks where a value

@@ -3,8 +3,8 @@
 //! The runner receives only values that are already valid.
 
 use crate::config::{
-    finite, positive, ConfigError, ControllerKind, Experiment, LimitSource, PerAxis,
-    TrajectoryConfig,
+    finite, positive, ConfigError, ControllerConfig, ControllerKind, Experiment, LimitSource,
+    LimitsConfig, PerAxis, TrajectoryConfig,
 };
 use crate::robot::{Arm, Arms};
 use oaca_control::Oaca;
@@ -57,7 +57,23 @@ impl Setup {
         let reference = reference(exp, &arm, model.as_ref(), &limits)?;
         let (q0, dq0) = initial_state(exp, &arm, reference.as_ref())?;
         check_start(&limits, &q0, &dq0, model.joint_names())?;
-        let controller = controller(exp, model, reference.as_ref(), &q0, &limits)?;
+        // The independent-joint baselines are tuned at the reference posture at t = 0.
+        let mut tuning = vec![0.0; model.dof()];
+        if space == Space::Joint {
+            let (mut v, mut a) = (tuning.clone(), tuning.clone());
+            reference.sample(0.0, &mut tuning, &mut v, &mut a);
+        }
+        let controller = controller(
+            &exp.controller,
+            exp.period,
+            model,
+            reference.dim(),
+            Postures {
+                tuning: &tuning,
+                start: &q0,
+            },
+            &limits,
+        )?;
         // The plant's timestep is the period over the substeps: both name `period`, which
         // is what a too-small value is.
         let timestep = |e: oaca_sim::SetupError| ConfigError::new("period", e.to_string());
@@ -99,7 +115,29 @@ fn check_sizes(exp: &Experiment, dof: usize, task_dim: usize) -> Result<(), Conf
     if let Some(v) = &exp.plant.damping {
         per_axis("plant.damping", v, dof, false)?;
     }
-    let l = &exp.limits;
+    check_limit_sizes(&exp.limits, dof)?;
+    check_accel_bound(&exp.controller, axes)?;
+    per_axis("initial.error", &exp.initial.error, axes, true)?;
+    per_axis("initial.error_rate", &exp.initial.error_rate, axes, true)?;
+    if let Some(q) = &exp.initial.q {
+        per_axis("initial.q", q, dof, false)?;
+    }
+    if let Some(dq) = &exp.initial.dq {
+        per_axis("initial.dq", dq, dof, false)?;
+    }
+    Ok(())
+}
+
+/// The acceleration bound has one value per axis, or one for all.
+fn check_accel_bound(c: &ControllerConfig, axes: usize) -> Result<(), ConfigError> {
+    match &c.accel_bound {
+        Some(b) => per_axis("controller.accel_bound", b, axes, true),
+        None => Ok(()),
+    }
+}
+
+/// The limits' lists have one value per joint.
+fn check_limit_sizes(l: &LimitsConfig, dof: usize) -> Result<(), ConfigError> {
     for (name, len) in [
         ("limits.torque", list_len(&l.torque)),
         ("limits.position", list_len(&l.position)),
@@ -114,18 +152,14 @@ fn check_sizes(exp: &Experiment, dof: usize, task_dim: usize) -> Result<(), Conf
             }
         }
     }
-    if let Some(b) = &exp.controller.accel_bound {
-        per_axis("controller.accel_bound", b, axes, true)?;
-    }
-    per_axis("initial.error", &exp.initial.error, axes, true)?;
-    per_axis("initial.error_rate", &exp.initial.error_rate, axes, true)?;
-    if let Some(q) = &exp.initial.q {
-        per_axis("initial.q", q, dof, false)?;
-    }
-    if let Some(dq) = &exp.initial.dq {
-        per_axis("initial.dq", dq, dof, false)?;
-    }
     Ok(())
+}
+
+/// The limits `l` names for `arm`, checked as a config's are and URDF values filled in.
+pub fn limits(arm: &Arm, l: &LimitsConfig) -> Result<Limits, ConfigError> {
+    l.validate(matches!(arm, Arm::Urdf(_)))?;
+    check_limit_sizes(l, arm.model().dof())?;
+    arm.limits(l)
 }
 
 fn list_len<T>(source: &Option<LimitSource<Vec<T>>>) -> Option<usize> {
@@ -480,14 +514,25 @@ fn initial_state(
     }
 }
 
-fn controller(
-    exp: &Experiment,
+/// The joint postures a controller is built around.
+#[derive(Clone, Copy, Debug)]
+pub struct Postures<'a> {
+    /// Where the independent-joint baselines take their nominal inertia.
+    pub tuning: &'a [f64],
+    /// Where a redundant arm's task-space null space pulls towards.
+    pub start: &'a [f64],
+}
+
+/// The controller `c` names for `model`, with `axes` axes in its space, control period
+/// `period` and `limits`. The values are checked already ([`ControllerConfig::validate`]).
+pub fn controller(
+    c: &ControllerConfig,
+    period: f64,
     model: Box<dyn Robot>,
-    reference: &dyn Trajectory,
-    q0: &[f64],
+    axes: usize,
+    postures: Postures,
     limits: &Limits,
 ) -> Result<Box<dyn Controller>, ConfigError> {
-    let c = &exp.controller;
     let space = c.space;
     let name = c.kind.name();
     let (dof, task_dim) = (model.dof(), model.task_dim());
@@ -502,14 +547,12 @@ fn controller(
     match c.kind {
         ControllerKind::Oaca | ControllerKind::Pd => {
             let law = if c.kind == ControllerKind::Oaca {
-                let bounds = Experiment::expand(
-                    c.accel_bound.as_deref().unwrap_or(&[f64::INFINITY]),
-                    reference.dim(),
-                );
+                let bounds =
+                    Experiment::expand(c.accel_bound.as_deref().unwrap_or(&[f64::INFINITY]), axes);
                 let axes: Result<Vec<Oaca>, _> = bounds
                     .iter()
                     .map(|&b| {
-                        Oaca::new(c.alpha, exp.period)
+                        Oaca::new(c.alpha, period)
                             .and_then(|o| o.with_accel_bound(b))
                             .and_then(|o| o.with_position_tolerance(c.position_tolerance))
                             .and_then(|o| o.with_margin(c.margin))
@@ -521,7 +564,7 @@ fn controller(
             } else {
                 ErrorLaw::Pd { alpha: c.alpha }
             };
-            let mut ct = ComputedTorque::new(name, model, space, law, exp.period).map_err(bad)?;
+            let mut ct = ComputedTorque::new(name, model, space, law, period).map_err(bad)?;
             // OACA keeps the limits itself; PD, like an industrial drive, is only clipped.
             if c.kind == ControllerKind::Oaca && (limits.has_torque() || limits.has_motion()) {
                 ct = ct
@@ -538,7 +581,7 @@ fn controller(
                 if redundant {
                     // Critically damped pull towards the start posture, in the null space.
                     let posture = Posture {
-                        q: q0.to_vec(),
+                        q: postures.start.to_vec(),
                         kp: 0.25 * c.alpha * c.alpha,
                         kd: c.alpha,
                     };
@@ -548,22 +591,84 @@ fn controller(
             Ok(Box::new(ct))
         }
         ControllerKind::IjPd | ControllerKind::IjPid => {
-            // Tuned at the reference posture at t = 0.
-            let (mut q, mut v, mut a) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
-            reference.sample(0.0, &mut q, &mut v, &mut a);
             let integral = c.kind == ControllerKind::IjPid;
             let ij = IndependentJoint::new(
                 name,
                 model,
                 c.alpha,
-                exp.period,
+                period,
                 integral,
-                &q,
+                postures.tuning,
                 &limits.torque,
             )
             .map_err(bad)?;
             Ok(Box::new(ij))
         }
+    }
+}
+
+/// A controller alone, for a loop the caller runs (an external simulator or a robot): the
+/// `period`, `[controller]` and `[limits]` of a config, checked as a config's are.
+#[derive(Clone, Debug, serde::Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    pub period: f64,
+    pub controller: ControllerConfig,
+    /// Unset entries take the URDF's values, as in a config.
+    #[serde(default)]
+    pub limits: LimitsConfig,
+}
+
+impl ControllerSpec {
+    /// Parses the table of a config's keys; an error names the key.
+    pub fn from_table(table: toml::Table) -> Result<Self, ConfigError> {
+        crate::config::parse_table(table)
+    }
+
+    /// The controller for `arm`, built around `posture`: the joint posture the
+    /// independent-joint baselines are tuned at and a redundant arm's task-space null space
+    /// pulls towards. Those two need one; the others ignore it.
+    pub fn build(
+        &self,
+        arm: &Arm,
+        posture: Option<&[f64]>,
+    ) -> Result<Box<dyn Controller>, ConfigError> {
+        positive("period", self.period)?;
+        let c = &self.controller;
+        c.validate(self.period)?;
+        let limits = limits(arm, &self.limits)?;
+        let model = arm.model();
+        let (dof, axes) = (model.dof(), space_dim(c.space, model.as_ref()));
+        check_accel_bound(c, axes)?;
+        let needs_posture = !c.kind.is_model_based() || (c.space == Space::Task && dof > axes);
+        let posture = match posture {
+            Some(q) => {
+                per_axis("posture", q, dof, false)?;
+                for (i, &v) in q.iter().enumerate() {
+                    finite(&format!("posture[{i}]"), v)?;
+                }
+                q.to_vec()
+            }
+            None if needs_posture => {
+                return Err(ConfigError::new(
+                    "posture",
+                    format!(
+                        "{} needs the joint posture it is built around ({dof} values)",
+                        if c.kind.is_model_based() {
+                            "task-space control of a redundant arm"
+                        } else {
+                            "an independent-joint controller"
+                        }
+                    ),
+                ))
+            }
+            None => vec![0.0; dof],
+        };
+        let postures = Postures {
+            tuning: &posture,
+            start: &posture,
+        };
+        controller(c, self.period, model, axes, postures, &limits)
     }
 }
 
