@@ -44,6 +44,9 @@ pub enum SweepError {
     /// The directory holds work of another sweep, or of this one changed since.
     #[error("{}: {reason}; `--restart` discards it", dir.display())]
     Changed { dir: PathBuf, reason: String },
+    /// The caller cancelled the sweep ([`Progress::cancelled`](crate::Progress::cancelled)).
+    #[error("{}: the sweep was interrupted; its finished chunks are kept there and a later run resumes from them", dir.display())]
+    Cancelled { dir: PathBuf },
     /// Another process is writing the directory.
     #[error("{}: another `oaca sweep` is writing here", dir.display())]
     Busy { dir: PathBuf },

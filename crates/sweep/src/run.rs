@@ -111,6 +111,11 @@ pub trait Progress: Sync {
     fn started(&self, _runs: u64, _done: u64) {}
     /// One more run finished.
     fn run_finished(&self) {}
+    /// Whether the caller wants the sweep to stop: checked before each run. The chunks
+    /// finished by then are kept, and a later call resumes from them.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// Reports nothing.
@@ -293,6 +298,9 @@ fn run_in_pool(
         let rows = runs
             .par_iter()
             .map(|&r| {
+                if progress.cancelled() {
+                    return Err(SweepError::Cancelled { dir: dir.clone() });
+                }
                 let row = run_row(plan, &arms, &manifest.layout, r, dir, keep_width);
                 progress.run_finished();
                 row

@@ -398,6 +398,46 @@ fn an_interrupted_sweep_resumes_to_the_same_bytes_and_checks_its_chunks() {
     assert!(e.contains("it holds the whole sweep, not shard 1/2"), "{e}");
 }
 
+/// Asks to stop once `0` runs have finished.
+struct CancelAfter(std::sync::atomic::AtomicU64);
+
+impl Progress for CancelAfter {
+    fn run_finished(&self) {
+        let _ = self.0.fetch_update(
+            std::sync::atomic::Ordering::SeqCst,
+            std::sync::atomic::Ordering::SeqCst,
+            |n| n.checked_sub(1),
+        );
+    }
+    fn cancelled(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::SeqCst) == 0
+    }
+}
+
+#[test]
+fn a_cancelled_sweep_stops_keeps_its_chunks_and_resumes_to_the_same_bytes() {
+    // 60 runs in chunks of 4, on one worker: it stops within the chunk of the 10th run.
+    let f = Fixture::new(&SWEEP.replace("samples = 3", "samples = 15"));
+    f.run("whole", 2, None).unwrap();
+    let opts = Options {
+        out: f.path("out"),
+        jobs: Some(1),
+        shard: None,
+        restart: false,
+    };
+    let e = run(&f.plan(), &opts, &CancelAfter(10.into())).unwrap_err();
+    assert!(matches!(e, SweepError::Cancelled { .. }), "{e}");
+    assert!(
+        e.to_string().contains("a later run resumes from them"),
+        "{e}"
+    );
+    let journal = std::fs::read_to_string(f.path("out/journal")).unwrap();
+    assert_eq!(journal.lines().count(), 2, "{journal}");
+    let resumed = run(&f.plan(), &opts, &()).unwrap();
+    assert_eq!(resumed.computed, 60 - 8);
+    assert_eq!(files(&f.path("whole")), files(&f.path("out")));
+}
+
 #[test]
 fn a_directory_another_sweep_is_writing_is_refused_and_kept_runs_are_written() {
     let f = Fixture::new(&format!("keep_runs = true\n{SWEEP}"));
