@@ -677,6 +677,7 @@ mod tests {
     use super::*;
     use crate::output::Summary;
     use oaca_control::Law;
+    use oaca_sim::{Input, Output};
 
     /// A step of both joints of the two-link arm, held from t = 0.
     fn step(kind: &str, extra: &str) -> Experiment {
@@ -757,6 +758,53 @@ error = [0.1, -0.05]
         assert!(matches!(stop, oaca_sim::Stop::Diverged { .. }), "{stop}");
         assert!(out.record.len() > 1 && out.record.len() < 2501);
         assert!(Summary::of(&out).stopped.unwrap().contains("diverged"));
+    }
+
+    #[test]
+    fn a_controller_spec_builds_the_controller_a_config_runs() {
+        let spec = |text: &str| ControllerSpec::from_table(toml::from_str(text).unwrap());
+        let exp = step("oaca", "");
+        let arm = Arm::load(&exp.robot).unwrap();
+        let mut alone = spec("period = 2e-3\n[controller]\nkind = \"oaca\"\nalpha = 20.0")
+            .unwrap()
+            .build(&arm, None)
+            .unwrap();
+        let mut within = Setup::try_from(&exp).unwrap().controller;
+        let input = Input {
+            q: &[0.3, 0.95],
+            dq: &[1.5, -0.2],
+            ref_pos: &[0.4, 0.9],
+            ref_vel: &[0.0; 2],
+            ref_acc: &[0.0; 2],
+        };
+        let (mut a, mut b) = (
+            Output::for_controller(alone.as_ref()),
+            Output::for_controller(within.as_ref()),
+        );
+        alone.update(&input, &mut a).unwrap();
+        within.update(&input, &mut b).unwrap();
+        assert_eq!(a, b);
+        assert!(a.laws.contains(&Law::Cea), "{a:?}");
+
+        // Its checks are a config's, and name the key.
+        let error = |text: &str, posture: Option<&[f64]>| {
+            spec(text)
+                .and_then(|s| s.build(&arm, posture))
+                .err()
+                .unwrap()
+        };
+        let base = "period = 2e-3\n[controller]\nalpha = 20.0\n";
+        let e = error(&format!("{base}kind = \"oaca\"\ngain = 1.0"), None);
+        assert_eq!(e.field, "controller.gain");
+        let e = error(
+            &format!("{base}kind = \"oaca\"\n[limits]\ntorque = \"urdf\""),
+            None,
+        );
+        assert_eq!(e.field, "limits.torque");
+        let e = error(&format!("{base}kind = \"ij-pd\""), None);
+        assert_eq!(e.field, "posture");
+        let e = error(&format!("{base}kind = \"ij-pd\""), Some(&[0.0, f64::NAN]));
+        assert_eq!(e.field, "posture[1]");
     }
 
     fn run_or_stop(exp: &Experiment) -> crate::run::RunOutput {
