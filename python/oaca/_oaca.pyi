@@ -1,0 +1,169 @@
+"""Type stubs of oaca's compiled core. Every array argument accepts any array-like of
+numbers (converted to float64); NaN or infinity raises ValueError."""
+
+import os
+from typing import Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = npt.ArrayLike
+FloatArray = npt.NDArray[np.float64]
+LawCodes = npt.NDArray[np.uint8]
+
+__version__: str
+#: The law names, indexed by the codes of ``update_many`` and ``run``'s ``laws``.
+LAWS: Tuple[str, ...]
+
+class Oaca:
+    """OACA on one axis, stateless: ``update(e, de)`` gives the error acceleration to hold
+    over the coming period and the law that chose it.
+
+    ``alpha`` is the critically damped gain (1/s) and ``period`` the control period (s),
+    with ``alpha * period <= 1``. ``accel_bound`` bounds ``|dde|`` (None: no bound). Within
+    ``position_tolerance`` of zero, with ``|de| <= alpha`` times it, the axis counts as
+    arrived and PD applies. ``margin`` (0 to 0.5) holds back that share of the braking bound
+    for model error.
+    """
+
+    def __init__(
+        self,
+        alpha: float,
+        period: float,
+        accel_bound: Optional[float] = None,
+        position_tolerance: float = 0.0,
+        margin: float = 0.0,
+    ) -> None: ...
+    def update(self, e: float, de: float) -> Tuple[float, str]:
+        """``(dde, law)`` for the error ``e`` and its rate ``de``."""
+    def update_many(self, e: ArrayLike, de: ArrayLike) -> Tuple[FloatArray, LawCodes]:
+        """``update`` on every element of ``e`` and ``de`` (same shape): ``(dde, laws)``,
+        ``laws`` as uint8 codes into ``LAWS``."""
+    def covers(self, e: float, de: float) -> bool:
+        """Whether ``(e, de)`` is in the region where the law avoids a crossing."""
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def period(self) -> float: ...
+    @property
+    def accel_bound(self) -> float:
+        """``inf`` when there is no bound."""
+    @property
+    def position_tolerance(self) -> float: ...
+    @property
+    def margin(self) -> float: ...
+
+class StatefulOaca:
+    """OACA on one axis with one period of memory, the axis every controller runs: it
+    finishes a stop the last period began. Call ``update`` once per period, in order; the
+    parameters are ``Oaca``'s."""
+
+    def __init__(
+        self,
+        alpha: float,
+        period: float,
+        accel_bound: Optional[float] = None,
+        position_tolerance: float = 0.0,
+        margin: float = 0.0,
+    ) -> None: ...
+    def update(self, e: float, de: float) -> Tuple[float, str]:
+        """``(dde, law)`` for this period's error ``e`` and rate ``de``."""
+    def update_many(self, e: ArrayLike, de: ArrayLike) -> Tuple[FloatArray, LawCodes]:
+        """``update`` on the elements in order, as successive periods (C order)."""
+    def reset(self) -> None:
+        """Forgets the last period."""
+    @property
+    def law(self) -> Oaca:
+        """The stateless law this axis runs."""
+
+class Robot:
+    """A robot's dynamics: the article's two-link arm or a URDF robot, the models
+    ``oaca run`` loads. Each method takes one state (vectors of ``nv`` values) or a batch
+    (``(N, nv)`` arrays) and returns one result or ``N`` of them, the batch first."""
+
+    @staticmethod
+    def from_urdf(
+        path: Union[str, "os.PathLike[str]"],
+        gravity: Tuple[float, float, float] = (0.0, 0.0, -9.81),
+        tool: Optional[str] = None,
+        tool_offset: Optional[Tuple[float, float, float]] = None,
+    ) -> "Robot":
+        """A URDF robot; ``tool`` is the link carrying the tool point (default: the last
+        link) and ``tool_offset`` the point in its frame (m)."""
+    @staticmethod
+    def two_link(gravity: float = 9.81) -> "Robot":
+        """The article's two-link planar arm, gravity ``(0, -gravity, 0)``."""
+    @property
+    def nq(self) -> int: ...
+    @property
+    def nv(self) -> int: ...
+    @property
+    def joint_names(self) -> List[str]: ...
+    @property
+    def links(self) -> List[str]:
+        """The frames ``fk`` and ``jacobian`` can name."""
+    def rnea(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
+        """Inverse dynamics ``M(q) a + C(q, v) v + g(q)``: ``(nv,)`` or ``(N, nv)``."""
+    def crba(self, q: ArrayLike) -> FloatArray:
+        """The mass matrix ``M(q)``: ``(nv, nv)`` or ``(N, nv, nv)``."""
+    def aba(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> FloatArray:
+        """Forward dynamics ``M(q)^-1 (tau - C(q, v) v - g(q))``."""
+    def gravity(self, q: ArrayLike) -> FloatArray:
+        """The gravity torque ``g(q)``."""
+    def fk(self, q: ArrayLike, link: Optional[str] = None) -> FloatArray:
+        """The frame's world placement, a 4x4 homogeneous matrix (``(N, 4, 4)`` for a
+        batch): the link ``link``, or the tool point for ``None``."""
+    def jacobian(self, q: ArrayLike, link: Optional[str] = None) -> FloatArray:
+        """The frame origin's Jacobian ``(6, nv)``, rows ``[v; w]`` in world axes
+        (Pinocchio's ``LOCAL_WORLD_ALIGNED``)."""
+
+class Controller:
+    """A controller for ``robot``, called once per control period by your loop. The
+    keywords are a config's ``[controller]`` keys, with ``period`` and ``limits`` (a dict
+    of ``[limits]``; unset entries take the URDF's values). ``kind``: ``"oaca"``, ``"pd"``,
+    ``"ij-pd"`` or ``"ij-pid"`` (the last two tuned at ``posture``). ``space="task"``
+    controls the tool point; a redundant arm's null space pulls towards ``posture``."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        kind: str = "oaca",
+        *,
+        alpha: float,
+        period: float,
+        space: str = "joint",
+        accel_bound: Union[None, float, Sequence[float]] = None,
+        position_tolerance: float = 1e-6,
+        margin: float = 0.0,
+        damping: Optional[float] = None,
+        limits: Optional[Dict[str, object]] = None,
+        posture: Optional[Sequence[float]] = None,
+    ) -> None: ...
+    def update(
+        self,
+        q: ArrayLike,
+        dq: ArrayLike,
+        ref_pos: ArrayLike,
+        ref_vel: ArrayLike,
+        ref_acc: ArrayLike,
+    ) -> Tuple[FloatArray, Tuple[str, ...]]:
+        """One period: ``(tau, laws)``, the joint torques to hold and each axis's law."""
+    @property
+    def kind(self) -> str: ...
+    @property
+    def space(self) -> str: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def axes(self) -> int: ...
+    @property
+    def period(self) -> float: ...
+
+def _run(config: object, out: Optional[str] = None) -> Tuple[Dict[str, object], str]: ...
+def _sweep(
+    path: str,
+    out: str,
+    shard: Optional[Tuple[int, int]] = None,
+    jobs: Optional[int] = None,
+    restart: bool = False,
+) -> str: ...

@@ -1,0 +1,187 @@
+//! `oaca.Controller`: the cycle API, one period at a time, for a loop the caller runs.
+
+use crate::arrays::{value_error, vector, Floats};
+use crate::config::toml_value;
+use crate::law::law_name;
+use crate::robot::PyRobot;
+use numpy::PyArray1;
+use oaca_lab::robot::Arm;
+use oaca_lab::setup::ControllerSpec;
+use oaca_sim::{Controller, Input, Output};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use std::sync::Mutex;
+
+struct Cycle {
+    controller: Box<dyn Controller>,
+    /// Allocated once, written every period.
+    output: Output,
+}
+
+impl Cycle {
+    fn new(spec: &ControllerSpec, arm: &Arm, posture: Option<&[f64]>) -> PyResult<Self> {
+        let controller = spec.build(arm, posture).map_err(value_error)?;
+        let output = Output::for_controller(controller.as_ref());
+        Ok(Self { controller, output })
+    }
+}
+
+/// A controller for `robot`, called once per control period by a loop of the caller's: an
+/// external simulator or a robot. The keywords are a config's `[controller]` keys, with
+/// `period` and `limits` (a dict of `[limits]`: `torque`, `position`, `velocity`, each a
+/// list, `"urdf"` or `"none"`; unset ones take the URDF's values, as in a config). The
+/// checks and their messages are the config's.
+///
+/// `kind` is `"oaca"` or `"pd"` (computed torque on the robot's model, OACA keeping the
+/// limits itself, PD left to the plant's clipping), or `"ij-pd"` / `"ij-pid"` (the
+/// independent-joint baselines, tuned at `posture`). `space="task"` controls the tool
+/// point; a redundant arm's null space then pulls towards `posture`.
+#[pyclass(frozen, name = "Controller", module = "oaca")]
+pub struct PyController {
+    /// What the controller was built from, to build it afresh.
+    spec: ControllerSpec,
+    arm: Arm,
+    posture: Option<Vec<f64>>,
+    kind: String,
+    space: &'static str,
+    dof: usize,
+    axes: usize,
+    period: f64,
+    cycle: Mutex<Cycle>,
+}
+
+#[pymethods]
+impl PyController {
+    #[new]
+    #[pyo3(signature = (
+        robot, kind="oaca", *, alpha, period, space="joint", accel_bound=None,
+        position_tolerance=1e-6, margin=0.0, damping=None, limits=None, posture=None
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        robot: &PyRobot,
+        kind: &str,
+        alpha: f64,
+        period: f64,
+        space: &str,
+        accel_bound: Option<&Bound<'_, PyAny>>,
+        position_tolerance: f64,
+        margin: f64,
+        damping: Option<f64>,
+        limits: Option<&Bound<'_, PyDict>>,
+        posture: Option<Vec<f64>>,
+    ) -> PyResult<Self> {
+        let mut controller = toml::Table::new();
+        controller.insert("kind".into(), kind.into());
+        controller.insert("alpha".into(), alpha.into());
+        controller.insert("space".into(), space.into());
+        controller.insert("position_tolerance".into(), position_tolerance.into());
+        controller.insert("margin".into(), margin.into());
+        if let Some(b) = accel_bound {
+            // One bound for every axis, or one per axis.
+            let bound = match b.extract::<f64>() {
+                Ok(v) => toml::Value::Array(vec![v.into()]),
+                Err(_) => toml_value(b, "accel_bound")?,
+            };
+            controller.insert("accel_bound".into(), bound);
+        }
+        if let Some(d) = damping {
+            controller.insert("damping".into(), d.into());
+        }
+        let mut table = toml::Table::new();
+        table.insert("period".into(), period.into());
+        table.insert("controller".into(), controller.into());
+        if let Some(l) = limits {
+            table.insert("limits".into(), toml_value(l.as_any(), "limits")?);
+        }
+        let spec = ControllerSpec::from_table(table).map_err(value_error)?;
+        let cycle = Cycle::new(&spec, &robot.arm, posture.as_deref())?;
+        let controller = &cycle.controller;
+        Ok(Self {
+            kind: controller.name().to_string(),
+            space: controller.space().name(),
+            dof: controller.dof(),
+            axes: controller.axes(),
+            period: controller.period(),
+            spec,
+            arm: robot.arm.clone(),
+            posture,
+            cycle: Mutex::new(cycle),
+        })
+    }
+
+    /// Forgets every period so far: the controller is as new (OACA's axes remember the
+    /// last period, a PID its integral).
+    fn reset(&self) -> PyResult<()> {
+        let fresh = Cycle::new(&self.spec, &self.arm, self.posture.as_deref())?;
+        *self.cycle.lock().unwrap_or_else(|e| e.into_inner()) = fresh;
+        Ok(())
+    }
+
+    /// One period: the joint state `q`, `dq` (`dof` values each) and the reference's
+    /// position, velocity and acceleration in the controller's space (`axes` values each).
+    /// Returns `(tau, laws)`: the joint torques to hold over the period, and the law each
+    /// axis applied (names from `oaca.LAWS`).
+    fn update<'py>(
+        &self,
+        py: Python<'py>,
+        q: Floats,
+        dq: Floats,
+        ref_pos: Floats,
+        ref_vel: Floats,
+        ref_acc: Floats,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyTuple>)> {
+        let (q, dq) = (vector("q", &q)?, vector("dq", &dq)?);
+        let (ref_pos, ref_vel, ref_acc) = (
+            vector("ref_pos", &ref_pos)?,
+            vector("ref_vel", &ref_vel)?,
+            vector("ref_acc", &ref_acc)?,
+        );
+        let input = Input {
+            q,
+            dq,
+            ref_pos,
+            ref_vel,
+            ref_acc,
+        };
+        let mut cycle = self.cycle.lock().unwrap_or_else(|e| e.into_inner());
+        let Cycle { controller, output } = &mut *cycle;
+        controller.update(&input, output).map_err(value_error)?;
+        let tau = PyArray1::from_slice(py, &output.tau);
+        let laws = PyTuple::new(py, output.laws.iter().map(|&l| law_name(py, l)))?;
+        Ok((tau, laws))
+    }
+
+    /// `"oaca"`, `"pd"`, `"ij-pd"` or `"ij-pid"`.
+    #[getter]
+    fn kind(&self) -> &str {
+        &self.kind
+    }
+    /// `"joint"` or `"task"`.
+    #[getter]
+    fn space(&self) -> &'static str {
+        self.space
+    }
+    /// The number of joints: the length of `q`, `dq` and `tau`.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.dof
+    }
+    /// The number of axes in the controller's space: the length of the reference's vectors.
+    #[getter]
+    fn axes(&self) -> usize {
+        self.axes
+    }
+    /// The control period (s) each torque is held over.
+    #[getter]
+    fn period(&self) -> f64 {
+        self.period
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<oaca.Controller {} in {} space: {} joints, {} axes, period {} s>",
+            self.kind, self.space, self.dof, self.axes, self.period
+        )
+    }
+}
