@@ -1,0 +1,36 @@
+"""Shared paths and fixtures of the package's tests."""
+
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+URDF = REPO / "crates" / "dynamics" / "tests" / "urdf"
+UR5 = URDF / "ur5_robot.urdf"
+PANDA = URDF / "panda.urdf"
+EXAMPLES = REPO / "examples"
+
+
+def oaca_bin() -> pathlib.Path:
+    """The command line `oaca`: $OACA_BIN, else the release build in target/."""
+    path = pathlib.Path(os.environ.get("OACA_BIN", REPO / "target" / "release" / "oaca"))
+    if not path.is_file():
+        pytest.skip(f"the oaca command is not built ({path}): cargo build --release")
+    return path
+
+
+@pytest.fixture(scope="session")
+def oaca_cli():
+    """Runs `oaca ARGS...`, returning the finished process (stdout and stderr as text)."""
+    binary = oaca_bin()
+
+    def run(*args, check=True, cwd=None):
+        p = subprocess.run([str(binary), *map(str, args)], capture_output=True, text=True,
+                           cwd=cwd, stdin=subprocess.DEVNULL)
+        if check and p.returncode != 0:
+            raise AssertionError(f"oaca {' '.join(map(str, args))} failed:\n{p.stderr}")
+        return p
+
+    return run

@@ -1,0 +1,133 @@
+"""oaca.sweep against `oaca sweep run`: the same table, whole or from shards."""
+
+import threading
+import time
+
+import pytest
+
+import oaca
+from conftest import EXAMPLES
+
+pa = pytest.importorskip("pyarrow")
+pq = pytest.importorskip("pyarrow.parquet")
+
+SWEEP = f"""
+name = "py-sweep"
+base = "{(EXAMPLES / 'fig10_discontinuous.toml').as_posix()}"
+[[axis]]
+key = "duration"
+values = [1.3]
+[[axis]]
+key = "controller.kind"
+values = ["oaca", "pd", "ij-pid"]
+[[axis]]
+key = "controller.alpha"
+values = [10.0, 40.0]
+[random]
+samples = 3
+seed = 5
+[[random.axis]]
+key = "initial.error"
+uniform = [-0.3, 0.3]
+length = 2
+"""
+
+
+@pytest.fixture
+def sweep_file(tmp_path):
+    path = tmp_path / "sweep.toml"
+    path.write_text(SWEEP)
+    return path
+
+
+def test_sweep_gives_the_command_line_s_table(oaca_cli, sweep_file, tmp_path):
+    oaca_cli("sweep", "run", sweep_file, "--out", tmp_path / "cli")
+    cli = pq.read_table(tmp_path / "cli" / "results.parquet")
+    table = oaca.sweep(sweep_file)
+    assert table.num_rows == 18
+    assert table.equals(cli)
+    assert table.column("run").to_pylist() == list(range(18))
+    # Shards, put together in run order, are the whole sweep.
+    shards = [oaca.sweep(sweep_file, shard=(k, 4), jobs=1) for k in range(1, 5)]
+    assert [s.num_rows for s in shards] == [5, 5, 4, 4]
+    joined = pa.concat_tables(shards).sort_by("run")
+    assert joined.equals(table)
+
+
+def test_a_kept_directory_resumes_and_holds_the_files(sweep_file, tmp_path):
+    out = tmp_path / "kept"
+    first = oaca.sweep(sweep_file, out=out, jobs=2)
+    assert (out / "results.parquet").is_file() and (out / "results.csv").is_file()
+    again = oaca.sweep(sweep_file, out=out)
+    assert again.equals(first)
+    assert oaca.sweep(sweep_file, out=out, restart=True).equals(first)
+
+
+def test_a_sweep_releases_the_gil(sweep_file):
+    done, pauses = threading.Event(), []
+
+    def count():
+        last = time.perf_counter()
+        while not done.is_set():
+            now = time.perf_counter()
+            pauses.append(now - last)
+            last = now
+
+    ticker = threading.Thread(target=count)
+    ticker.start()
+    start = time.perf_counter()
+    oaca.sweep(sweep_file, jobs=1)
+    elapsed = time.perf_counter() - start
+    done.set()
+    ticker.join()
+    assert max(pauses) < elapsed / 4, (max(pauses), elapsed)
+
+
+@pytest.mark.parametrize("kwargs, error, message", [
+    ({"shard": (0, 2)}, ValueError, "shard: `0/2` is not K/N with 1 ≤ K ≤ N"),
+    ({"shard": (3, 2)}, ValueError, "shard: `3/2` is not K/N"),
+    ({"shard": 2}, TypeError, "shard must be a tuple"),
+    ({"jobs": 0}, ValueError, "jobs: must be at least 1"),
+])
+def test_bad_arguments_are_named(sweep_file, kwargs, error, message):
+    with pytest.raises(error, match=message):
+        oaca.sweep(sweep_file, **kwargs)
+
+
+def test_a_bad_sweep_file_gives_the_command_line_s_message(oaca_cli, tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text(SWEEP.replace('key = "controller.alpha"', 'key = "controller.gain"'))
+    cli = oaca_cli("sweep", "run", path, "--out", tmp_path / "o", check=False)
+    assert cli.returncode != 0
+    with pytest.raises(ValueError) as e:
+        oaca.sweep(path)
+    assert cli.stderr.strip() == f"error: {e.value}"
+    with pytest.raises(ValueError, match="cannot read|No such file"):
+        oaca.sweep(tmp_path / "missing.toml")
+
+
+def test_ctrl_c_stops_a_sweep_which_then_resumes(tmp_path):
+    """An interrupt (here SIGALRM's handler raising KeyboardInterrupt, as Ctrl-C's does)
+    stops the sweep at its next run; the chunks done stay, and the next call resumes."""
+    import signal
+
+    study = EXAMPLES.parent / "studies" / "ruckig.toml"
+    whole = 240
+
+    def interrupt(*_):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGALRM, interrupt)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.3)
+        start = time.perf_counter()
+        with pytest.raises(KeyboardInterrupt):
+            oaca.sweep(study, jobs=1, out=tmp_path / "out")
+        stopped_after = time.perf_counter() - start
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    assert stopped_after < 1.5, stopped_after
+    assert (tmp_path / "out" / "journal").is_file()
+    assert not (tmp_path / "out" / "results.parquet").exists()
+    assert oaca.sweep(study, out=tmp_path / "out").num_rows == whole
