@@ -3,6 +3,8 @@
 import os
 import pathlib
 import subprocess
+import threading
+import time
 
 import pytest
 
@@ -34,3 +36,28 @@ def oaca_cli():
         return p
 
     return run
+
+
+def longest_pause(call):
+    """Runs `call()` while another Python thread counts: the longest the counting thread
+    waited between two counts, and how long the call took. A call that holds the GIL
+    stops the counting for all its length."""
+    done, pauses = threading.Event(), [0.0]
+
+    def count():
+        last = time.perf_counter()
+        while not done.is_set():
+            now = time.perf_counter()
+            pauses.append(now - last)
+            last = now
+
+    ticker = threading.Thread(target=count)
+    ticker.start()
+    start = time.perf_counter()
+    try:
+        call()
+    finally:
+        elapsed = time.perf_counter() - start
+        done.set()
+        ticker.join()
+    return max(pauses), elapsed

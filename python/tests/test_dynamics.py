@@ -137,3 +137,13 @@ def test_the_two_link_arm_is_the_article_s():
     g = robot.gravity([0.0, 0.0])
     assert g[0] > g[1] > 0
     np.testing.assert_array_equal(oaca.Robot.two_link(gravity=0.0).gravity([0.3, 0.4]), [0, 0])
+
+
+def test_a_batch_releases_the_gil():
+    """The GIL is held only to copy the arrays in and out, a fraction of the call."""
+    from conftest import longest_pause
+
+    robot = oaca.Robot.from_urdf(UR5)
+    q = np.random.default_rng(1).uniform(-1, 1, (200_000, 6))
+    pause, elapsed = longest_pause(lambda: robot.aba(q, q, q))
+    assert pause < elapsed / 2, (pause, elapsed)

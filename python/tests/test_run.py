@@ -7,14 +7,12 @@ the cycle API's torques and laws.
 
 import json
 import math
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import oaca
-from conftest import EXAMPLES, UR5
+from conftest import EXAMPLES, UR5, longest_pause
 
 CONFIGS = [
     "ur5_joint_steps.toml",  # URDF limits kept by OACA
@@ -87,27 +85,11 @@ def test_a_dict_config_is_the_toml_file():
 
 
 def test_a_run_releases_the_gil():
-    """While a run computes, Python threads go on: the longest pause of a thread that only
-    counts is far shorter than the run."""
+    """While runs compute, Python threads go on: the longest pause of a thread that only
+    counts is far shorter than the runs."""
     path = EXAMPLES / "ur5_joint_steps.toml"
-    done, pauses = threading.Event(), []
-
-    def count():
-        last = time.perf_counter()
-        while not done.is_set():
-            now = time.perf_counter()
-            pauses.append(now - last)
-            last = now
-
-    ticker = threading.Thread(target=count)
-    ticker.start()
-    start = time.perf_counter()
-    for _ in range(3):
-        oaca.run(path)
-    elapsed = time.perf_counter() - start
-    done.set()
-    ticker.join()
-    assert max(pauses) < elapsed / 6, (max(pauses), elapsed)
+    pause, elapsed = longest_pause(lambda: [oaca.run(path) for _ in range(3)])
+    assert pause < elapsed / 6, (pause, elapsed)
 
 
 HOLD_STEPS = [

@@ -1,12 +1,11 @@
 """oaca.sweep against `oaca sweep run`: the same table, whole or from shards."""
 
-import threading
 import time
 
 import pytest
 
 import oaca
-from conftest import EXAMPLES
+from conftest import EXAMPLES, longest_pause
 
 pa = pytest.importorskip("pyarrow")
 pq = pytest.importorskip("pyarrow.parquet")
@@ -64,23 +63,8 @@ def test_a_kept_directory_resumes_and_holds_the_files(sweep_file, tmp_path):
 
 
 def test_a_sweep_releases_the_gil(sweep_file):
-    done, pauses = threading.Event(), []
-
-    def count():
-        last = time.perf_counter()
-        while not done.is_set():
-            now = time.perf_counter()
-            pauses.append(now - last)
-            last = now
-
-    ticker = threading.Thread(target=count)
-    ticker.start()
-    start = time.perf_counter()
-    oaca.sweep(sweep_file, jobs=1)
-    elapsed = time.perf_counter() - start
-    done.set()
-    ticker.join()
-    assert max(pauses) < elapsed / 4, (max(pauses), elapsed)
+    pause, elapsed = longest_pause(lambda: oaca.sweep(sweep_file, jobs=1))
+    assert pause < elapsed / 4, (pause, elapsed)
 
 
 @pytest.mark.parametrize("kwargs, error, message", [
