@@ -18,7 +18,7 @@ case "$VENV" in
   *) VENV="$REPO_ROOT/$VENV" ;;
 esac
 
-WANT="pytest==9.2.0 numpy==2.4.6 pyarrow==26.0.1 pin==4.1.0 mujoco==4.0.1 mujoco-core==4.0.1 matplotlib==3.11.2 ray==2.61.0"
+WANT="pytest==9.2.0 numpy==2.4.6 pyarrow==26.0.1 pin==4.1.0 mujoco==4.0.1 mujoco-core==4.0.1 matplotlib==3.11.2 ray==2.61.0 mypy==2.5.0"
 
 log() { echo "python_env: $*" >&2; }
 

@@ -2,19 +2,21 @@
 numbers (converted to float64); NaN or infinity raises ValueError."""
 
 import os
-from typing import Dict, List, Optional, Sequence, Tuple, Union
+from typing import Dict, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
-ArrayLike = npt.ArrayLike
-FloatArray = npt.NDArray[np.float64]
-LawCodes = npt.NDArray[np.uint8]
+_ArrayLike = npt.ArrayLike
+_FloatArray = npt.NDArray[np.float64]
+_LawCodes = npt.NDArray[np.uint8]
 
+__all__ = ["Controller", "LAWS", "Oaca", "Robot", "StatefulOaca", "__version__", "_run", "_sweep"]
 __version__: str
 #: The law names, indexed by the codes of ``update_many`` and ``run``'s ``laws``.
 LAWS: Tuple[str, ...]
 
+@final
 class Oaca:
     """OACA on one axis, stateless: ``update(e, de)`` gives the error acceleration to hold
     over the coming period and the law that chose it.
@@ -26,17 +28,17 @@ class Oaca:
     for model error.
     """
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         alpha: float,
         period: float,
         accel_bound: Optional[float] = None,
         position_tolerance: float = 0.0,
         margin: float = 0.0,
-    ) -> None: ...
+    ) -> "Oaca": ...
     def update(self, e: float, de: float) -> Tuple[float, str]:
         """``(dde, law)`` for the error ``e`` and its rate ``de``."""
-    def update_many(self, e: ArrayLike, de: ArrayLike) -> Tuple[FloatArray, LawCodes]:
+    def update_many(self, e: _ArrayLike, de: _ArrayLike) -> Tuple[_FloatArray, _LawCodes]:
         """``update`` on every element of ``e`` and ``de`` (same shape): ``(dde, laws)``,
         ``laws`` as uint8 codes into ``LAWS``."""
     def covers(self, e: float, de: float) -> bool:
@@ -53,22 +55,23 @@ class Oaca:
     @property
     def margin(self) -> float: ...
 
+@final
 class StatefulOaca:
     """OACA on one axis with one period of memory, the axis every controller runs: it
     finishes a stop the last period began. Call ``update`` once per period, in order; the
     parameters are ``Oaca``'s."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         alpha: float,
         period: float,
         accel_bound: Optional[float] = None,
         position_tolerance: float = 0.0,
         margin: float = 0.0,
-    ) -> None: ...
+    ) -> "StatefulOaca": ...
     def update(self, e: float, de: float) -> Tuple[float, str]:
         """``(dde, law)`` for this period's error ``e`` and rate ``de``."""
-    def update_many(self, e: ArrayLike, de: ArrayLike) -> Tuple[FloatArray, LawCodes]:
+    def update_many(self, e: _ArrayLike, de: _ArrayLike) -> Tuple[_FloatArray, _LawCodes]:
         """``update`` on the elements in order, as successive periods (C order)."""
     def reset(self) -> None:
         """Forgets the last period."""
@@ -76,6 +79,7 @@ class StatefulOaca:
     def law(self) -> Oaca:
         """The stateless law this axis runs."""
 
+@final
 class Robot:
     """A robot's dynamics: the article's two-link arm or a URDF robot, the models
     ``oaca run`` loads. Each method takes one state (vectors of ``nv`` values) or a batch
@@ -102,21 +106,26 @@ class Robot:
     @property
     def links(self) -> List[str]:
         """The frames ``fk`` and ``jacobian`` can name."""
-    def rnea(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
+    def rnea(self, q: _ArrayLike, v: _ArrayLike, a: _ArrayLike) -> _FloatArray:
         """Inverse dynamics ``M(q) a + C(q, v) v + g(q)``: ``(nv,)`` or ``(N, nv)``."""
-    def crba(self, q: ArrayLike) -> FloatArray:
+    def crba(self, q: _ArrayLike) -> _FloatArray:
         """The mass matrix ``M(q)``: ``(nv, nv)`` or ``(N, nv, nv)``."""
-    def aba(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> FloatArray:
+    def aba(self, q: _ArrayLike, v: _ArrayLike, tau: _ArrayLike) -> _FloatArray:
         """Forward dynamics ``M(q)^-1 (tau - C(q, v) v - g(q))``."""
-    def gravity(self, q: ArrayLike) -> FloatArray:
+    def gravity(self, q: _ArrayLike) -> _FloatArray:
         """The gravity torque ``g(q)``."""
-    def fk(self, q: ArrayLike, link: Optional[str] = None) -> FloatArray:
+    def fk(self, q: _ArrayLike, link: Optional[str] = None) -> _FloatArray:
         """The frame's world placement, a 4x4 homogeneous matrix (``(N, 4, 4)`` for a
         batch): the link ``link``, or the tool point for ``None``."""
-    def jacobian(self, q: ArrayLike, link: Optional[str] = None) -> FloatArray:
+    def jacobian(self, q: _ArrayLike, link: Optional[str] = None) -> _FloatArray:
         """The frame origin's Jacobian ``(6, nv)``, rows ``[v; w]`` in world axes
         (Pinocchio's ``LOCAL_WORLD_ALIGNED``)."""
+    def limits(self, limits: Optional[Dict[str, object]] = None) -> Dict[str, _FloatArray]:
+        """The limits a controller keeps, resolved as a config's ``[limits]`` (``torque``,
+        ``position``, ``velocity``: a list, ``"urdf"`` or ``"none"``; unset: the URDF's).
+        Returns ``torque``, ``lower``, ``upper`` and ``velocity``, infinite where none."""
 
+@final
 class Controller:
     """A controller for ``robot``, called once per control period by your loop. The
     keywords are a config's ``[controller]`` keys, with ``period`` and ``limits`` (a dict
@@ -124,8 +133,8 @@ class Controller:
     ``"ij-pd"`` or ``"ij-pid"`` (the last two tuned at ``posture``). ``space="task"``
     controls the tool point; a redundant arm's null space pulls towards ``posture``."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         robot: Robot,
         kind: str = "oaca",
         *,
@@ -138,16 +147,18 @@ class Controller:
         damping: Optional[float] = None,
         limits: Optional[Dict[str, object]] = None,
         posture: Optional[Sequence[float]] = None,
-    ) -> None: ...
+    ) -> "Controller": ...
     def update(
         self,
-        q: ArrayLike,
-        dq: ArrayLike,
-        ref_pos: ArrayLike,
-        ref_vel: ArrayLike,
-        ref_acc: ArrayLike,
-    ) -> Tuple[FloatArray, Tuple[str, ...]]:
+        q: _ArrayLike,
+        dq: _ArrayLike,
+        ref_pos: _ArrayLike,
+        ref_vel: _ArrayLike,
+        ref_acc: _ArrayLike,
+    ) -> Tuple[_FloatArray, Tuple[str, ...]]:
         """One period: ``(tau, laws)``, the joint torques to hold and each axis's law."""
+    def reset(self) -> None:
+        """Forgets every period so far: the controller is as new."""
     @property
     def kind(self) -> str: ...
     @property

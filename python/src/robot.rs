@@ -207,6 +207,7 @@ impl PyRobot {
     /// `tool_offset` the point in its frame (m), as `[robot]` in a config.
     #[staticmethod]
     #[pyo3(signature = (path, gravity=(0.0, 0.0, -9.81), tool=None, tool_offset=None))]
+    #[pyo3(text_signature = "(path, gravity=(0.0, 0.0, -9.81), tool=None, tool_offset=None)")]
     fn from_urdf(
         path: PathBuf,
         gravity: (f64, f64, f64),
@@ -227,6 +228,7 @@ impl PyRobot {
     /// the x-y plane with gravity `(0, -g, 0)`.
     #[staticmethod]
     #[pyo3(signature = (gravity=oaca_robot::GRAVITY))]
+    #[pyo3(text_signature = "(gravity=9.81)")]
     fn two_link(gravity: f64) -> PyResult<Self> {
         let params = TwoLinkParams {
             g: gravity,
