@@ -21,6 +21,7 @@ pub(crate) fn parse_file(path: &Path, options: &UrdfOptions) -> Result<Model, Mo
 }
 
 pub(crate) fn parse_str(xml: &str, options: &UrdfOptions) -> Result<Model, ModelError> {
+    check_depth(xml)?;
     let robot = quietly(|| urdf_rs::read_from_string(xml))
         .ok_or_else(|| {
             ModelError::Parse(
@@ -29,6 +30,33 @@ pub(crate) fn parse_str(xml: &str, options: &UrdfOptions) -> Result<Model, Model
         })?
         .map_err(|e| explain_parse_error(xml, &e.to_string()))?;
     build(&robot, options)
+}
+
+/// The deepest nesting of elements a URDF may have. Real ones nest a handful of levels
+/// (a `<gazebo>` plugin a few more); urdf-rs's deserializer recurses once per level, and a
+/// document nested some ten thousand deep overflows the stack.
+const MAX_DEPTH: usize = 64;
+
+/// Reads the document's events (the reader itself does not recurse) and refuses one whose
+/// elements nest deeper than [`MAX_DEPTH`]. Syntax errors are left to the parser proper.
+fn check_depth(xml: &str) -> Result<(), ModelError> {
+    let mut depth = 0usize;
+    for event in xml::reader::EventReader::from_str(xml) {
+        match event {
+            Ok(xml::reader::XmlEvent::StartElement { .. }) => {
+                depth += 1;
+                if depth > MAX_DEPTH {
+                    return Err(ModelError::Parse(format!(
+                        "its elements nest more than {MAX_DEPTH} levels deep"
+                    )));
+                }
+            }
+            Ok(xml::reader::XmlEvent::EndElement { .. }) => depth = depth.saturating_sub(1),
+            Ok(_) => {}
+            Err(_) => break,
+        }
+    }
+    Ok(())
 }
 
 thread_local! {

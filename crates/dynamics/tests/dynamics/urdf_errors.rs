@@ -328,6 +328,28 @@ fn an_xml_the_parser_cannot_print_is_an_error_not_a_panic() {
 }
 
 #[test]
+fn a_deeply_nested_document_is_an_error_not_a_stack_overflow() {
+    // Unknown elements are skipped by recursion, one level per element: 20 000 levels
+    // overflowed the stack, and 200 000 took minutes.
+    for n in [65, 20_000, 200_000] {
+        let xml = format!(
+            r#"<robot name="x"><link name="base">{}{}</link></robot>"#,
+            "<a>".repeat(n),
+            "</a>".repeat(n)
+        );
+        let e = err(&xml);
+        assert!(e.to_string().contains("nest more than 64 levels"), "{e}");
+    }
+    // 64 levels in all are a URDF like any other.
+    let xml = format!(
+        r#"<robot name="x"><link name="base">{}{}</link></robot>"#,
+        "<a>".repeat(62),
+        "</a>".repeat(62)
+    );
+    assert!(Model::from_urdf_str(&xml).is_ok());
+}
+
+#[test]
 fn huge_axes_and_inertias_do_not_overflow_the_checks() {
     // An axis of 1e200: its norm overflowed to ∞ and the stored axis became (0, 0, 0).
     let body =
