@@ -63,6 +63,15 @@ impl Arm {
             None => Model::from_urdf_file(path),
         }
         .map_err(bad)?;
+        if model.nv() == 0 {
+            return Err(ConfigError::new(
+                "robot.urdf",
+                format!(
+                    "{}: no moving joint: there is nothing to control",
+                    path.display()
+                ),
+            ));
+        }
         if let Some(g) = &r.gravity {
             model
                 .set_gravity(Vector3::new(g[0], g[1], g[2]))
