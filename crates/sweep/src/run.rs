@@ -233,9 +233,12 @@ fn run_in_pool(
     let share = Share::new(plan.runs(), opts.shard);
     let arms = Arms::default();
     progress.checking(plan.runs());
-    let inputs = validate(plan, &arms)?;
-    let layout = layout(plan, &arms)?;
     let dir = &opts.out;
+    let inputs = validate(plan, &arms, progress)?;
+    if progress.cancelled() {
+        return Err(SweepError::Cancelled { dir: dir.clone() });
+    }
+    let layout = layout(plan, &arms)?;
     let manifest = Manifest {
         oaca: env!("CARGO_PKG_VERSION").to_string(),
         name: plan.file.name.clone(),
@@ -337,7 +340,12 @@ fn run_in_pool(
 /// Checks every run of the sweep as `oaca run` does, on all workers (a shard too, so that
 /// no shard of a bad sweep runs); the first bad run (in run order) is the error. Returns
 /// the files the runs read, with their hashes.
-fn validate(plan: &Plan, arms: &Arms) -> Result<BTreeMap<String, String>, SweepError> {
+/// A cancelled check stops checking (its result is then the caller's to discard).
+fn validate(
+    plan: &Plan,
+    arms: &Arms,
+    progress: &dyn Progress,
+) -> Result<BTreeMap<String, String>, SweepError> {
     /// What the runs checked so far found: the first bad run, how many are bad, and the
     /// files they read. Folded, so that memory does not grow with the runs.
     #[derive(Default)]
@@ -362,6 +370,9 @@ fn validate(plan: &Plan, arms: &Arms) -> Result<BTreeMap<String, String>, SweepE
     let found = (0..plan.runs())
         .into_par_iter()
         .fold(Found::default, |mut found, r| {
+            if progress.cancelled() {
+                return found;
+            }
             let checked = plan.experiment(r).and_then(|exp| {
                 Setup::with_arms(&exp, arms).map_err(|error| plan.run_error(r, error))?;
                 Ok(exp)
