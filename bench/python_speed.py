@@ -8,7 +8,7 @@ interpreter (pip install ./python pin):
 - one `Robot.rnea(q, v, a)` call against one `pinocchio.rnea(model, data, q, v, a)` call;
 - one batched `Robot.rnea` over --states states, per state, against a Python loop of
   `pinocchio.rnea` over the same states (a batch runs on every core; it is also measured
-  on one, in a child process with RAYON_NUM_THREADS=1);
+  on one, in a child process bound to one CPU);
 - one `Controller.update` (OACA keeping the URDF's limits, and PD), the cost of a 1 kHz
   loop's control step.
 
@@ -45,6 +45,9 @@ def main() -> int:
     p.add_argument("--json", type=pathlib.Path)
     p.add_argument("--batch-only", action="store_true", help=argparse.SUPPRESS)
     args = p.parse_args()
+    if args.batch_only:
+        # A batch spreads over the CPUs this process may run on: here, one.
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     try:
         import numpy as np
         import pinocchio as pin
@@ -75,8 +78,7 @@ def main() -> int:
         return 0
     child = subprocess.run(
         [sys.executable, __file__, "--batch-only", "--states", str(args.states), "--rounds",
-         str(args.rounds)], env={**os.environ, "RAYON_NUM_THREADS": "1"}, capture_output=True,
-        text=True, check=True)
+         str(args.rounds)], capture_output=True, text=True, check=True)
     batch_one = json.loads(child.stdout.strip().splitlines()[-1])["batch"]
     loop = per_call(pin_loop, 1, args.rounds) / args.states
 

@@ -3,33 +3,59 @@
 use numpy::{
     AllowTypeChange, PyArray1, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 
-/// Any array-like of numbers as float64 values in C order, with its shape. A contiguous
-/// float64 array is copied out at once; anything else is converted by numpy first.
+/// Any array-like of numbers as float64 values in C order, with its shape. A small
+/// C-ordered float64 array is copied out at once; anything else is read element by element
+/// in C order, after numpy converted it if it had to.
 pub struct Floats {
     pub values: Vec<f64>,
     pub shape: Vec<usize>,
 }
 
+/// Arrays up to this many values take the fast path (a control loop's vectors).
+const FAST: usize = 4096;
+
 impl<'a, 'py> FromPyObject<'a, 'py> for Floats {
     type Error = PyErr;
 
     fn extract(ob: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        // The fast path of a control loop's arrays: one copy, no borrow to track.
+        // One copy and no borrow to track. (`to_vec` copies memory order, which is C order
+        // only for a C-ordered array.)
         if let Ok(a) = ob.cast::<PyArrayDyn<f64>>() {
-            if let Ok(values) = a.to_vec() {
-                let shape = a.shape().to_vec();
-                return Ok(Self { values, shape });
+            if a.is_c_contiguous() && a.len() <= FAST {
+                if let Ok(values) = a.to_vec() {
+                    let shape = a.shape().to_vec();
+                    return Ok(Self { values, shape });
+                }
             }
         }
         let a: PyArrayLikeDyn<'py, f64, AllowTypeChange> = ob.extract()?;
+        // A broadcast view is small in memory and may be huge in values: a failed allocation
+        // is Python's MemoryError, not an abort.
+        let mut values = filled(0, 0.0)?;
+        values
+            .try_reserve_exact(a.len())
+            .map_err(|_| too_large(a.len()))?;
+        values.extend(a.as_array().iter().copied());
         Ok(Self {
-            values: a.as_array().iter().copied().collect(),
+            values,
             shape: a.shape().to_vec(),
         })
     }
+}
+
+fn too_large(len: usize) -> PyErr {
+    PyMemoryError::new_err(format!("cannot allocate {len} values"))
+}
+
+/// `len` copies of `value`, or Python's MemoryError when they do not fit.
+pub fn filled<T: Clone>(len: usize, value: T) -> PyResult<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| too_large(len))?;
+    v.resize(len, value);
+    Ok(v)
 }
 
 impl Floats {

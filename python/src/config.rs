@@ -7,10 +7,27 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 /// `obj` as the TOML value of the config key `key` (dotted, for errors): dicts with string
 /// keys are tables, sequences and arrays are arrays, paths are strings.
 pub fn toml_value(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    nested(obj, key, 0)
+}
+
+/// The deepest a config's values nest (a list that holds itself would nest for ever).
+const MAX_DEPTH: usize = 32;
+
+fn nested(obj: &Bound<'_, PyAny>, key: &str, depth: usize) -> PyResult<toml::Value> {
     let named =
         |message: String| format!("{}: {message}", if key.is_empty() { "config" } else { key });
+    if depth > MAX_DEPTH {
+        return Err(PyValueError::new_err(named(format!(
+            "values nest more than {MAX_DEPTH} levels deep"
+        ))));
+    }
     if obj.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(obj.extract()?));
+    }
+    // numpy's bool is a boolean too, not the integer its `__index__` gives.
+    let class = obj.get_type();
+    if class.module()?.to_string() == "numpy" && class.name()?.to_string().starts_with("bool") {
+        return Ok(toml::Value::Boolean(obj.is_truthy()?));
     }
     if obj.is_instance_of::<PyFloat>() {
         return Ok(toml::Value::Float(obj.extract()?));
@@ -41,7 +58,7 @@ pub fn toml_value(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
             } else {
                 format!("{key}.{k}")
             };
-            table.insert(k, toml_value(&v, &child)?);
+            table.insert(k, nested(&v, &child, depth + 1)?);
         }
         return Ok(toml::Value::Table(table));
     }
@@ -52,7 +69,7 @@ pub fn toml_value(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
     }
     let os = obj.py().import("os")?;
     if obj.is_instance(&os.getattr("PathLike")?)? {
-        return toml_value(&os.call_method1("fspath", (obj,))?, key);
+        return nested(&os.call_method1("fspath", (obj,))?, key, depth);
     }
     // A float-like number that is not a float (numpy's float32).
     if obj.hasattr("__float__")? && !obj.hasattr("__len__")? {
@@ -61,7 +78,7 @@ pub fn toml_value(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
     if let Ok(items) = obj.try_iter() {
         let mut array = Vec::new();
         for (i, item) in items.enumerate() {
-            array.push(toml_value(&item?, &format!("{key}[{i}]"))?);
+            array.push(nested(&item?, &format!("{key}[{i}]"), depth + 1)?);
         }
         return Ok(toml::Value::Array(array));
     }

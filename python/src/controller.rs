@@ -7,10 +7,29 @@ use crate::robot::PyRobot;
 use numpy::PyArray1;
 use oaca_lab::robot::Arm;
 use oaca_lab::setup::ControllerSpec;
-use oaca_sim::{Controller, Input, Output};
+use oaca_sim::{ControlError, Controller, Input, Output};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use std::sync::Mutex;
+
+/// A controller's error, with the argument it is about.
+fn argument_error(e: ControlError) -> PyErr {
+    let argument = match &e {
+        ControlError::Length { what, .. } | ControlError::NonFinite { what } => match *what {
+            "joint position" => "q",
+            "joint velocity" => "dq",
+            "reference position" => "ref_pos",
+            "reference velocity" => "ref_vel",
+            "reference acceleration" => "ref_acc",
+            _ => "",
+        },
+        ControlError::SingularJacobian { .. } => "q",
+    };
+    match argument {
+        "" => value_error(e),
+        a => value_error(format!("{a}: {e}")),
+    }
+}
 
 struct Cycle {
     controller: Box<dyn Controller>,
@@ -146,7 +165,7 @@ impl PyController {
         };
         let mut cycle = self.cycle.lock().unwrap_or_else(|e| e.into_inner());
         let Cycle { controller, output } = &mut *cycle;
-        controller.update(&input, output).map_err(value_error)?;
+        controller.update(&input, output).map_err(argument_error)?;
         let tau = PyArray1::from_slice(py, &output.tau);
         let laws = PyTuple::new(py, output.laws.iter().map(|&l| law_name(py, l)))?;
         Ok((tau, laws))

@@ -1,6 +1,6 @@
 //! `oaca.Oaca` and `oaca.StatefulOaca`: the per-axis law in error space.
 
-use crate::arrays::{array, check_finite, shape_text, value_error, Floats};
+use crate::arrays::{array, check_finite, filled, shape_text, value_error, Floats};
 use numpy::{PyArray1, PyArrayMethods};
 use oaca_control::{Law, Oaca, OacaCommand, StatefulOaca};
 use pyo3::prelude::*;
@@ -62,21 +62,19 @@ fn update_many<'py>(
     let (e, de) = (e.values, de.values);
     check_finite("e", &e, &shape)?;
     check_finite("de", &de, &shape)?;
+    let (mut dde, mut laws) = (filled(e.len(), 0.0)?, filled(e.len(), 0u8)?);
     let mut compute = || {
-        let mut dde = Vec::with_capacity(e.len());
-        let mut laws = Vec::with_capacity(e.len());
-        for (&e, &de) in e.iter().zip(de.iter()) {
+        for (k, (&e, &de)) in e.iter().zip(de.iter()).enumerate() {
             let c = update(e, de);
-            dde.push(c.error_acceleration);
-            laws.push(c.law as u8);
+            dde[k] = c.error_acceleration;
+            laws[k] = c.law as u8;
         }
-        (dde, laws)
     };
-    let (dde, laws) = if e.len() >= DETACH_AT {
+    if e.len() >= DETACH_AT {
         py.detach(compute)
     } else {
         compute()
-    };
+    }
     let laws = PyArray1::from_vec(py, laws)
         .reshape(shape.clone())?
         .into_any();

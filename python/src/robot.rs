@@ -1,15 +1,15 @@
 //! `oaca.Robot`: a robot's rigid-body dynamics and kinematics, one state or a batch.
 
-use crate::arrays::{array, batch, result_shape, same_rows, value_error, Batch, Floats};
+use crate::arrays::{array, batch, filled, result_shape, same_rows, value_error, Batch, Floats};
 use crate::config::limits_config;
 use nalgebra::{DMatrix, Vector3};
 use oaca_dynamics::{aba, crba, frame_jacobian, gravity_torque, link_pose, rnea, Data, Model, Se3};
 use oaca_lab::config::RobotConfig;
 use oaca_lab::robot::Arm;
 use oaca_robot::{Robot, TwoLinkArm, TwoLinkParams};
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rayon::prelude::*;
 use std::path::PathBuf;
 use std::sync::Mutex;
 
@@ -140,7 +140,10 @@ impl PyRobot {
         let named: Vec<(&str, &Batch)> = inputs.iter().map(|i| i.0).zip(&batches).collect();
         let rows = same_rows(&named)?;
         let size: usize = item.iter().product();
-        let mut out = vec![0.0; batches[0].len() * size];
+        let len = (batches[0].len())
+            .checked_mul(size)
+            .ok_or_else(|| PyMemoryError::new_err("the result is too large"))?;
+        let mut out = filled(len, 0.0)?;
         let nv = self.nv;
         let state = |workspace: &mut Workspace, k: usize, result: &mut [f64]| {
             let mut x: [&[f64]; 3] = [&[]; 3];
@@ -154,15 +157,35 @@ impl PyRobot {
                 let mut workspace = self.workspace.lock().unwrap_or_else(|e| e.into_inner());
                 state(&mut workspace, 0, &mut out);
             }
-            Some(n) if n >= PARALLEL_AT => py.detach(|| {
-                out.par_chunks_mut(size)
-                    .enumerate()
-                    .for_each_init(|| self.new_workspace(), |w, (k, r)| state(w, k, r))
-            }),
-            Some(_) => py.detach(|| {
-                let mut workspace = self.new_workspace();
-                for (k, r) in out.chunks_exact_mut(size).enumerate() {
-                    state(&mut workspace, k, r);
+            Some(n) => py.detach(|| {
+                // Threads of this call only: a pool kept between calls would not survive
+                // a fork, and a forked child would wait on it for ever.
+                let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+                let threads = cores.min(n / PARALLEL_AT).max(1);
+                let rows = n.div_ceil(threads);
+                let block = |first: usize, out: &mut [f64]| {
+                    let mut workspace = self.new_workspace();
+                    for (k, r) in out.chunks_exact_mut(size).enumerate() {
+                        state(&mut workspace, first + k, r);
+                    }
+                };
+                // The blocks no thread could be had for, done here afterwards.
+                let mut left = Vec::new();
+                std::thread::scope(|s| {
+                    let mut blocks = out.chunks_mut(rows * size).enumerate();
+                    let (_, mine) = blocks.next().expect("a batch has a row");
+                    for (t, theirs) in blocks {
+                        let spawned = std::thread::Builder::new()
+                            .spawn_scoped(s, move || block(t * rows, theirs));
+                        if spawned.is_err() {
+                            left.push(t);
+                        }
+                    }
+                    block(0, mine);
+                });
+                for t in left {
+                    let end = ((t + 1) * rows * size).min(out.len());
+                    block(t * rows, &mut out[t * rows * size..end]);
                 }
             }),
         }

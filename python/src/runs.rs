@@ -10,7 +10,7 @@ use oaca_lab::run::{run, RunOutput};
 use oaca_sim::Record;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBool, PyDict, PyInt};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -39,6 +39,25 @@ fn experiment(config: &Bound<'_, PyAny>) -> PyResult<(Experiment, String)> {
     let label = format!("{}: ", path.display());
     let exp = Experiment::from_toml(&text, base).map_err(|e| value_error(format!("{label}{e}")))?;
     Ok((exp, label))
+}
+
+/// An integer argument's decimal text; anything but an integer is a TypeError.
+fn integer(name: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
+    if !value.is_instance_of::<PyInt>() || value.is_instance_of::<PyBool>() {
+        return Err(PyTypeError::new_err(format!(
+            "{name}: must be an integer, got {}",
+            value.get_type().name()?
+        )));
+    }
+    Ok(value.str()?.to_string())
+}
+
+/// An output directory must be named: an empty path would be the working directory.
+fn check_out(dir: &Path) -> PyResult<()> {
+    if dir.as_os_str().is_empty() {
+        return Err(value_error("out: must be a directory path"));
+    }
+    Ok(())
 }
 
 /// The record's series as arrays, one row per sample.
@@ -77,13 +96,21 @@ pub fn run_config<'py>(
     out: Option<PathBuf>,
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
     let (exp, label) = experiment(config)?;
-    let result: RunOutput = py
-        .detach(|| run(&exp))
-        .map_err(|e| value_error(format!("{label}{e}")))?;
-    let summary = match &out {
-        Some(dir) => oaca_report::write_run(&result, dir).map_err(value_error)?,
-        None => serde_json::to_string_pretty(&Summary::of(&result)).expect("a summary serialises"),
-    };
+    if let Some(dir) = &out {
+        check_out(dir)?;
+    }
+    // The run and its files, the figures among them, without the GIL.
+    let (result, summary) = py
+        .detach(|| {
+            let result: RunOutput = run(&exp).map_err(|e| format!("{label}{e}"))?;
+            let summary = match &out {
+                Some(dir) => oaca_report::write_run(&result, dir).map_err(|e| e.to_string())?,
+                None => serde_json::to_string_pretty(&Summary::of(&result))
+                    .expect("a summary serialises"),
+            };
+            Ok::<_, String>((result, summary))
+        })
+        .map_err(value_error)?;
     Ok((series(py, &result.record)?, summary))
 }
 
@@ -96,17 +123,33 @@ pub fn run_sweep(
     py: Python<'_>,
     path: PathBuf,
     out: PathBuf,
-    shard: Option<(u64, u64)>,
-    jobs: Option<usize>,
+    shard: Option<(Bound<'_, PyAny>, Bound<'_, PyAny>)>,
+    jobs: Option<Bound<'_, PyAny>>,
     restart: bool,
 ) -> PyResult<PathBuf> {
-    let shard = shard
-        .map(|(k, n)| format!("{k}/{n}").parse::<oaca_sweep::Shard>())
-        .transpose()
-        .map_err(|e| value_error(format!("shard: {e}")))?;
-    if jobs == Some(0) {
-        return Err(value_error("jobs: must be at least 1"));
-    }
+    // Read as the command line reads `--shard K/N` and `--jobs J`, so that any integer,
+    // however large or negative, gets the command line's answer.
+    let shard = match shard {
+        Some((k, n)) => {
+            let text = format!("{}/{}", integer("shard", &k)?, integer("shard", &n)?);
+            Some(
+                text.parse::<oaca_sweep::Shard>()
+                    .map_err(|e| value_error(format!("shard: {e}")))?,
+            )
+        }
+        None => None,
+    };
+    let jobs = match jobs {
+        Some(j) => {
+            let text = integer("jobs", &j)?;
+            match text.parse::<u16>() {
+                Ok(j) if j >= 1 => Some(usize::from(j)),
+                _ => return Err(value_error(format!("jobs: must be 1 to 65535, got {text}"))),
+            }
+        }
+        None => None,
+    };
+    check_out(&out)?;
     let plan = oaca_sweep::Plan::load(&path).map_err(value_error)?;
     let opts = oaca_sweep::Options {
         out,

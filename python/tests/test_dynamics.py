@@ -147,3 +147,35 @@ def test_a_batch_releases_the_gil():
     q = np.random.default_rng(1).uniform(-1, 1, (200_000, 6))
     pause, elapsed = longest_pause(lambda: robot.aba(q, q, q))
     assert pause < elapsed / 2, (pause, elapsed)
+
+
+def test_any_memory_order_gives_the_c_order_answer():
+    """Transposed, Fortran-ordered and strided batches are read in their logical order."""
+    robot = oaca.Robot.from_urdf(UR5)
+    rng = np.random.default_rng(4)
+    q = rng.uniform(-1, 1, (300, 6))
+    expected = robot.rnea(q, q, q)
+    for view in (np.asfortranarray(q), q.T.copy().T, np.repeat(q, 2, axis=0)[::2]):
+        assert not view.flags.c_contiguous
+        np.testing.assert_array_equal(robot.rnea(view, view, view), expected)
+        np.testing.assert_array_equal(robot.gravity(view[:5]), robot.gravity(q[:5]))
+    law = oaca.Oaca(40.0, 1e-3)
+    e = np.array([[0.1, 0.2], [0.3, 0.4]]).T
+    np.testing.assert_array_equal(law.update_many(e, 0 * e)[0],
+                                  [[law.update(x, 0.0)[0] for x in row] for row in e])
+
+
+def test_a_forked_child_computes_batches_after_its_parent_did():
+    """No thread pool outlives a call, so a child forked after a batch has none to wait on."""
+    import multiprocessing as mp
+
+    robot = oaca.Robot.from_urdf(UR5)
+    q = np.zeros((1000, 6))
+    parent = robot.rnea(q, q, q)
+    with mp.get_context("fork").Pool(1) as pool:
+        child = pool.apply_async(_rnea_in_child, (q,)).get(timeout=60)
+    np.testing.assert_array_equal(child, parent)
+
+
+def _rnea_in_child(q):
+    return oaca.Robot.from_urdf(UR5).rnea(q, q, q)

@@ -122,3 +122,59 @@ def test_the_limits_are_the_controller_s():
     assert np.all(np.isinf(none["torque"])) and np.all(none["velocity"] == 1.0)
     arm = oaca.Robot.two_link().limits()
     assert all(np.all(np.isinf(v)) for v in arm.values())
+
+
+def test_a_config_that_nests_for_ever_is_refused():
+    loop = []
+    loop.append(loop)
+    deep = [1.0]
+    for _ in range(100_000):
+        deep = [deep]
+    for points in (loop, deep):
+        with pytest.raises(ValueError, match="nest more than 32 levels deep"):
+            oaca.run({"name": "x", "trajectory": {"kind": "waypoints", "points": points}})
+    with pytest.raises(ValueError, match="^accel_bound.*nest more than"):
+        oaca.Controller(oaca.Robot.two_link(), alpha=10.0, period=1e-3, accel_bound=loop)
+    # numpy's booleans are booleans, as Python's are.
+    config = {"name": "x", "duration": 0.1, "controller": {"kind": "oaca", "alpha": np.True_},
+              "trajectory": {"kind": "waypoints", "points": [[0.0, 0.1, 0.2]]}}
+    with pytest.raises(ValueError, match="^controller.alpha: invalid type: boolean"):
+        oaca.run(config)
+
+
+def test_urdfs_that_would_crash_a_parser_or_control_nothing_are_refused(tmp_path):
+    deep = tmp_path / "deep.urdf"
+    deep.write_text('<robot name="x"><link name="base">' + "<a>" * 20000 + "</a>" * 20000
+                    + "</link></robot>")
+    with pytest.raises(ValueError, match="nest more than 64 levels deep"):
+        oaca.Robot.from_urdf(deep)
+    still = tmp_path / "still.urdf"
+    still.write_text('<robot name="s"><link name="base"/></robot>')
+    with pytest.raises(ValueError, match="no moving joint"):
+        oaca.Robot.from_urdf(still)
+
+
+def test_integer_arguments_out_of_range_get_the_command_line_s_answer(tmp_path):
+    sweep = EXAMPLES.parent / "studies" / "ruckig.toml"
+    for shard in [(1, -1), (-1, 2), (1, 2**64), (2**70, 2**71)]:
+        with pytest.raises(ValueError, match="^shard: .* is not K/N with 1 ≤ K ≤ N"):
+            oaca.sweep(sweep, shard=shard)
+    for jobs in [-1, 0, 2**64, 70000]:
+        with pytest.raises(ValueError, match="^jobs: must be 1 to 65535"):
+            oaca.sweep(sweep, jobs=jobs)
+    for bad in [(1.0, 2), (True, 2)]:
+        with pytest.raises(TypeError, match="^shard: must be an integer"):
+            oaca.sweep(sweep, shard=bad)
+    with pytest.raises(ValueError, match="^out: must be a directory path"):
+        oaca.sweep(sweep, out="")
+    with pytest.raises(ValueError, match="^out: must be a directory path"):
+        oaca.run(EXAMPLES / "fig10_discontinuous.toml", out="")
+
+
+def test_a_broadcast_view_too_large_to_copy_is_a_memory_error():
+    huge = np.broadcast_to(np.float64(0.0), (10**11,))
+    with pytest.raises(MemoryError):
+        oaca.Oaca(40.0, 1e-3).update_many(huge, huge)
+    q = np.broadcast_to(np.zeros(2), (10**11, 2))
+    with pytest.raises(MemoryError):
+        oaca.Robot.two_link().rnea(q, q, q)

@@ -84,12 +84,14 @@ def test_a_dict_config_is_the_toml_file():
     assert series["joint_names"] == oaca.Robot.from_urdf(UR5).joint_names
 
 
-def test_a_run_releases_the_gil():
-    """While runs compute, Python threads go on: the longest pause of a thread that only
-    counts is far shorter than the runs."""
+def test_a_run_releases_the_gil(tmp_path):
+    """While runs compute and write their files, Python threads go on: the longest pause of
+    a thread that only counts is far shorter than the runs."""
     path = EXAMPLES / "ur5_joint_steps.toml"
     pause, elapsed = longest_pause(lambda: [oaca.run(path) for _ in range(3)])
     assert pause < elapsed / 6, (pause, elapsed)
+    pause, elapsed = longest_pause(lambda: oaca.run(path, out=tmp_path / "out"))
+    assert pause < elapsed / 4, (pause, elapsed)
 
 
 HOLD_STEPS = [
@@ -136,9 +138,9 @@ def test_controller_errors_name_the_problem():
     robot = oaca.Robot.from_urdf(UR5)
     ctl = oaca.Controller(robot, alpha=30.0, period=1e-3)
     q = np.zeros(6)
-    with pytest.raises(ValueError, match="the joint position has 5 values, the controller needs 6"):
+    with pytest.raises(ValueError, match="^q: the joint position has 5 values, the controller needs 6"):
         ctl.update(q[:5], q, q, q, q)
-    with pytest.raises(ValueError, match="the reference velocity is not finite"):
+    with pytest.raises(ValueError, match="^ref_vel: the reference velocity is not finite"):
         ctl.update(q, q, q, q + math.nan, q)
     with pytest.raises((TypeError, ValueError), match="q"):
         ctl.update("q", q, q, q, q)

@@ -71,7 +71,7 @@ def test_a_sweep_releases_the_gil(sweep_file):
     ({"shard": (0, 2)}, ValueError, "shard: `0/2` is not K/N with 1 ≤ K ≤ N"),
     ({"shard": (3, 2)}, ValueError, "shard: `3/2` is not K/N"),
     ({"shard": 2}, TypeError, "shard must be a tuple"),
-    ({"jobs": 0}, ValueError, "jobs: must be at least 1"),
+    ({"jobs": 0}, ValueError, "jobs: must be 1 to 65535, got 0"),
 ])
 def test_bad_arguments_are_named(sweep_file, kwargs, error, message):
     with pytest.raises(error, match=message):
@@ -115,3 +115,27 @@ def test_ctrl_c_stops_a_sweep_which_then_resumes(tmp_path):
     assert (tmp_path / "out" / "journal").is_file()
     assert not (tmp_path / "out" / "results.parquet").exists()
     assert oaca.sweep(study, out=tmp_path / "out").num_rows == whole
+
+
+def test_ctrl_c_stops_the_check_of_a_large_sweep(tmp_path):
+    """Before it runs, a sweep checks every run; Ctrl-C stops that too."""
+    import signal
+
+    path = tmp_path / "many.toml"
+    path.write_text(SWEEP.replace("values = [1.3]", "values = [0.002]")
+                    .replace("samples = 3", "samples = 100000"))
+
+    def interrupt(*_):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGALRM, interrupt)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.3)
+        start = time.perf_counter()
+        with pytest.raises(KeyboardInterrupt):
+            oaca.sweep(path, jobs=1)
+        stopped_after = time.perf_counter() - start
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    assert stopped_after < 1.5, stopped_after
