@@ -26,7 +26,7 @@ fn nested(obj: &Bound<'_, PyAny>, key: &str, depth: usize) -> PyResult<toml::Val
     }
     // numpy's bool is a boolean too, not the integer its `__index__` gives.
     let class = obj.get_type();
-    if class.module()?.to_string() == "numpy" && class.name()?.to_string().starts_with("bool") {
+    if class.module()? == "numpy" && class.name()?.to_cow()?.starts_with("bool") {
         return Ok(toml::Value::Boolean(obj.is_truthy()?));
     }
     if obj.is_instance_of::<PyFloat>() {
