@@ -83,8 +83,10 @@ def test_a_bad_urdf_is_refused(tmp_path):
         oaca.Robot.from_urdf(broken)
     with pytest.raises(ValueError, match="robot.urdf"):
         oaca.Robot.from_urdf(tmp_path / "missing.urdf")
-    with pytest.raises(ValueError, match="robot.tool"):
+    with pytest.raises(ValueError, match="^robot.tool: "):
         oaca.Robot.from_urdf(UR5, tool="no_such_link")
+    with pytest.raises(ValueError, match="^robot.tool_offset: "):
+        oaca.Robot.from_urdf(UR5, tool_offset=(0.0, math.nan, 0.0))
     with pytest.raises((TypeError, ValueError), match="length 3"):
         oaca.Robot.from_urdf(UR5, gravity=(0.0, -9.81))
     with pytest.raises(ValueError, match="gravity"):

@@ -86,7 +86,13 @@ impl Arm {
             let o = r.tool_offset.as_deref().unwrap_or(&[0.0; 3]);
             robot
                 .set_tool(&link, Vector3::new(o[0], o[1], o[2]))
-                .map_err(|e| ConfigError::new("robot.tool", e.to_string()))?;
+                .map_err(|e| {
+                    let field = match e {
+                        ModelError::NotFinite { .. } => "robot.tool_offset",
+                        _ => "robot.tool",
+                    };
+                    ConfigError::new(field, e.to_string())
+                })?;
         }
         Ok(Arm::Urdf(Box::new(robot)))
     }
