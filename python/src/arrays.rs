@@ -38,7 +38,11 @@ impl<'a, 'py> FromPyObject<'a, 'py> for Floats {
         values
             .try_reserve_exact(a.len())
             .map_err(|_| too_large(a.len()))?;
-        values.extend(a.as_array().iter().copied());
+        match a.as_slice() {
+            // C order in memory: one copy. (`as_slice` gives memory order, so not for others.)
+            Ok(slice) if a.is_c_contiguous() => values.extend_from_slice(slice),
+            _ => values.extend(a.as_array().iter().copied()),
+        }
         Ok(Self {
             values,
             shape: a.shape().to_vec(),
