@@ -157,6 +157,7 @@ impl PyRobot {
                 let mut workspace = self.workspace.lock().unwrap_or_else(|e| e.into_inner());
                 state(&mut workspace, 0, &mut out);
             }
+            Some(0) => {}
             Some(n) => py.detach(|| {
                 // Threads of this call only: a pool kept between calls would not survive
                 // a fork, and a forked child would wait on it for ever.

@@ -179,3 +179,12 @@ def test_a_forked_child_computes_batches_after_its_parent_did():
 
 def _rnea_in_child(q):
     return oaca.Robot.from_urdf(UR5).rnea(q, q, q)
+
+
+def test_an_empty_batch_gives_empty_results():
+    robot = oaca.Robot.from_urdf(UR5)
+    none = np.zeros((0, 6))
+    assert robot.rnea(none, none, none).shape == (0, 6)
+    assert robot.crba(none).shape == (0, 6, 6)
+    assert robot.fk(none).shape == (0, 4, 4)
+    assert robot.jacobian(none).shape == (0, 6, 6)
