@@ -3,7 +3,7 @@
 use numpy::{
     AllowTypeChange, PyArray1, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::{PyMemoryError, PyValueError};
+use pyo3::exceptions::{PyMemoryError, PyOverflowError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
 /// Any array-like of numbers as float64 values in C order, with its shape. A small
@@ -31,7 +31,16 @@ impl<'a, 'py> FromPyObject<'a, 'py> for Floats {
                 }
             }
         }
-        let a: PyArrayLikeDyn<'py, f64, AllowTypeChange> = ob.extract()?;
+        // numpy's "could not convert" and "too large" are the argument's kind: as a
+        // TypeError, PyO3 names the argument in the message.
+        let a: PyArrayLikeDyn<'py, f64, AllowTypeChange> = ob.extract().map_err(|e: PyErr| {
+            let py = ob.py();
+            if e.is_instance_of::<PyValueError>(py) || e.is_instance_of::<PyOverflowError>(py) {
+                PyTypeError::new_err(e.value(py).to_string())
+            } else {
+                e
+            }
+        })?;
         // A broadcast view is small in memory and may be huge in values: a failed allocation
         // is Python's MemoryError, not an abort.
         let mut values = filled(0, 0.0)?;

@@ -24,10 +24,19 @@ fn nested(obj: &Bound<'_, PyAny>, key: &str, depth: usize) -> PyResult<toml::Val
     if obj.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(obj.extract()?));
     }
-    // numpy's bool is a boolean too, not the integer its `__index__` gives.
+    // numpy's bool is a boolean too, not the integer its `__index__` gives, and its complex
+    // numbers are no more a config's values than Python's.
     let class = obj.get_type();
-    if class.module()? == "numpy" && class.name()?.to_cow()?.starts_with("bool") {
-        return Ok(toml::Value::Boolean(obj.is_truthy()?));
+    if class.module()? == "numpy" {
+        let name = class.name()?;
+        if name.to_cow()?.starts_with("bool") {
+            return Ok(toml::Value::Boolean(obj.is_truthy()?));
+        }
+        if name.to_cow()?.starts_with("complex") {
+            return Err(PyTypeError::new_err(named(format!(
+                "a {name} has no value in a config"
+            ))));
+        }
     }
     if obj.is_instance_of::<PyFloat>() {
         return Ok(toml::Value::Float(obj.extract()?));

@@ -10,7 +10,7 @@ use oaca_lab::run::{run, RunOutput};
 use oaca_sim::Record;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyInt};
+use pyo3::types::{PyBool, PyDict};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -41,15 +41,26 @@ fn experiment(config: &Bound<'_, PyAny>) -> PyResult<(Experiment, String)> {
     Ok((exp, label))
 }
 
-/// An integer argument's decimal text; anything but an integer is a TypeError.
+/// An integer argument's decimal text (numpy's integers too); anything else, a bool among
+/// them, is a TypeError.
 fn integer(name: &str, value: &Bound<'_, PyAny>) -> PyResult<String> {
-    if !value.is_instance_of::<PyInt>() || value.is_instance_of::<PyBool>() {
-        return Err(PyTypeError::new_err(format!(
+    let index = (!value.is_instance_of::<PyBool>())
+        .then(|| {
+            value
+                .py()
+                .import("operator")?
+                .call_method1("index", (value,))
+        })
+        .and_then(Result::ok);
+    match index {
+        Some(i) if !value.get_type().name()?.to_cow()?.starts_with("bool") => {
+            Ok(i.str()?.to_string())
+        }
+        _ => Err(PyTypeError::new_err(format!(
             "{name}: must be an integer, got {}",
             value.get_type().name()?
-        )));
+        ))),
     }
-    Ok(value.str()?.to_string())
 }
 
 /// An output directory must be named: an empty path would be the working directory.

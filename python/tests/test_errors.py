@@ -180,3 +180,28 @@ def test_a_broadcast_view_too_large_to_copy_is_a_memory_error():
     q = np.broadcast_to(np.zeros(2), (10**11, 2))
     with pytest.raises(MemoryError):
         oaca.Robot.two_link().rnea(q, q, q)
+
+
+def test_numpy_scalars_are_their_python_counterparts(tmp_path):
+    sweep = tmp_path / "s.toml"
+    sweep.write_text(f'name = "s"\nbase = "{(EXAMPLES / "fig10_discontinuous.toml").as_posix()}"\n'
+                     '[[axis]]\nkey = "duration"\nvalues = [0.01]\n'
+                     '[[axis]]\nkey = "controller.alpha"\nvalues = [10.0, 20.0]\n')
+    a = oaca.sweep(sweep, shard=(np.int64(1), np.uint8(2)), jobs=np.int32(1))
+    assert a.equals(oaca.sweep(sweep, shard=(1, 2), jobs=1))
+    with pytest.raises(TypeError, match="^shard: must be an integer, got bool"):
+        oaca.sweep(sweep, shard=(np.True_, 2))
+    config = {"name": "x", "duration": 0.1, "controller": {"kind": "oaca", "alpha": np.complex128(30)},
+              "trajectory": {"kind": "waypoints", "points": [[0.0, 0.1, 0.2]]}}
+    with pytest.raises(TypeError, match="^controller.alpha: a complex128 has no value in a config"):
+        oaca.run(config)
+
+
+def test_an_array_numpy_cannot_convert_names_its_argument():
+    robot = oaca.Robot.from_urdf(UR5)
+    ctl = oaca.Controller(robot, alpha=30.0, period=1e-3)
+    q = np.zeros(6)
+    with pytest.raises(TypeError, match="(?s)^could not convert string to float.*'dq'"):
+        ctl.update(q, "x", q, q, q)
+    with pytest.raises(TypeError, match="(?s)too large.*'q'"):
+        robot.rnea([2**1100] * 6, q, q)

@@ -18,6 +18,9 @@ pub enum ModelError {
     #[error("the URDF has no links")]
     NoLinks,
 
+    #[error("the URDF has {count} joints, more than the {max} a model may have")]
+    TooManyJoints { count: usize, max: usize },
+
     #[error("two links are named \"{0}\"")]
     DuplicateLink(String),
 

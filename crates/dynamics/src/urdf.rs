@@ -32,6 +32,10 @@ pub(crate) fn parse_str(xml: &str, options: &UrdfOptions) -> Result<Model, Model
     build(&robot, options)
 }
 
+/// The most joints (moving or fixed) a URDF may have. A model's workspace holds `nv × nv`
+/// matrices: 20 000 joints took 10 GB to load, while real robots have tens.
+const MAX_JOINTS: usize = 1024;
+
 /// The deepest nesting of elements a URDF may have. Real ones nest a handful of levels
 /// (a `<gazebo>` plugin a few more); urdf-rs's deserializer recurses once per level, and a
 /// document nested some ten thousand deep overflows the stack.
@@ -395,6 +399,12 @@ fn link_on_cycle(start: usize, parent_of: &[Option<usize>], joints: &[RawJoint])
 fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model, ModelError> {
     if robot.links.is_empty() {
         return Err(ModelError::NoLinks);
+    }
+    if robot.joints.len() > MAX_JOINTS {
+        return Err(ModelError::TooManyJoints {
+            count: robot.joints.len(),
+            max: MAX_JOINTS,
+        });
     }
     let mut link_ids: HashMap<&str, usize> = HashMap::new();
     for (i, l) in robot.links.iter().enumerate() {

@@ -350,6 +350,33 @@ fn a_deeply_nested_document_is_an_error_not_a_stack_overflow() {
 }
 
 #[test]
+fn a_chain_of_more_joints_than_a_model_may_have_is_refused_before_it_is_built() {
+    let chain = |n: usize| {
+        let mut xml = String::from(r#"<robot name="chain"><link name="l0"/>"#);
+        for i in 1..=n {
+            xml += &format!(
+                r#"<link name="l{i}"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+<joint name="j{i}" type="revolute"><parent link="l{}"/><child link="l{i}"/><axis xyz="0 0 1"/><limit effort="1" velocity="1" lower="-1" upper="1"/></joint>"#,
+                i - 1
+            );
+        }
+        xml + "</robot>"
+    };
+    let e = err(&chain(1025));
+    assert!(
+        matches!(
+            e,
+            ModelError::TooManyJoints {
+                count: 1025,
+                max: 1024
+            }
+        ),
+        "{e:?}"
+    );
+    assert_eq!(Model::from_urdf_str(&chain(1024)).unwrap().nv(), 1024);
+}
+
+#[test]
 fn huge_axes_and_inertias_do_not_overflow_the_checks() {
     // An axis of 1e200: its norm overflowed to ∞ and the stored axis became (0, 0, 0).
     let body =
