@@ -90,52 +90,41 @@ def test_a_bad_sweep_file_gives_the_command_line_s_message(oaca_cli, tmp_path):
         oaca.sweep(tmp_path / "missing.toml")
 
 
-def test_ctrl_c_stops_a_sweep_which_then_resumes(tmp_path):
-    """An interrupt (here SIGALRM's handler raising KeyboardInterrupt, as Ctrl-C's does)
-    stops the sweep at its next run; the chunks done stay, and the next call resumes."""
+def stopped_after(delay, call):
+    """Runs `call()`, interrupted after `delay` seconds (SIGALRM's handler raises
+    KeyboardInterrupt, as Ctrl-C's does): how long the call took to stop."""
     import signal
-
-    study = EXAMPLES.parent / "studies" / "ruckig.toml"
-    whole = 240
 
     def interrupt(*_):
         raise KeyboardInterrupt
 
     previous = signal.signal(signal.SIGALRM, interrupt)
     try:
-        signal.setitimer(signal.ITIMER_REAL, 0.3)
+        signal.setitimer(signal.ITIMER_REAL, delay)
         start = time.perf_counter()
         with pytest.raises(KeyboardInterrupt):
-            oaca.sweep(study, jobs=1, out=tmp_path / "out")
-        stopped_after = time.perf_counter() - start
+            call()
+        return time.perf_counter() - start
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
-    assert stopped_after < 1.5, stopped_after
+
+
+def test_ctrl_c_stops_a_sweep_which_then_resumes(tmp_path):
+    """An interrupt stops the sweep at its next run; the chunks done stay, and the next
+    call resumes."""
+    study = EXAMPLES.parent / "studies" / "ruckig.toml"
+    took = stopped_after(0.3, lambda: oaca.sweep(study, jobs=1, out=tmp_path / "out"))
+    assert took < 1.5, took
     assert (tmp_path / "out" / "journal").is_file()
     assert not (tmp_path / "out" / "results.parquet").exists()
-    assert oaca.sweep(study, out=tmp_path / "out").num_rows == whole
+    assert oaca.sweep(study, out=tmp_path / "out").num_rows == 240
 
 
 def test_ctrl_c_stops_the_check_of_a_large_sweep(tmp_path):
     """Before it runs, a sweep checks every run; Ctrl-C stops that too."""
-    import signal
-
     path = tmp_path / "many.toml"
     path.write_text(SWEEP.replace("values = [1.3]", "values = [0.002]")
                     .replace("samples = 3", "samples = 100000"))
-
-    def interrupt(*_):
-        raise KeyboardInterrupt
-
-    previous = signal.signal(signal.SIGALRM, interrupt)
-    try:
-        signal.setitimer(signal.ITIMER_REAL, 0.3)
-        start = time.perf_counter()
-        with pytest.raises(KeyboardInterrupt):
-            oaca.sweep(path, jobs=1)
-        stopped_after = time.perf_counter() - start
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
-    assert stopped_after < 1.5, stopped_after
+    took = stopped_after(0.3, lambda: oaca.sweep(path, jobs=1))
+    assert took < 1.5, took
