@@ -44,6 +44,18 @@ fn check_state(e: f64, de: f64) -> PyResult<()> {
     check_finite("de", &[de], &[])
 }
 
+/// `update`'s command for the finite state `(e, de)`, as `(dde, law name)`.
+fn command<'py>(
+    py: Python<'py>,
+    e: f64,
+    de: f64,
+    update: impl FnOnce(f64, f64) -> OacaCommand,
+) -> PyResult<(f64, Bound<'py, PyString>)> {
+    check_state(e, de)?;
+    let c = update(e, de);
+    Ok((c.error_acceleration, law_name(py, c.law).clone()))
+}
+
 /// The commands for the states `(e, de)`, one per element, computed by `update`.
 fn update_many<'py>(
     py: Python<'py>,
@@ -113,9 +125,7 @@ impl PyOaca {
         e: f64,
         de: f64,
     ) -> PyResult<(f64, Bound<'py, PyString>)> {
-        check_state(e, de)?;
-        let c = self.0.update(e, de);
-        Ok((c.error_acceleration, law_name(py, c.law).clone()))
+        command(py, e, de, |e, de| self.0.update(e, de))
     }
 
     /// `update` on every element of the arrays `e` and `de` (same shape): `(dde, laws)`,
@@ -206,9 +216,8 @@ impl PyStatefulOaca {
         e: f64,
         de: f64,
     ) -> PyResult<(f64, Bound<'py, PyString>)> {
-        check_state(e, de)?;
-        let c = self.0.update(e, de);
-        Ok((c.error_acceleration, law_name(py, c.law).clone()))
+        let axis = &mut self.0;
+        command(py, e, de, |e, de| axis.update(e, de))
     }
 
     /// `update` on the elements of `e` and `de` in order, as successive periods (C order for

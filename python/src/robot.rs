@@ -314,10 +314,10 @@ impl PyRobot {
         let n = self.nv;
         self.each(py, &[("q", &q)], &[n, n], move |d, x, out| match d {
             Dynamics::Urdf { model, data } => rows_of(crba(model, data, x[0]), out),
+            // The closed form, without a matrix allocated per state.
             Dynamics::TwoLink(arm) => {
-                let mut m = DMatrix::zeros(n, n);
-                arm.mass_matrix(x[0], &mut m);
-                rows_of(&m, out)
+                let m = arm.b(x[0]);
+                out.copy_from_slice(&[m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]]);
             }
         })
     }
