@@ -1,48 +1,44 @@
 //! `oaca.Controller`: the cycle API, one period at a time, for a loop the caller runs.
 
 use crate::arrays::{value_error, vector, Floats};
-use crate::config::toml_value;
+use crate::config::limits_config;
 use crate::law::law_name;
 use crate::robot::PyRobot;
 use numpy::PyArray1;
-use oaca_lab::robot::Arm;
-use oaca_lab::setup::ControllerSpec;
-use oaca_sim::{ControlError, Controller, Input, Output};
+use oaca_controller::{
+    ControlError, Controller, ControllerParams, Input, Kind, Output, Signal, Space,
+};
+use oaca_lab::config::ConfigError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use std::sync::Mutex;
 
 /// A controller's error, with the argument it is about.
 fn argument_error(e: ControlError) -> PyErr {
-    let argument = match &e {
-        ControlError::Length { what, .. } | ControlError::NonFinite { what } => match *what {
-            "joint position" => "q",
-            "joint velocity" => "dq",
-            "reference position" => "ref_pos",
-            "reference velocity" => "ref_vel",
-            "reference acceleration" => "ref_acc",
-            _ => "",
-        },
-        ControlError::SingularJacobian { .. } => "q",
+    let signal = match &e {
+        ControlError::Length { signal, .. } | ControlError::NonFinite { signal } => Some(*signal),
+        ControlError::SingularJacobian { .. } => Some(Signal::JointPosition),
     };
-    match argument {
-        "" => value_error(e),
-        a => value_error(format!("{a}: {e}")),
-    }
+    let argument = match signal {
+        Some(Signal::JointPosition) => "q",
+        Some(Signal::JointVelocity) => "dq",
+        Some(Signal::ReferencePosition) => "ref_pos",
+        Some(Signal::ReferenceVelocity) => "ref_vel",
+        Some(Signal::ReferenceAcceleration) => "ref_acc",
+        _ => return value_error(e),
+    };
+    value_error(format!("{argument}: {e}"))
+}
+
+/// A controller's parameter error, worded as a config's.
+fn config_error(e: impl Into<ConfigError>) -> PyErr {
+    value_error(e.into())
 }
 
 struct Cycle {
     controller: Box<dyn Controller>,
     /// Allocated once, written every period.
     output: Output,
-}
-
-impl Cycle {
-    fn new(spec: &ControllerSpec, arm: &Arm, posture: Option<&[f64]>) -> PyResult<Self> {
-        let controller = spec.build(arm, posture).map_err(value_error)?;
-        let output = Output::for_controller(controller.as_ref());
-        Ok(Self { controller, output })
-    }
 }
 
 /// A controller for `robot`, called once per control period by a loop of the caller's: an
@@ -57,11 +53,7 @@ impl Cycle {
 /// point; a redundant arm's null space then pulls towards `posture`.
 #[pyclass(frozen, name = "Controller", module = "oaca")]
 pub struct PyController {
-    /// What the controller was built from, to build it afresh.
-    spec: ControllerSpec,
-    arm: Arm,
-    posture: Option<Vec<f64>>,
-    kind: String,
+    kind: &'static str,
     space: &'static str,
     dof: usize,
     axes: usize,
@@ -90,51 +82,51 @@ impl PyController {
         limits: Option<&Bound<'_, PyDict>>,
         posture: Option<Vec<f64>>,
     ) -> PyResult<Self> {
-        let mut controller = toml::Table::new();
-        controller.insert("kind".into(), kind.into());
-        controller.insert("alpha".into(), alpha.into());
-        controller.insert("space".into(), space.into());
-        controller.insert("position_tolerance".into(), position_tolerance.into());
-        controller.insert("margin".into(), margin.into());
-        if let Some(b) = accel_bound {
-            // One bound for every axis, or one per axis.
-            let bound = match b.extract::<f64>() {
-                Ok(v) => toml::Value::Array(vec![v.into()]),
-                Err(_) => toml_value(b, "accel_bound")?,
-            };
-            controller.insert("accel_bound".into(), bound);
-        }
-        if let Some(d) = damping {
-            controller.insert("damping".into(), d.into());
-        }
-        let mut table = toml::Table::new();
-        table.insert("period".into(), period.into());
-        table.insert("controller".into(), controller.into());
-        if let Some(l) = limits {
-            table.insert("limits".into(), toml_value(l.as_any(), "limits")?);
-        }
-        let spec = ControllerSpec::from_table(table).map_err(value_error)?;
-        let cycle = Cycle::new(&spec, &robot.arm, posture.as_deref())?;
-        let controller = &cycle.controller;
+        let named = |key: &str, e: oaca_controller::UnknownName| {
+            value_error(format!("controller.{key}: {e}"))
+        };
+        let kind: Kind = kind.parse().map_err(|e| named("kind", e))?;
+        let space: Space = space.parse().map_err(|e| named("space", e))?;
+        // One bound for every axis, or one per axis.
+        let accel_bound = match accel_bound {
+            None => Vec::new(),
+            Some(b) => match b.extract::<f64>() {
+                Ok(v) => vec![v],
+                Err(_) => b.extract::<Vec<f64>>().map_err(|_| {
+                    value_error("controller.accel_bound: expected a number or a list of numbers")
+                })?,
+            },
+        };
+        let params = ControllerParams::new(kind, alpha, period)
+            .space(space)
+            .accel_bound(accel_bound)
+            .position_tolerance(position_tolerance)
+            .margin(margin)
+            .damping(damping);
+        params.validate().map_err(config_error)?;
+        let limits = oaca_lab::controller::limits(&robot.arm, &limits_config(limits)?)
+            .map_err(config_error)?;
+        let controller = params
+            .limits(Some(limits))
+            .posture(posture)
+            .build(robot.arm.model())
+            .map_err(config_error)?;
+        let output = Output::for_controller(controller.as_ref());
         Ok(Self {
-            kind: controller.name().to_string(),
+            kind: kind.name(),
             space: controller.space().name(),
             dof: controller.dof(),
             axes: controller.axes(),
             period: controller.period(),
-            spec,
-            arm: robot.arm.clone(),
-            posture,
-            cycle: Mutex::new(cycle),
+            cycle: Mutex::new(Cycle { controller, output }),
         })
     }
 
     /// Forgets every period so far: the controller is as new (OACA's axes remember the
     /// last period, a PID its integral).
-    fn reset(&self) -> PyResult<()> {
-        let fresh = Cycle::new(&self.spec, &self.arm, self.posture.as_deref())?;
-        *self.cycle.lock().unwrap_or_else(|e| e.into_inner()) = fresh;
-        Ok(())
+    fn reset(&self) {
+        let mut cycle = self.cycle.lock().unwrap_or_else(|e| e.into_inner());
+        cycle.controller.reset();
     }
 
     /// One period: the joint state `q`, `dq` (`dof` values each) and the reference's
@@ -173,8 +165,8 @@ impl PyController {
 
     /// `"oaca"`, `"pd"`, `"ij-pd"` or `"ij-pid"`.
     #[getter]
-    fn kind(&self) -> &str {
-        &self.kind
+    fn kind(&self) -> &'static str {
+        self.kind
     }
     /// `"joint"` or `"task"`.
     #[getter]

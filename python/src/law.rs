@@ -2,7 +2,7 @@
 
 use crate::arrays::{array, check_finite, filled, shape_text, value_error, Floats};
 use numpy::{PyArray1, PyArrayMethods};
-use oaca_control::{Law, Oaca, OacaCommand, StatefulOaca};
+use oaca_control::{Law, Oaca, OacaCommand, OacaParams, StatefulOaca};
 use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
 
@@ -32,11 +32,14 @@ fn build(
     position_tolerance: f64,
     margin: f64,
 ) -> PyResult<Oaca> {
-    Oaca::new(alpha, period)
-        .and_then(|o| o.with_accel_bound(accel_bound.unwrap_or(f64::INFINITY)))
-        .and_then(|o| o.with_position_tolerance(position_tolerance))
-        .and_then(|o| o.with_margin(margin))
-        .map_err(value_error)
+    OacaParams {
+        accel_bound: accel_bound.unwrap_or(f64::INFINITY),
+        position_tolerance,
+        margin,
+        ..OacaParams::new(alpha, period)
+    }
+    .build()
+    .map_err(value_error)
 }
 
 fn check_state(e: f64, de: f64) -> PyResult<()> {

@@ -425,7 +425,8 @@ impl PyRobot {
         py: Python<'py>,
         limits: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let l = oaca_lab::setup::limits(&self.arm, &limits_config(limits)?).map_err(value_error)?;
+        let l = oaca_lab::controller::limits(&self.arm, &limits_config(limits)?)
+            .map_err(value_error)?;
         let d = PyDict::new(py);
         for (name, values) in [
             ("torque", l.torque),

@@ -19,7 +19,7 @@ macro_rules! say_raw {
         let _ = write!(std::io::stdout(), $($arg)*);
     }};
 }
-use oaca_control::{Oaca, StatefulOaca};
+use oaca_control::{OacaParams, StatefulOaca};
 use oaca_dynamics::Model;
 use oaca_lab::config::{Experiment, RobotConfig};
 use oaca_lab::query::{answer, parse_list, Query};
@@ -564,8 +564,12 @@ fn arm(robot: &str, urdf: &Option<PathBuf>, gravity: &Option<String>) -> Result<
 
 /// A config error of a robot given by flags, naming the flag.
 fn flag_error(e: oaca_lab::config::ConfigError) -> String {
-    let flag = e.field.trim_start_matches("robot.");
-    format!("--{flag} {}", e.message)
+    match e.path.split_first() {
+        Some((oaca_lab::error::Key::Name(table), key)) if table == "robot" => {
+            format!("--{key} {}", e.kind)
+        }
+        _ => e.to_string(),
+    }
 }
 
 /// The `[robot]` that `--robot`/`--urdf`/`--gravity` name.
@@ -612,12 +616,17 @@ fn axis(args: &AxisArgs) -> Result<(), String> {
             args.periods
         ));
     }
-    let flag = |e: oaca_control::ParamError| format!("--{} {}", e.name.replace('_', "-"), e.reason);
-    let law = Oaca::new(args.alpha, args.period)
-        .and_then(|l| l.with_accel_bound(args.accel_bound.unwrap_or(f64::INFINITY)))
-        .and_then(|l| l.with_position_tolerance(args.position_tolerance))
-        .and_then(|l| l.with_margin(args.margin))
-        .map_err(flag)?;
+    let flag = |e: oaca_control::ParamError| {
+        format!("--{} {}", e.param.name().replace('_', "-"), e.reason)
+    };
+    let law = OacaParams {
+        accel_bound: args.accel_bound.unwrap_or(f64::INFINITY),
+        position_tolerance: args.position_tolerance,
+        margin: args.margin,
+        ..OacaParams::new(args.alpha, args.period)
+    }
+    .build()
+    .map_err(flag)?;
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     let mut f = ryu::Buffer::new();
@@ -864,13 +873,8 @@ fn bench_control(args: &BenchControlArgs) -> Result<(), String> {
         .urdf
         .as_ref()
         .map_or(args.robot.clone(), |p| p.display().to_string());
-    let r = bench(&config, args.limits, args.calls, args.runs, args.rounds).map_err(|e| {
-        if e.field.starts_with("robot.") {
-            flag_error(e)
-        } else {
-            e.to_string()
-        }
-    })?;
+    let r = bench(&config, args.limits, args.calls, args.runs, args.rounds)
+        .map_err(|e| flag_error(e))?;
     let limits = match (args.limits, r.limits) {
         (false, _) => "no limits",
         (true, true) => "the URDF's limits (ComputedTorque::with_limits)",

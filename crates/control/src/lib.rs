@@ -16,8 +16,8 @@ mod pid;
 pub use grid::ROUNDING_MARGIN;
 pub use limits::{JointRange, Reach};
 pub use oaca::{
-    check_gain, check_period, Law, Oaca, OacaCommand, ParamError, StatefulOaca, MAX_ALPHA_PERIOD,
-    MAX_MARGIN,
+    check_gain, check_period, Law, Oaca, OacaCommand, OacaParams, Param, ParamError, StatefulOaca,
+    MAX_ALPHA_PERIOD, MAX_MARGIN,
 };
 pub use pd::{critically_damped_error, in_overshoot_region, pd_error_acceleration};
 pub use pid::Pid;

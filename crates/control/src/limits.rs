@@ -7,7 +7,7 @@
 //! periods. The grid limit `D` of module `grid` answers both.
 
 use crate::grid::GridStop;
-use crate::oaca::{check_margin, check_period, ParamError};
+use crate::oaca::{check_margin, check_period, Param, ParamError};
 
 /// The accelerations one period may command, `lower ≤ a ≤ upper`: from torque limits at
 /// the current state, say. Not necessarily around zero.
@@ -60,13 +60,13 @@ impl JointRange {
     ) -> Result<Self, ParamError> {
         if lower.is_nan() || upper.is_nan() || lower >= upper {
             return Err(ParamError {
-                name: "position",
+                param: Param::Position,
                 reason: "needs lower < upper",
             });
         }
         if velocity.is_nan() || velocity <= 0.0 {
             return Err(ParamError {
-                name: "velocity",
+                param: Param::Velocity,
                 reason: "must be positive (or infinite)",
             });
         }

@@ -56,16 +56,45 @@ pub struct OacaCommand {
     pub law: Law,
 }
 
-/// An invalid OACA parameter, by name.
-#[derive(Clone, Debug, PartialEq)]
+/// A parameter of a law of this crate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Param {
+    Alpha,
+    Period,
+    AccelBound,
+    PositionTolerance,
+    Margin,
+    /// A joint's position range ([`JointRange`](crate::JointRange)).
+    Position,
+    /// A joint's speed limit.
+    Velocity,
+}
+
+impl Param {
+    /// The parameter's name, as the builders spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Param::Alpha => "alpha",
+            Param::Period => "period",
+            Param::AccelBound => "accel_bound",
+            Param::PositionTolerance => "position_tolerance",
+            Param::Margin => "margin",
+            Param::Position => "position",
+            Param::Velocity => "velocity",
+        }
+    }
+}
+
+/// An invalid parameter, and why.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParamError {
-    pub name: &'static str,
+    pub param: Param,
     pub reason: &'static str,
 }
 
 impl std::fmt::Display for ParamError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} {}", self.name, self.reason)
+        write!(f, "{} {}", self.param.name(), self.reason)
     }
 }
 
@@ -98,6 +127,43 @@ impl Window {
     }
 }
 
+/// Everything one axis of OACA is built from: [`build`](Self::build) is the one place the
+/// law's parameters are checked and put together.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OacaParams {
+    /// The critically damped gain α (1/s).
+    pub alpha: f64,
+    /// The control period `h` (s).
+    pub period: f64,
+    /// Bound on `|ë|` (axis units/s²); `f64::INFINITY` for none.
+    pub accel_bound: f64,
+    /// The arrival box ([`Oaca::with_position_tolerance`]).
+    pub position_tolerance: f64,
+    /// The share of the braking bound held back ([`Oaca::with_margin`]).
+    pub margin: f64,
+}
+
+impl OacaParams {
+    /// Gain and period, with no bound, no arrival box and no margin.
+    pub fn new(alpha: f64, period: f64) -> Self {
+        Self {
+            alpha,
+            period,
+            accel_bound: f64::INFINITY,
+            position_tolerance: 0.0,
+            margin: 0.0,
+        }
+    }
+
+    /// The law, or the first parameter that is out of range.
+    pub fn build(&self) -> Result<Oaca, ParamError> {
+        Oaca::new(self.alpha, self.period)?
+            .with_accel_bound(self.accel_bound)?
+            .with_position_tolerance(self.position_tolerance)?
+            .with_margin(self.margin)
+    }
+}
+
 impl Oaca {
     /// Critically damped gain `alpha` (1/s) and control period `period` (s), with
     /// `alpha · period ≤ 1`, no acceleration bound, no position tolerance and no margin.
@@ -106,7 +172,7 @@ impl Oaca {
         check_period(period)?;
         if alpha * period > MAX_ALPHA_PERIOD {
             return Err(ParamError {
-                name: "alpha",
+                param: Param::Alpha,
                 reason: "times the period must be at most 1 (the guarantee's range)",
             });
         }
@@ -123,7 +189,7 @@ impl Oaca {
     pub fn with_accel_bound(mut self, bound: f64) -> Result<Self, ParamError> {
         if bound.is_nan() || bound <= 0.0 {
             return Err(ParamError {
-                name: "accel_bound",
+                param: Param::AccelBound,
                 reason: "must be positive (or infinite)",
             });
         }
@@ -136,7 +202,7 @@ impl Oaca {
     pub fn with_position_tolerance(mut self, tol: f64) -> Result<Self, ParamError> {
         if !(tol.is_finite() && tol >= 0.0) {
             return Err(ParamError {
-                name: "position_tolerance",
+                param: Param::PositionTolerance,
                 reason: "must be finite and non-negative",
             });
         }
@@ -317,7 +383,7 @@ pub fn check_gain(alpha: f64) -> Result<(), ParamError> {
         Ok(())
     } else {
         Err(ParamError {
-            name: "alpha",
+            param: Param::Alpha,
             reason: "must be finite and positive",
         })
     }
@@ -329,7 +395,7 @@ pub fn check_period(period: f64) -> Result<(), ParamError> {
         Ok(())
     } else {
         Err(ParamError {
-            name: "period",
+            param: Param::Period,
             reason: "must be finite and positive",
         })
     }
@@ -341,7 +407,7 @@ pub(crate) fn check_margin(margin: f64) -> Result<(), ParamError> {
         Ok(())
     } else {
         Err(ParamError {
-            name: "margin",
+            param: Param::Margin,
             reason: "must be between 0 and 0.5",
         })
     }
@@ -413,6 +479,11 @@ impl StatefulOaca {
 
     pub fn law(&self) -> &Oaca {
         &self.law
+    }
+
+    /// Forgets the last period: the axis is as new.
+    pub fn reset(&mut self) {
+        self.stop = StopUnderWay::None;
     }
 
     pub fn update(&mut self, e: f64, de: f64) -> OacaCommand {
@@ -557,7 +628,7 @@ mod tests {
     #[test]
     fn rejects_alpha_period_above_one() {
         assert!(Oaca::new(1000.0, 1e-3).is_ok());
-        assert_eq!(Oaca::new(1000.0, 1.001e-3).unwrap_err().name, "alpha");
-        assert_eq!(Oaca::new(1.5e29, 3.05e-5).unwrap_err().name, "alpha");
+        assert_eq!(Oaca::new(1000.0, 1.001e-3).unwrap_err().param, Param::Alpha);
+        assert_eq!(Oaca::new(1.5e29, 3.05e-5).unwrap_err().param, Param::Alpha);
     }
 }

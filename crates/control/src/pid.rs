@@ -40,6 +40,11 @@ impl Pid {
         )
     }
 
+    /// Forgets the integral: the controller is as new.
+    pub fn reset(&mut self) {
+        self.integral = 0.0;
+    }
+
     pub fn integral(&self) -> f64 {
         self.integral
     }

@@ -1,31 +1,20 @@
 //! The description of one experiment, as read from TOML by `oaca run` and as built by
 //! `oaca paper`. [`Experiment::validate`] checks every value that does not need the robot;
 //! [`Setup`](crate::setup::Setup) converts a valid experiment into what runs, checking the
-//! rest. Errors name the field.
+//! rest. Errors name the key.
 
-use oaca_control::{Oaca, MAX_ALPHA_PERIOD};
+use crate::error::check;
+pub use crate::error::ConfigError;
+pub use crate::parse::{parse_table, parse_toml};
+use oaca_controller::value::{finite, non_negative, positive, positive_or_infinite};
+use oaca_controller::{ControllerParams, Count, Space};
 use oaca_sim::trajectory::Interpolation;
-use oaca_sim::{Space, DEFAULT_SUBSTEPS};
+use oaca_sim::{DEFAULT_SUBSTEPS, MAX_SUBSTEPS};
 use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer};
 use std::path::{Path, PathBuf};
 
-/// A bad configuration value: the dotted path of the field and what is wrong with it.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{field}: {message}")]
-pub struct ConfigError {
-    pub field: String,
-    pub message: String,
-}
-
-impl ConfigError {
-    pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
-        Self {
-            field: field.into(),
-            message: message.into(),
-        }
-    }
-}
+pub use oaca_controller::Kind as ControllerKind;
 
 /// One simulated experiment.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -102,9 +91,6 @@ pub struct PlantConfig {
     pub payload: f64,
     /// Factor on every link and rotor mass and inertia of the plant.
     pub mass_scale: Option<f64>,
-    /// Replaced by `[limits] torque`: kept only to say so.
-    #[serde(default)]
-    pub torque_limit: Option<toml::Value>,
     /// Per-joint viscous damping (N·m·s/rad) the controller does not know about.
     pub damping: Option<Vec<f64>>,
 }
@@ -147,6 +133,29 @@ pub struct LimitsConfig {
 }
 
 impl LimitsConfig {
+    /// The lists have one value per joint of a robot of `dof` joints.
+    pub fn check_sizes(&self, dof: usize) -> Result<(), ConfigError> {
+        fn len<T>(source: &Option<LimitSource<Vec<T>>>) -> Option<usize> {
+            match source {
+                Some(LimitSource::Values(v)) => Some(v.len()),
+                _ => None,
+            }
+        }
+        for (name, got) in [
+            ("limits.torque", len(&self.torque)),
+            ("limits.position", len(&self.position)),
+            ("limits.velocity", len(&self.velocity)),
+        ] {
+            match got {
+                Some(n) if n != dof => {
+                    return Err(ConfigError::length(name, Count::PerJoint(dof), n))
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
     /// Checks the values; `urdf` tells whether the robot has a URDF to take them from.
     pub fn validate(&self, urdf: bool) -> Result<(), ConfigError> {
         let l = self;
@@ -170,17 +179,12 @@ impl LimitsConfig {
         }
         if let Some(LimitSource::Values(v)) = &l.torque {
             for (i, &t) in v.iter().enumerate() {
-                positive(&format!("limits.torque[{i}]"), t)?;
+                check(&format!("limits.torque[{i}]"), positive, t)?;
             }
         }
         if let Some(LimitSource::Values(v)) = &l.velocity {
             for (i, &t) in v.iter().enumerate() {
-                if t.is_nan() || t <= 0.0 {
-                    return Err(ConfigError::new(
-                        format!("limits.velocity[{i}]"),
-                        format!("must be positive, got {t}"),
-                    ));
-                }
+                check(&format!("limits.velocity[{i}]"), positive_or_infinite, t)?;
             }
         }
         if let Some(LimitSource::Values(v)) = &l.position {
@@ -194,46 +198,6 @@ impl LimitsConfig {
             }
         }
         Ok(())
-    }
-}
-
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum ControllerKind {
-    /// Computed torque driven by OACA.
-    Oaca,
-    /// Computed torque driven by the critically damped PD, no overshoot logic.
-    Pd,
-    /// Independent-joint PD with gravity compensation.
-    IjPd,
-    /// Independent-joint PID with gravity compensation and anti-windup.
-    IjPid,
-}
-
-impl ControllerKind {
-    pub const ALL: [ControllerKind; 4] = [Self::Oaca, Self::Pd, Self::IjPd, Self::IjPid];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Oaca => "oaca",
-            Self::Pd => "pd",
-            Self::IjPd => "ij-pd",
-            Self::IjPid => "ij-pid",
-        }
-    }
-
-    /// What the baseline is, in one phrase, for reports.
-    pub fn describe(self) -> &'static str {
-        match self {
-            Self::Oaca => "computed torque (exact model) driven by OACA",
-            Self::Pd => "computed torque (exact model) driven by the critically damped PD, same α, no overshoot logic",
-            Self::IjPd => "independent-joint PD + gravity compensation, kp = b_ii α²/4, kd = b_ii α",
-            Self::IjPid => "independent-joint PID + gravity compensation, triple pole at -α/2 via b_ii, anti-windup",
-        }
-    }
-
-    pub fn is_model_based(self) -> bool {
-        matches!(self, Self::Oaca | Self::Pd)
     }
 }
 
@@ -262,73 +226,20 @@ pub struct ControllerConfig {
 }
 
 impl ControllerConfig {
+    /// The controller's parameters for control period `period`: the keys as they are,
+    /// checked by the controller's own rules ([`ControllerParams::validate`]).
+    pub fn params(&self, period: f64) -> ControllerParams {
+        ControllerParams::new(self.kind, self.alpha, period)
+            .space(self.space)
+            .accel_bound(self.accel_bound.clone().unwrap_or_default())
+            .position_tolerance(self.position_tolerance)
+            .margin(self.margin)
+            .damping(self.damping)
+    }
+
     /// Checks the values for control period `period`.
     pub fn validate(&self, period: f64) -> Result<(), ConfigError> {
-        let c = self;
-        positive("controller.alpha", c.alpha)?;
-        let alpha_period = c.alpha * period;
-        if c.kind == ControllerKind::Oaca {
-            if Oaca::new(c.alpha, period).is_err() {
-                return Err(ConfigError::new(
-                    "controller.alpha",
-                    format!("α h = {alpha_period} must be at most {MAX_ALPHA_PERIOD}, the range of OACA's guarantee (docs/guarantee.md §8)"),
-                ));
-            }
-        } else if alpha_period >= 2.0 {
-            return Err(ConfigError::new(
-                "controller.alpha",
-                format!(
-                    "α h = {alpha_period} must be below 2, or the sampled PD loop is unstable (docs/paper.md §5)"
-                ),
-            ));
-        }
-        if let Some(bound) = &c.accel_bound {
-            if c.kind != ControllerKind::Oaca {
-                return Err(ConfigError::new(
-                    "controller.accel_bound",
-                    "applies to OACA only",
-                ));
-            }
-            for (i, &v) in bound.iter().enumerate() {
-                if v.is_nan() || v <= 0.0 {
-                    return Err(ConfigError::new(
-                        format!("controller.accel_bound[{i}]"),
-                        format!("must be positive, got {v}"),
-                    ));
-                }
-            }
-        }
-        non_negative("controller.position_tolerance", c.position_tolerance)?;
-        if c.margin != 0.0 {
-            if c.kind != ControllerKind::Oaca {
-                return Err(ConfigError::new(
-                    "controller.margin",
-                    "applies to OACA only",
-                ));
-            }
-            if let Err(e) = Oaca::new(c.alpha, period).and_then(|o| o.with_margin(c.margin)) {
-                return Err(ConfigError::new(format!("controller.{}", e.name), e.reason));
-            }
-        }
-        if let Some(d) = c.damping {
-            non_negative("controller.damping", d)?;
-            if c.space != Space::Task {
-                return Err(ConfigError::new(
-                    "controller.damping",
-                    "applies to task space only",
-                ));
-            }
-        }
-        if !c.kind.is_model_based() && c.space == Space::Task {
-            return Err(ConfigError::new(
-                "controller.space",
-                format!(
-                    "{} is an independent-joint controller: it needs space = \"joint\"",
-                    c.kind.name()
-                ),
-            ));
-        }
-        Ok(())
+        Ok(self.params(period).validate()?)
     }
 }
 
@@ -509,28 +420,24 @@ impl Experiment {
     /// it first, then checks the rest against the robot.
     pub fn validate(&self) -> Result<(), ConfigError> {
         check_file_name("name", &self.name)?;
-        positive("duration", self.duration)?;
-        positive("period", self.period)?;
-        if self.substeps == 0 || self.substeps > 1000 {
+        check("duration", positive, self.duration)?;
+        if !(1..=MAX_SUBSTEPS).contains(&self.substeps) {
             return Err(ConfigError::new(
                 "substeps",
-                format!("must be between 1 and 1000, got {}", self.substeps),
+                format!(
+                    "must be between 1 and {MAX_SUBSTEPS}, got {}",
+                    self.substeps
+                ),
             ));
         }
         self.validate_robot()?;
-        non_negative("plant.payload", self.plant.payload)?;
+        check("plant.payload", non_negative, self.plant.payload)?;
         if let Some(s) = self.plant.mass_scale {
-            positive("plant.mass_scale", s)?;
-        }
-        if self.plant.torque_limit.is_some() {
-            return Err(ConfigError::new(
-                "plant.torque_limit",
-                "moved to [limits]: torque = [N m per joint], \"urdf\" or \"none\"",
-            ));
+            check("plant.mass_scale", positive, s)?;
         }
         self.limits.validate(self.robot.urdf.is_some())?;
         for (i, &v) in self.plant.damping.iter().flatten().enumerate() {
-            non_negative(&format!("plant.damping[{i}]"), v)?;
+            check(&format!("plant.damping[{i}]"), non_negative, v)?;
         }
         self.controller.validate(self.period)?;
         if self.controller.space == Space::Task && self.trajectory.space() == Space::Joint {
@@ -556,8 +463,8 @@ impl Experiment {
             ("initial.dq", i.dq.as_ref()),
         ];
         for (name, v) in lists {
-            if let Some(k) = v.and_then(|v| v.iter().position(|x| !x.is_finite())) {
-                return Err(ConfigError::new(format!("{name}[{k}]"), "must be finite"));
+            for (k, &x) in v.into_iter().flatten().enumerate() {
+                check(&format!("{name}[{k}]"), finite, x)?;
             }
         }
         Ok(())
@@ -596,51 +503,6 @@ impl Experiment {
     }
 }
 
-/// Parses a TOML text into `T`; an error names the dotted key it is about.
-pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, ConfigError> {
-    let syntax = |e: toml::de::Error| {
-        let field = field_at(text, e.span().map_or(0, |s| s.start));
-        ConfigError::new(or_config(field), e.message().to_string())
-    };
-    let de = toml::Deserializer::parse(text).map_err(syntax)?;
-    deserialize_named(de, Some(text))
-}
-
-/// Deserializes `T` from a table of a config's keys; an error names the key.
-pub fn parse_table<T: DeserializeOwned>(table: toml::Table) -> Result<T, ConfigError> {
-    deserialize_named(toml::Value::Table(table), None)
-}
-
-/// Deserializes `T`, naming the key that failed: serde_path_to_error tracks where a value
-/// failed, and serde names a key that is missing or unknown itself. `text`, when there is
-/// one, locates the errors that carry only a position.
-fn deserialize_named<'de, T: DeserializeOwned, D>(
-    de: D,
-    text: Option<&str>,
-) -> Result<T, ConfigError>
-where
-    D: Deserializer<'de, Error = toml::de::Error>,
-{
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        let e = e.into_inner();
-        let message = e.message().to_string();
-        // The path ends at an unknown key, and at the table a missing one belongs to.
-        let missing = message
-            .strip_prefix("missing field `")
-            .and_then(|r| r.split('`').next());
-        let field = match (path.as_str(), missing) {
-            (".", Some(k)) => k.to_string(),
-            (".", None) => text.map_or_else(String::new, |t| {
-                field_at(t, e.span().map_or(0, |s| s.start))
-            }),
-            (p, Some(k)) => format!("{p}.{k}"),
-            (p, None) => p.to_string(),
-        };
-        ConfigError::new(or_config(field), message)
-    })
-}
-
 /// A name that names a directory: not empty, `.` or `..`, at most 255 bytes (as file
 /// systems allow), without slashes or control characters.
 pub fn check_file_name(field: &str, name: &str) -> Result<(), ConfigError> {
@@ -660,36 +522,6 @@ pub fn check_file_name(field: &str, name: &str) -> Result<(), ConfigError> {
     Ok(())
 }
 
-pub(crate) fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(ConfigError::new(field, format!("must be finite, got {v}")))
-    }
-}
-
-pub(crate) fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(ConfigError::new(
-            field,
-            format!("must be finite and positive, got {v}"),
-        ))
-    }
-}
-
-fn non_negative(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(ConfigError::new(
-            field,
-            format!("must be finite and non-negative, got {v}"),
-        ))
-    }
-}
-
 fn fixed_length(field: &str, values: &[f64], n: usize) -> Result<(), ConfigError> {
     if values.len() != n {
         return Err(ConfigError::new(
@@ -697,60 +529,10 @@ fn fixed_length(field: &str, values: &[f64], n: usize) -> Result<(), ConfigError
             format!("needs {n} values, got {}", values.len()),
         ));
     }
-    match values.iter().position(|v| !v.is_finite()) {
-        Some(i) => Err(ConfigError::new(format!("{field}[{i}]"), "must be finite")),
-        None => Ok(()),
+    for (i, &v) in values.iter().enumerate() {
+        check(&format!("{field}[{i}]"), finite, v)?;
     }
-}
-
-fn or_config(field: String) -> String {
-    if field.is_empty() {
-        "config".to_string()
-    } else {
-        field
-    }
-}
-
-/// The dotted key path at byte `offset` of a TOML text that does not parse: the key on
-/// that line, in the table whose header comes last before it (or the header's table).
-fn field_at(text: &str, offset: usize) -> String {
-    let mut offset = offset.min(text.len());
-    while !text.is_char_boundary(offset) {
-        offset -= 1;
-    }
-    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
-    let end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
-    let line = text[start..end].trim();
-    let (table, key) = match table_header(line) {
-        Some(header) => (Some(header), None),
-        None => {
-            let key = line
-                .split(['=', ' ', '\t'])
-                .next()
-                .filter(|k| !k.is_empty() && !k.starts_with(['#', '[']))
-                .map(str::to_string);
-            (text[..start].lines().rev().find_map(table_header), key)
-        }
-    };
-    match (table, key) {
-        (Some(t), Some(k)) => format!("{t}.{k}"),
-        (None, Some(k)) => k,
-        (Some(t), None) => t,
-        (None, None) => String::new(),
-    }
-}
-
-/// The table a header line (`[a.b]`, `[[a]]`, a comment after it) opens; `None` for any
-/// other line, an array's row (`[0.0, 1.0],`) included.
-fn table_header(line: &str) -> Option<String> {
-    let line = line.split('#').next()?.trim();
-    let inner = line.strip_prefix('[')?.strip_suffix(']')?;
-    let inner = inner.trim_matches(['[', ']']).trim();
-    let bare = inner.starts_with(|c: char| c.is_alphabetic() || c == '_')
-        && inner
-            .chars()
-            .all(|c| c.is_alphanumeric() || "_-. ".contains(c));
-    bare.then(|| inner.replace(' ', ""))
+    Ok(())
 }
 
 #[cfg(test)]
@@ -917,10 +699,10 @@ mod tests {
             assert_ne!(text, GOOD, "{from} is not in the config");
             let e = parse(&text).unwrap_err();
             assert!(
-                e.field.starts_with(field),
-                "{to}: got field {:?} ({})",
-                e.field,
-                e.message
+                e.path.to_string().starts_with(field),
+                "{to}: got field {} ({})",
+                e.path,
+                e.kind
             );
         }
     }

@@ -2,10 +2,17 @@
 //! the run's files. Figures and reports are `oaca-report`'s.
 
 pub mod config;
+pub mod controller;
+pub mod error;
+mod initial;
+mod locate;
 pub mod metrics;
 pub mod output;
+pub mod parse;
 pub mod query;
+mod reference;
 pub mod robot;
 pub mod run;
 pub mod setup;
 pub mod timing;
+mod waypoints;

@@ -3,9 +3,9 @@
 
 use crate::config::{ConfigError, LimitSource, LimitsConfig, PlantConfig, RobotConfig};
 use nalgebra::Vector3;
+use oaca_controller::Limits;
 use oaca_dynamics::{Inertia, JointLimits, Model, ModelError, UrdfRobot};
 use oaca_robot::{Robot, TwoLinkArm, TwoLinkParams};
-use oaca_sim::Limits;
 
 /// A loaded robot, before its copies for controller and plant are made.
 #[derive(Clone, Debug)]

@@ -4,8 +4,9 @@ use crate::config::{ConfigError, Experiment, TrajectoryConfig};
 use crate::metrics::RunMetrics;
 use crate::robot::Arm;
 use crate::setup::{Setup, ELBOW};
+use oaca_controller::Space;
 use oaca_robot::TwoLinkArm;
-use oaca_sim::{simulate, PeriodError, Record, Space, State, Stop};
+use oaca_sim::{simulate, PeriodError, Record, State, Stop};
 use std::time::Instant;
 
 /// One finished run (it may have stopped early: see `stop`).

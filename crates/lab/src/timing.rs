@@ -8,8 +8,9 @@ use crate::config::{
 };
 use crate::robot::Arm;
 use crate::setup::Setup;
+use oaca_controller::{Input, Output, Space};
 use oaca_sim::trajectory::Interpolation;
-use oaca_sim::{Input, Output, Space, DEFAULT_SUBSTEPS};
+use oaca_sim::DEFAULT_SUBSTEPS;
 use std::hint::black_box;
 use std::time::Instant;
 

@@ -1,7 +1,8 @@
 //! Every parse or conversion error names the field at fault as a dotted TOML path: cases
 //! from an adversarial review. Two limits are stated where they stand: in the internally
 //! tagged `[trajectory]` serde buffers the table, so a bad value inside it is named
-//! `trajectory`; a limit list is read through `LimitSource`, so an element's index is lost.
+//! `trajectory`; a limit list is read through
+//! `LimitSource`, so an element's index is lost.
 use oaca_lab::config::Experiment;
 use oaca_lab::setup::Setup;
 use std::path::Path;
@@ -9,8 +10,9 @@ use std::path::Path;
 const GOOD: &str = include_str!("small.toml");
 
 fn field(text: &str) -> Result<(), (String, String)> {
-    let exp = Experiment::from_toml(text, Path::new(".")).map_err(|e| (e.field, e.message))?;
-    Setup::try_from(&exp).map_err(|e| (e.field, e.message))?;
+    let exp = Experiment::from_toml(text, Path::new("."))
+        .map_err(|e| (e.path.to_string(), e.message()))?;
+    Setup::try_from(&exp).map_err(|e| (e.path.to_string(), e.message()))?;
     Ok(())
 }
 
@@ -49,8 +51,8 @@ fn every_error_names_its_field() {
         ("value with trailing comment", r("alpha = 20.0", "alpha = \"ten\" # = gain"), "controller.alpha"),
         ("key in multiline string value", r("name = \"small\"", "name = \"\"\"\nsmall\nalpha = 3\n\"\"\"\nbogus = 1"), "bogus"),
         ("bad char in comment", r("alpha = 20.0", "alpha = 20.0 # \u{1}"), "controller.alpha"),
-        // A syntax error in an array's row names the table, not the row.
-        ("bad number in a row", wp("points = [\n  [0.0, 0.4, 0.9],\n  [1.0, O.5, 0.9],\n]"), "trajectory"),
+        // A syntax error in an array's row names the array, not the row.
+        ("bad number in a row", wp("points = [\n  [0.0, 0.4, 0.9],\n  [1.0, O.5, 0.9],\n]"), "trajectory.points"),
         ("nan times", wp("points = [[nan, 0.4, 0.9]]"), "trajectory.points[0]"),
         ("not increasing", wp("points = [[0.0, 0.4, 0.9], [1.0, 0.4, 0.9], [0.5, 0.4, 0.9]]"), "trajectory.points[2]"),
         ("inf value", wp("points = [[0.0, inf, 0.9]]"), "trajectory.points[0]"),

@@ -30,8 +30,9 @@ points = {points}
 }
 
 fn setup(text: &str) -> Result<Setup, (String, String)> {
-    let exp = Experiment::from_toml(text, Path::new(".")).map_err(|e| (e.field, e.message))?;
-    Setup::try_from(&exp).map_err(|e| (e.field, e.message))
+    let exp = Experiment::from_toml(text, Path::new("."))
+        .map_err(|e| (e.path.to_string(), e.message()))?;
+    Setup::try_from(&exp).map_err(|e| (e.path.to_string(), e.message()))
 }
 
 #[test]
@@ -158,7 +159,7 @@ fn a_file_of_points_works_as_for_waypoints() {
     let e = Setup::try_from(&Experiment::from_toml(&bad, dir.path()).unwrap())
         .err()
         .unwrap();
-    assert_eq!(e.field, "trajectory.file");
+    assert_eq!(e.path, "trajectory.file");
 }
 
 /// The target jumps from 0 to 1 at t = 0.1, and at t = 0.5, while the shaped reference

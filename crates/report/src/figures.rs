@@ -2,8 +2,9 @@
 
 use crate::plot::{Figure, Panel, Series, Style};
 use oaca_control::Law;
+use oaca_controller::Space;
 use oaca_lab::run::RunOutput;
-use oaca_sim::{Record, Space};
+use oaca_sim::Record;
 
 /// Time series of column `i` of a flat per-sample array of width `width`.
 pub fn series(

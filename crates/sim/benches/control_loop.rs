@@ -6,13 +6,11 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use oaca_control::{Law, Oaca, StatefulOaca};
+use oaca_controller::{ComputedTorque, Controller, ErrorLaw, Input, Limits, Output, Space};
 use oaca_dynamics::UrdfRobot;
 use oaca_robot::TwoLinkArm;
 use oaca_sim::trajectory::{Interpolation, Waypoints};
-use oaca_sim::{
-    simulate, ComputedTorque, Controller, ErrorLaw, Input, Limits, Output, Plant, SimOptions,
-    Space, State, DEFAULT_SUBSTEPS,
-};
+use oaca_sim::{simulate, Plant, SimOptions, State, DEFAULT_SUBSTEPS};
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {

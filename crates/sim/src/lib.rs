@@ -1,37 +1,24 @@
-//! Controllers on robots, reference trajectories and a sampled-data simulator.
+//! The simulated robot, the sampled-data loop, its record, and reference trajectories.
 //!
-//! * [`Controller`] is the one cycle API every controller implements:
-//!   `update(&Input, &mut Output) -> Result<(), ControlError>`, state and reference in,
-//!   torque and the per-axis law out, with [`Controller::validate`] first.
-//! * [`ComputedTorque`] turns a per-axis error law (OACA or plain PD) into torque with
-//!   the robot's inverse dynamics, in joint or task space.
-//! * [`IndependentJoint`] is the industrial baseline: per-joint PD or PID with gravity
-//!   compensation, tuned from α through a nominal diagonal inertia.
 //! * [`Plant::step`] is the plant's transition, one RK4 step of its timestep; [`simulate`]
-//!   holds each torque for one control period over those steps and records every sample
-//!   beside them. The plant keeps the robot's [`Limits`].
+//!   runs any [`Controller`](oaca_controller::Controller) on it, holds each torque for one
+//!   control period over those steps and records every sample beside them ([`Record`]).
+//!   The plant keeps the robot's limits: it clips the torque and watches every excursion
+//!   ([`Violation`]).
+//! * [`trajectory`]: the references, from waypoints, the article's ellipse, the two-link
+//!   arm's joint path of a tip path, and Ruckig's time-optimal shaping.
 
-mod computed_torque;
-mod controller;
 mod error;
-mod independent;
-mod limits;
+mod plant;
 mod record;
 mod shaped;
-mod simulator;
+mod simulate;
 pub mod trajectory;
+mod watch;
 
-pub use computed_torque::{ComputedTorque, ErrorLaw, Posture};
-pub use computed_torque::{POSITION_RESERVE, VELOCITY_RESERVE};
-pub use controller::{ControlError, Controller, Input, Output, Space};
-pub use error::{LimitsError, SetupError, Stop};
-pub use independent::IndependentJoint;
-pub use limits::{
-    box_centre, centre_shrink, Dynamics, Limits, TorqueBox, Violation, ViolationKind, CENTRE_SHARE,
-};
+pub use error::{SetupError, Stop};
+pub use plant::{PeriodError, Plant, State, DEFAULT_SUBSTEPS, MAX_SUBSTEPS};
 pub use record::{Record, Target};
-pub use simulator::{
-    samples, simulate, PeriodError, Plant, Run, SimOptions, State, DEFAULT_SUBSTEPS, MAX_SUBSTEPS,
-    MAX_VALUES,
-};
+pub use simulate::{samples, simulate, Run, SimOptions, MAX_VALUES};
 pub use trajectory::Trajectory;
+pub use watch::{Violation, ViolationKind};

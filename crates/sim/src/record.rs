@@ -1,9 +1,9 @@
 //! Every sample of a run, stored flat (row-major) for cache-friendly metrics and CSV.
 
-use crate::controller::Space;
-use crate::limits::{Limits, Violation};
-use crate::simulator::State;
+use crate::plant::State;
+use crate::watch::Violation;
 use oaca_control::Law;
+use oaca_controller::{Limits, Space};
 use oaca_robot::Robot;
 
 /// The samples of one run. Row `k` is the state at `t[k]`, the reference there, and the

@@ -2,6 +2,7 @@
 //! targets, computed once when the trajectory is built.
 
 use crate::trajectory::{Interpolation, Trajectory, TrajectoryError, Waypoints};
+use oaca_controller::LengthError;
 use rsruckig::error::ThrowErrorHandler;
 use rsruckig::input_parameter::InputParameter;
 use rsruckig::result::RuckigResult;
@@ -29,13 +30,7 @@ impl MotionLimits {
 
     fn check(&self, dim: usize) -> Result<(), TrajectoryError> {
         for (what, values) in self.named() {
-            if values.len() != dim {
-                return Err(TrajectoryError::LimitLength {
-                    what,
-                    expected: dim,
-                    got: values.len(),
-                });
-            }
+            LengthError::check(what, values.len(), dim)?;
             if let Some(axis) = values.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
                 return Err(TrajectoryError::Limit {
                     what,
@@ -295,11 +290,11 @@ mod tests {
         bad.acceleration.push(1.0);
         assert_eq!(
             new(bad).unwrap_err(),
-            TrajectoryError::LimitLength {
+            TrajectoryError::Length(LengthError {
                 what: "max_acceleration",
                 expected: 2,
                 got: 3
-            }
+            })
         );
         assert_eq!(
             Shaped::new(vec![1.0, 0.5], vec![0.0; 4], 2, ok.clone()).unwrap_err(),

@@ -105,12 +105,8 @@ pub enum TrajectoryError {
     NearSingularity { t: f64 },
     #[error("the tip path leaves the workspace at t = {t} s: ({x}, {y})")]
     OutOfReach { t: f64, x: f64, y: f64 },
-    #[error("{what} needs {expected} values, one per axis, got {got}")]
-    LimitLength {
-        what: &'static str,
-        expected: usize,
-        got: usize,
-    },
+    #[error(transparent)]
+    Length(#[from] oaca_controller::LengthError),
     #[error("{what}[{axis}] must be finite and positive, got {value}")]
     Limit {
         what: &'static str,

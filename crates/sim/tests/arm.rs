@@ -1,12 +1,13 @@
 //! The simulator and controllers on the closed-form two-link arm.
 
 use oaca_control::{critically_damped_error, Law, Oaca};
+use oaca_controller::{
+    ComputedTorque, ControlError, Controller, ErrorLaw, IndependentJoint, Input, LengthError,
+    Limits, Output, Signal, Space,
+};
 use oaca_robot::{Elbow, TwoLinkArm, TwoLinkParams};
 use oaca_sim::trajectory::{Ellipse, Interpolation, TwoLinkJointPath, Waypoints};
-use oaca_sim::{
-    simulate, ComputedTorque, ControlError, Controller, ErrorLaw, Input, Output, Plant, Run,
-    SetupError, SimOptions, Space, State, Stop, Trajectory,
-};
+use oaca_sim::{simulate, Plant, Run, SetupError, SimOptions, State, Stop, Trajectory};
 use proptest::prelude::*;
 
 /// Runs `ctl` on the arm for `duration` with 4 RK4 steps per control period.
@@ -315,17 +316,8 @@ fn the_feedforward_held_over_a_period_is_the_references_at_mid_period() {
 }
 
 #[test]
-fn a_period_given_twice_must_agree() {
+fn a_plant_timestep_must_divide_the_controller_period() {
     let arm = TwoLinkArm::default();
-    // OACA built for 1 ms in a controller of 2 ms.
-    let err = ComputedTorque::new("oaca", arm.clone(), Space::Joint, oaca(10.0, 1e-3, 2), 2e-3)
-        .err()
-        .expect("a mismatch");
-    assert!(
-        matches!(err, SetupError::PeriodMismatch { axis: 0, law, controller } if law == 1e-3 && controller == 2e-3),
-        "{err}"
-    );
-    // A plant whose timestep does not divide the controller's period.
     let mut ctl = pd(arm.clone(), 1.0, 1e-3);
     let mut plant = Plant::new(arm, 0.3e-3).unwrap();
     let start = plant.state(&[0.0, 0.0], &[0.0, 0.0]).unwrap();
@@ -335,98 +327,10 @@ fn a_period_given_twice_must_agree() {
     };
     let err = simulate(&mut plant, &mut ctl, &hold([0.4, 0.9]), &start, &opts).unwrap_err();
     assert!(matches!(err, SetupError::Timestep { .. }), "{err}");
-    for period in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
-        let err = ComputedTorque::new(
-            "pd",
-            TwoLinkArm::default(),
-            Space::Joint,
-            ErrorLaw::Pd { alpha: 1.0 },
-            period,
-        )
-        .err()
-        .expect("a bad period");
-        assert!(matches!(err, SetupError::Period(_)), "{period}: {err}");
-    }
-}
-
-#[test]
-fn wrong_lengths_and_non_finite_input_are_errors_not_panics() {
-    use oaca_sim::{ControlError, Input, Output};
-    let arm = TwoLinkArm::default();
-    let mut ctl =
-        ComputedTorque::new("oaca", arm, Space::Joint, oaca(10.0, 1e-3, 2), 1e-3).unwrap();
-    let mut out = Output::for_controller(&ctl);
-    let (two, one) = ([0.1, 0.2], [0.1]);
-    let good = Input {
-        q: &two,
-        dq: &two,
-        ref_pos: &two,
-        ref_vel: &two,
-        ref_acc: &two,
-    };
-    assert_eq!(ctl.update(&good, &mut out), Ok(()));
-    let short = [
-        Input { q: &one, ..good },
-        Input { dq: &one, ..good },
-        Input {
-            ref_pos: &one,
-            ..good
-        },
-        Input {
-            ref_vel: &one,
-            ..good
-        },
-        Input {
-            ref_acc: &one,
-            ..good
-        },
-    ];
-    for input in short {
-        let err = ctl.update(&input, &mut out).unwrap_err();
-        assert!(
-            matches!(
-                err,
-                ControlError::Length {
-                    expected: 2,
-                    got: 1,
-                    ..
-                }
-            ),
-            "{err}"
-        );
-    }
-    let mut small = Output {
-        tau: vec![0.0],
-        laws: out.laws.clone(),
-    };
-    assert!(matches!(
-        ctl.update(&good, &mut small),
-        Err(ControlError::Length {
-            what: "torque output",
-            ..
-        })
-    ));
-    let nan = [f64::NAN, 0.0];
-    let err = ctl
-        .update(
-            &Input {
-                ref_acc: &nan,
-                ..good
-            },
-            &mut out,
-        )
-        .unwrap_err();
-    assert_eq!(
-        err,
-        ControlError::NonFinite {
-            what: "reference acceleration"
-        }
-    );
 }
 
 #[test]
 fn independent_joint_pid_records_the_pid_law() {
-    use oaca_sim::IndependentJoint;
     let arm = TwoLinkArm::default();
     let target = [0.4, 0.9];
     for (integral, law) in [(false, Law::Pd), (true, Law::Pid)] {
@@ -445,20 +349,6 @@ fn independent_joint_pid_records_the_pid_law() {
         assert!(stop.is_none());
         assert!(record.laws.iter().all(|&l| l == law), "{law:?}");
     }
-    let err = IndependentJoint::new("ij", arm, 10.0, 1e-3, true, &target, &[1e3])
-        .err()
-        .expect("one limit per joint");
-    assert!(
-        matches!(
-            err,
-            SetupError::Length {
-                expected: 2,
-                got: 1,
-                ..
-            }
-        ),
-        "{err}"
-    );
 }
 
 /// A controller of the caller's with any shape: it holds zero torque, and may resize its
@@ -494,11 +384,11 @@ impl Controller for Odd {
         }
         Ok(())
     }
+    fn reset(&mut self) {}
 }
 
 #[test]
 fn a_controller_whose_shape_is_not_the_plants_is_refused_or_stopped() {
-    use oaca_sim::{ControlError, Limits};
     let arm = TwoLinkArm::default();
     let reference =
         |dim: usize| Waypoints::new(vec![0.0], vec![0.1; dim], dim, Interpolation::Hold).unwrap();
@@ -520,7 +410,7 @@ fn a_controller_whose_shape_is_not_the_plants_is_refused_or_stopped() {
             };
             let err = simulate(&mut plant, &mut ctl, &reference(axes), &start, &opts).unwrap_err();
             assert!(
-                matches!(err, SetupError::Length { what: "the controller's axes", got, .. } if got == axes),
+                matches!(err, SetupError::Length(LengthError { what: "the controller's axes", got, .. }) if got == axes),
                 "{space:?} {axes}: {err}"
             );
         }
@@ -547,7 +437,7 @@ fn a_controller_whose_shape_is_not_the_plants_is_refused_or_stopped() {
             stop,
             Some(Stop::Control {
                 error: ControlError::Length {
-                    what: "torque output",
+                    signal: Signal::TorqueOutput,
                     ..
                 },
                 ..
@@ -572,49 +462,6 @@ fn a_timestep_that_needs_more_than_the_most_substeps_is_refused() {
 }
 
 #[test]
-fn gains_and_limits_a_controller_cannot_use_are_refused() {
-    use oaca_sim::IndependentJoint;
-    let arm = TwoLinkArm::default();
-    for alpha in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        let pd = ComputedTorque::new(
-            "pd",
-            arm.clone(),
-            Space::Joint,
-            ErrorLaw::Pd { alpha },
-            1e-3,
-        );
-        assert!(
-            matches!(pd.err(), Some(SetupError::Value { what: "alpha", .. })),
-            "{alpha}"
-        );
-        let ij =
-            IndependentJoint::new("ij", arm.clone(), alpha, 1e-3, true, &[0.4, 0.9], &[1e3; 2]);
-        assert!(
-            matches!(ij.err(), Some(SetupError::Value { what: "alpha", .. })),
-            "{alpha}"
-        );
-    }
-    for limit in [0.0, -1.0, f64::NAN] {
-        let ij = IndependentJoint::new(
-            "ij",
-            arm.clone(),
-            10.0,
-            1e-3,
-            true,
-            &[0.4, 0.9],
-            &[1e3, limit],
-        );
-        assert!(
-            matches!(ij.err(), Some(SetupError::Value { .. })),
-            "{limit}"
-        );
-    }
-    // A gain that underflows is α's fault, not the inertia's.
-    let ij = IndependentJoint::new("ij", arm, 1e-300, 1e-3, false, &[0.4, 0.9], &[1e3; 2]);
-    assert!(matches!(ij.err(), Some(SetupError::Gain { joint: 0, .. })));
-}
-
-#[test]
 fn a_step_with_the_wrong_lengths_moves_nothing_and_says_which() {
     let mut plant = Plant::new(TwoLinkArm::default(), 1e-3).unwrap();
     let mut state = plant.state(&[0.1, 0.2], &[0.0, 0.0]).unwrap();
@@ -622,11 +469,11 @@ fn a_step_with_the_wrong_lengths_moves_nothing_and_says_which() {
     assert!(
         matches!(
             err,
-            SetupError::Length {
+            SetupError::Length(LengthError {
                 what: "the torque",
                 expected: 2,
                 got: 1
-            }
+            })
         ),
         "{err}"
     );
@@ -686,16 +533,16 @@ fn a_plant_without_one_name_per_joint_is_refused() {
         let start = plant.state(&[0.0, 0.0], &[0.0, 0.0]).unwrap();
         let opts = SimOptions {
             duration: 0.01,
-            limits: Some(oaca_sim::Limits::none(2)),
+            limits: Some(Limits::none(2)),
         };
         let err = simulate(&mut plant, &mut ctl, &hold([0.4, 0.9]), &start, &opts).unwrap_err();
         assert!(
             matches!(
                 err,
-                SetupError::Length {
+                SetupError::Length(LengthError {
                     what: "the plant's joint names",
                     ..
-                }
+                })
             ),
             "{} names: {err}",
             names.len()

@@ -1,40 +1,16 @@
-//! The control loop does not allocate: OACA's update on the UR5, without and with its
-//! limits, in joint and task space, and a whole `simulate`, whose allocations do not grow
-//! with its length, under a counting global allocator (per thread).
+//! A whole run allocates the same however long it is: `simulate` allocates its record up
+//! front, and the controller and a shaped reference nothing per period (a counting global
+//! allocator, per thread).
 
 use oaca_control::Oaca;
+use oaca_controller::{ComputedTorque, ErrorLaw, Limits, Space};
 use oaca_dynamics::UrdfRobot;
 use oaca_sim::trajectory::{Interpolation, MotionLimits, Shaped, Waypoints};
-use oaca_sim::{
-    simulate, ComputedTorque, Controller, ErrorLaw, Input, Limits, Output, Plant, SimOptions,
-    Space, Trajectory,
-};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+use oaca_sim::{simulate, Plant, SimOptions, Trajectory};
+use oaca_testkit::allocations;
 
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(|c| c.get())
-}
+static ALLOCATOR: oaca_testkit::Counting = oaca_testkit::Counting;
 
 fn ur5() -> UrdfRobot {
     let urdf = concat!(
@@ -63,44 +39,6 @@ fn steps() -> Vec<f64> {
     (0..4)
         .flat_map(|k| if k % 2 == 0 { POS } else { Q })
         .collect()
-}
-
-#[test]
-fn oaca_with_its_limits_does_not_allocate() {
-    let h = 1e-3;
-    let law = Oaca::new(30.0, h).unwrap().with_margin(0.2).unwrap();
-    let limits = ur5_limits();
-    let dq = [0.5, -0.4, 0.8, 0.3, -0.6, 1.0];
-    let pos = POS;
-    let zero = [0.0; 6];
-    let (x, v3, a3) = ([0.4, 0.1, 0.5], [0.0; 3], [0.0; 3]);
-    let mut plant = Plant::new(ur5(), h).unwrap();
-    for (space, axes, (ref_pos, ref_vel, ref_acc), with_limits) in [
-        (Space::Joint, 6, (&pos[..], &zero[..], &zero[..]), false),
-        (Space::Joint, 6, (&pos[..], &zero[..], &zero[..]), true),
-        (Space::Task, 3, (&x[..], &v3[..], &a3[..]), true),
-    ] {
-        let mut ctl =
-            ComputedTorque::new("oaca", ur5(), space, ErrorLaw::oaca(vec![law; axes]), h).unwrap();
-        if with_limits {
-            ctl = ctl.with_limits(&limits, 0.2).unwrap();
-        }
-        let mut out = Output::for_controller(&ctl);
-        let mut state = plant.state(&Q, &dq).unwrap();
-        let before = allocations();
-        for _ in 0..3 {
-            let input = Input {
-                q: &state.q,
-                dq: &state.dq,
-                ref_pos,
-                ref_vel,
-                ref_acc,
-            };
-            ctl.update(&input, &mut out).unwrap();
-            plant.step(&mut state, &out.tau).unwrap();
-        }
-        assert_eq!(allocations() - before, 0, "{space:?}, limits {with_limits}");
-    }
 }
 
 #[test]

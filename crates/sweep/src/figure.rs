@@ -215,7 +215,7 @@ mod tests {
             ("kind = \"distribution\"\nmetric = \"growth_joint\"\nby = \"plant.mass_scale\"\n", "figure[0].by"),
             ("kind = \"lines\"\nx = \"controller.kind\"\nmetric = \"mae_joint\"\n", "figure[0].x"),
         ] {
-            assert_eq!(fig(text).check("figure[0]", &keys, &shapes).unwrap_err().field, field, "{text}");
+            assert_eq!(fig(text).check("figure[0]", &keys, &shapes).unwrap_err().path, field, "{text}");
         }
         for metric in [
             "overshoot_joint_3",

@@ -1050,7 +1050,7 @@ mod tests {
             (format!("name = \"s\"\n{part}[[figure]]\nkind = \"lines\"\nx = \"y\"\nmetric = \"mae_joint\"\n"), "figure[0].x"),
         ] {
             let e = plan(&text, BASE).unwrap_err();
-            assert_eq!(e.field, field, "{text}: {e}");
+            assert_eq!(e.path, field, "{text}: {e}");
         }
     }
 
@@ -1173,37 +1173,37 @@ mod tests {
             ),
         ] {
             let e = plan(&format!("{head}{body}"), BASE).unwrap_err();
-            assert_eq!(e.field, field, "{body}: {e}");
+            assert_eq!(e.path, field, "{body}: {e}");
         }
         let e = plan("base = \"b\"\n", BASE).unwrap_err();
-        assert_eq!(e.field, "name");
+        assert_eq!(e.path, "name");
         let e = plan("name = \"a/b\"\nbase = \"b\"\n", BASE).unwrap_err();
-        assert_eq!(e.field, "name");
+        assert_eq!(e.path, "name");
         // Sizes are refused before any list is made.
         for body in [
             "[[axis]]\nkey = \"a\"\nlinspace = [1.0, 2.0, 18446744073709551615]\n",
             "[[axis]]\nkey = \"a\"\nlinspace = [1.0, 2.0, 4294967296]\n",
         ] {
             assert_eq!(
-                plan(&format!("{head}{body}"), BASE).unwrap_err().field,
+                plan(&format!("{head}{body}"), BASE).unwrap_err().path,
                 "axis[0].linspace"
             );
         }
         let long = "[random]\nsamples = 2\nseed = 1\n[[random.axis]]\nkey = \"a\"\nuniform = [0, 1]\nlength = 100000000000\n";
         assert_eq!(
-            plan(&format!("{head}{long}"), BASE).unwrap_err().field,
+            plan(&format!("{head}{long}"), BASE).unwrap_err().path,
             "random.axis[0].length"
         );
         let many = "[[axis]]\nkey = \"a\"\nlinspace = [1.0, 2.0, 1000000]\n[random]\nsamples = 100000000\nseed = 1\n[[random.axis]]\nkey = \"b\"\nuniform = [0, 1]\n";
         assert_eq!(
-            plan(&format!("{head}{many}"), BASE).unwrap_err().field,
+            plan(&format!("{head}{many}"), BASE).unwrap_err().path,
             "random.samples"
         );
         // 10^6 × 10^6 × 2 runs is more than 2^40.
         let big = format!(
             "{head}[[axis]]\nkey = \"a\"\nlinspace = [0.0, 1.0, 1000000]\n[[axis]]\nkey = \"b\"\nlinspace = [0.0, 1.0, 1000000]\n[[axis]]\nkey = \"c\"\nvalues = [1, 2]\n"
         );
-        assert_eq!(plan(&big, BASE).unwrap_err().field, "axis");
+        assert_eq!(plan(&big, BASE).unwrap_err().path, "axis");
     }
 
     #[test]
@@ -1217,7 +1217,7 @@ mod tests {
         );
         assert_eq!(lookup(&t, "plant.payload"), Some(&toml::Value::Float(3.0)));
         let e = set(&mut t, "controller.alpha.x", toml::Value::Float(1.0)).unwrap_err();
-        assert_eq!(e.field, "controller.alpha");
+        assert_eq!(e.path, "controller.alpha");
     }
 
     #[test]

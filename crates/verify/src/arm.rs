@@ -8,9 +8,10 @@
 use crate::strata::Unit;
 use crate::track::Track;
 use oaca_control::{Oaca, StatefulOaca};
+use oaca_controller::{ComputedTorque, Controller, ErrorLaw, Input, Output, Space};
 use oaca_dynamics::{Model, UrdfRobot};
 use oaca_robot::{Robot, TwoLinkArm};
-use oaca_sim::{ComputedTorque, Controller, ErrorLaw, Input, Output, Plant, Space};
+use oaca_sim::Plant;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;

@@ -13,4 +13,4 @@ mod two_link;
 mod urdf_errors;
 
 #[global_allocator]
-static ALLOCATOR: no_alloc::Counting = no_alloc::Counting;
+static ALLOCATOR: oaca_testkit::Counting = oaca_testkit::Counting;

@@ -5,29 +5,7 @@ use crate::common::{load, ALL};
 use nalgebra::{DMatrix, Vector3};
 use oaca_dynamics::*;
 use oaca_robot::Robot;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-pub struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(|c| c.get())
-}
+use oaca_testkit::allocations;
 
 #[test]
 fn algorithms_do_not_allocate() {

@@ -27,6 +27,18 @@ impl Space {
     }
 }
 
+impl std::str::FromStr for Space {
+    type Err = crate::params::UnknownName;
+
+    /// A space by its [`name`](Space::name).
+    fn from_str(name: &str) -> Result<Self, Self::Err> {
+        [Space::Joint, Space::Task]
+            .into_iter()
+            .find(|s| s.name() == name)
+            .ok_or_else(|| crate::params::UnknownName::new(name, &["joint", "task"]))
+    }
+}
+
 /// What a controller reads each period: the measured joint state and the reference in the
 /// controller's space.
 #[derive(Clone, Copy, Debug)]
@@ -61,39 +73,101 @@ impl Output {
             laws: vec![Law::Pd; controller.axes()],
         }
     }
-}
 
-impl Output {
     /// One torque per joint and one law per axis, as `dof` joints and `axes` axes need.
     pub fn check(&self, dof: usize, axes: usize) -> Result<(), ControlError> {
-        length("torque output", self.tau.len(), dof)?;
-        length("law output", self.laws.len(), axes)
+        Signal::TorqueOutput.check_length(self.tau.len(), dof)?;
+        Signal::LawOutput.check_length(self.laws.len(), axes)
     }
 }
 
-fn length(what: &'static str, got: usize, expected: usize) -> Result<(), ControlError> {
-    if got == expected {
-        Ok(())
-    } else {
-        Err(ControlError::Length {
-            what,
-            expected,
-            got,
-        })
+/// The arrays of one cycle, by what they carry: what a [`ControlError`] is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Signal {
+    JointPosition,
+    JointVelocity,
+    ReferencePosition,
+    ReferenceVelocity,
+    ReferenceAcceleration,
+    TorqueOutput,
+    LawOutput,
+    /// The torque the controller computed.
+    Torque,
+}
+
+impl Signal {
+    /// The inputs, in the order [`Controller::validate`] checks them.
+    pub const INPUTS: [Signal; 5] = [
+        Signal::JointPosition,
+        Signal::JointVelocity,
+        Signal::ReferencePosition,
+        Signal::ReferenceVelocity,
+        Signal::ReferenceAcceleration,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Signal::JointPosition => "joint position",
+            Signal::JointVelocity => "joint velocity",
+            Signal::ReferencePosition => "reference position",
+            Signal::ReferenceVelocity => "reference velocity",
+            Signal::ReferenceAcceleration => "reference acceleration",
+            Signal::TorqueOutput => "torque output",
+            Signal::LawOutput => "law output",
+            Signal::Torque => "computed torque",
+        }
+    }
+
+    /// The input this signal is, in `input`.
+    fn of<'a>(self, input: &Input<'a>) -> &'a [f64] {
+        match self {
+            Signal::JointPosition => input.q,
+            Signal::JointVelocity => input.dq,
+            Signal::ReferencePosition => input.ref_pos,
+            Signal::ReferenceVelocity => input.ref_vel,
+            _ => input.ref_acc,
+        }
+    }
+
+    fn check_length(self, got: usize, expected: usize) -> Result<(), ControlError> {
+        if got == expected {
+            Ok(())
+        } else {
+            Err(ControlError::Length {
+                signal: self,
+                expected,
+                got,
+            })
+        }
+    }
+
+    /// Every value finite, or the error that says this signal is not.
+    pub fn check_finite(self, values: &[f64]) -> Result<(), ControlError> {
+        if values.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(ControlError::NonFinite { signal: self })
+        }
+    }
+}
+
+impl std::fmt::Display for Signal {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
 /// Why a controller could not produce a torque this period. The output is then unspecified.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ControlError {
-    #[error("the {what} has {got} values, the controller needs {expected}")]
+    #[error("the {signal} has {got} values, the controller needs {expected}")]
     Length {
-        what: &'static str,
+        signal: Signal,
         expected: usize,
         got: usize,
     },
-    #[error("the {what} is not finite")]
-    NonFinite { what: &'static str },
+    #[error("the {signal} is not finite")]
+    NonFinite { signal: Signal },
     #[error("the tool Jacobian is singular (det(J Jᵀ) = {det:e})")]
     SingularJacobian { det: f64 },
 }
@@ -118,36 +192,24 @@ pub trait Controller: Send {
     /// [`update`](Self::update) calls it first; it allocates nothing.
     fn validate(&self, input: &Input, output: &Output) -> Result<(), ControlError> {
         let (dof, axes) = (self.dof(), self.axes());
-        for (what, len, expected) in [
-            ("joint position", input.q.len(), dof),
-            ("joint velocity", input.dq.len(), dof),
-            ("reference position", input.ref_pos.len(), axes),
-            ("reference velocity", input.ref_vel.len(), axes),
-            ("reference acceleration", input.ref_acc.len(), axes),
-        ] {
-            length(what, len, expected)?;
+        for signal in Signal::INPUTS {
+            let expected = match signal {
+                Signal::JointPosition | Signal::JointVelocity => dof,
+                _ => axes,
+            };
+            signal.check_length(signal.of(input).len(), expected)?;
         }
         output.check(dof, axes)?;
-        for (what, values) in [
-            ("joint position", input.q),
-            ("joint velocity", input.dq),
-            ("reference position", input.ref_pos),
-            ("reference velocity", input.ref_vel),
-            ("reference acceleration", input.ref_acc),
-        ] {
-            check_finite(values, what)?;
+        for signal in Signal::INPUTS {
+            signal.check_finite(signal.of(input))?;
         }
         Ok(())
     }
 
     /// From one period's input, the torque to hold over the period and the law per axis.
     fn update(&mut self, input: &Input, output: &mut Output) -> Result<(), ControlError>;
-}
 
-pub(crate) fn check_finite(values: &[f64], what: &'static str) -> Result<(), ControlError> {
-    if values.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(ControlError::NonFinite { what })
-    }
+    /// Forgets every period so far: the controller is as built (OACA's axes remember the
+    /// last period, a PID its integral).
+    fn reset(&mut self);
 }

@@ -4,7 +4,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use oaca_control::Reach;
-use oaca_sim::{box_centre, Dynamics, TorqueBox};
+use oaca_controller::{box_centre, Dynamics, TorqueBox};
 use proptest::prelude::*;
 
 /// A symmetric positive definite `B = L Lᵀ + 1e-9 tr(L Lᵀ) I` from `n(n+1)/2` entries of

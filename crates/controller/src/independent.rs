@@ -7,10 +7,11 @@
 //! `kd = b_ii α` (the critically damped double pole at -α/2 for a decoupled unit), PID
 //! places a triple pole at -α/2 (see [`Pid::critically_damped`]).
 
-use crate::controller::{check_finite, ControlError, Controller, Input, Output, Space};
-use crate::error::{check_alpha, check_period, SetupError};
+use crate::cycle::{ControlError, Controller, Input, Output, Signal, Space};
+use crate::params::{Count, Field, ParamsError, Problem};
+use crate::value::positive_or_infinite;
 use nalgebra::DMatrix;
-use oaca_control::{Law, Pid};
+use oaca_control::{check_gain, check_period, Law, Pid};
 use oaca_robot::Robot;
 
 pub struct IndependentJoint<R: Robot> {
@@ -36,33 +37,27 @@ impl<R: Robot> IndependentJoint<R> {
         integral: bool,
         nominal_q: &[f64],
         torque_limit: &[f64],
-    ) -> Result<Self, SetupError> {
+    ) -> Result<Self, ParamsError> {
         let n = model.dof();
-        check_period(period)?;
-        check_alpha(alpha)?;
-        for (what, v) in [
-            ("the nominal posture", nominal_q),
-            ("the torque limits", torque_limit),
+        check_period(period).map_err(ParamsError::law)?;
+        check_gain(alpha).map_err(ParamsError::law)?;
+        for (field, got) in [
+            (Field::Posture, nominal_q.len()),
+            (Field::TorqueLimit, torque_limit.len()),
         ] {
-            if v.len() != n {
-                return Err(SetupError::Length {
-                    what,
-                    expected: n,
-                    got: v.len(),
-                });
+            if got != n {
+                let expected = Count::Exactly(n);
+                return Err(ParamsError::new(field, Problem::Length { expected, got }));
             }
         }
-        if let Some(&value) = torque_limit.iter().find(|l| l.is_nan() || **l <= 0.0) {
-            return Err(SetupError::Value {
-                what: "a torque limit",
-                sign: "positive (or infinite)",
-                value,
-            });
+        for (joint, &limit) in torque_limit.iter().enumerate() {
+            positive_or_infinite(limit)
+                .map_err(|e| ParamsError::at(Field::TorqueLimit, joint, e))?;
         }
         let mut b = DMatrix::zeros(n, n);
         model.mass_matrix(nominal_q, &mut b);
         if let Some(joint) = (0..n).find(|&i| !(b[(i, i)].is_finite() && b[(i, i)] > 0.0)) {
-            return Err(SetupError::NoInertia { joint });
+            return Err(ParamsError::at(Field::Posture, joint, Problem::NoInertia));
         }
         let pids: Vec<Pid> = (0..n)
             .map(|i| {
@@ -79,11 +74,8 @@ impl<R: Robot> IndependentJoint<R> {
             .enumerate()
             .find(|(_, g)| !(g.kp.is_finite() && g.kp > 0.0))
         {
-            return Err(SetupError::Gain {
-                joint,
-                alpha,
-                kp: g.kp,
-            });
+            let gain = Problem::Gain { alpha, kp: g.kp };
+            return Err(ParamsError::at(Field::Alpha, joint, gain));
         }
         Ok(Self {
             name: name.into(),
@@ -138,6 +130,10 @@ impl<R: Robot> Controller for IndependentJoint<R> {
             out.tau[i] = g + u;
             out.laws[i] = self.law;
         }
-        check_finite(&out.tau, "torque")
+        Signal::Torque.check_finite(&out.tau)
+    }
+
+    fn reset(&mut self) {
+        self.pids.iter_mut().for_each(Pid::reset);
     }
 }

@@ -1,0 +1,428 @@
+//! What a controller is built from: [`ControllerParams`], checked once, and its typed
+//! errors. A [`ParamsError`] names its [`Field`] (and the entry of a list), so that each
+//! caller words it in its own terms: a config as a TOML key, Python as a keyword, the C ABI
+//! as a status.
+
+use crate::cycle::Space;
+use crate::limits::Limits;
+use crate::value::{non_negative, positive, positive_or_infinite, ValueError};
+use oaca_control::{OacaParams, Param, ParamError, MAX_ALPHA_PERIOD};
+
+/// Which controller.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize, serde::Serialize),
+    serde(rename_all = "kebab-case")
+)]
+pub enum Kind {
+    /// Computed torque driven by OACA.
+    Oaca,
+    /// Computed torque driven by the critically damped PD, no overshoot logic.
+    Pd,
+    /// Independent-joint PD with gravity compensation.
+    IjPd,
+    /// Independent-joint PID with gravity compensation and anti-windup.
+    IjPid,
+}
+
+impl Kind {
+    pub const ALL: [Kind; 4] = [Self::Oaca, Self::Pd, Self::IjPd, Self::IjPid];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Oaca => "oaca",
+            Self::Pd => "pd",
+            Self::IjPd => "ij-pd",
+            Self::IjPid => "ij-pid",
+        }
+    }
+
+    /// What the controller is, in one phrase, for reports.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::Oaca => "computed torque (exact model) driven by OACA",
+            Self::Pd => "computed torque (exact model) driven by the critically damped PD, same α, no overshoot logic",
+            Self::IjPd => "independent-joint PD + gravity compensation, kp = b_ii α²/4, kd = b_ii α",
+            Self::IjPid => "independent-joint PID + gravity compensation, triple pole at -α/2 via b_ii, anti-windup",
+        }
+    }
+
+    /// Computed torque on the robot's model (OACA, PD), rather than independent joints.
+    pub fn is_model_based(self) -> bool {
+        matches!(self, Self::Oaca | Self::Pd)
+    }
+}
+
+impl std::str::FromStr for Kind {
+    type Err = UnknownName;
+
+    /// A kind by its [`name`](Kind::name).
+    fn from_str(name: &str) -> Result<Self, UnknownName> {
+        let names = Kind::ALL.map(Kind::name);
+        Kind::ALL
+            .into_iter()
+            .find(|k| k.name() == name)
+            .ok_or_else(|| UnknownName::new(name, &names))
+    }
+}
+
+/// A name that is none of the ones known, worded as serde words an unknown variant.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown variant `{name}`, expected one of {known}")]
+pub struct UnknownName {
+    pub name: String,
+    known: String,
+}
+
+impl UnknownName {
+    pub(crate) fn new(name: &str, known: &[&str]) -> Self {
+        let known: Vec<String> = known.iter().map(|k| format!("`{k}`")).collect();
+        Self {
+            name: name.to_string(),
+            known: known.join(", "),
+        }
+    }
+}
+
+/// A parameter of [`ControllerParams`]: what a [`ParamsError`] is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Field {
+    Kind,
+    Space,
+    Alpha,
+    Period,
+    AccelBound,
+    PositionTolerance,
+    Margin,
+    Damping,
+    /// The joint posture the controller is built around.
+    Posture,
+    TorqueLimit,
+    PositionLimit,
+    VelocityLimit,
+}
+
+impl Field {
+    /// The parameter's name, as [`ControllerParams`]' setters spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Field::Kind => "kind",
+            Field::Space => "space",
+            Field::Alpha => "alpha",
+            Field::Period => "period",
+            Field::AccelBound => "accel_bound",
+            Field::PositionTolerance => "position_tolerance",
+            Field::Margin => "margin",
+            Field::Damping => "damping",
+            Field::Posture => "posture",
+            Field::TorqueLimit => "limits.torque",
+            Field::PositionLimit => "limits.position",
+            Field::VelocityLimit => "limits.velocity",
+        }
+    }
+
+    /// The field of a law's parameter.
+    fn of(param: Param) -> Field {
+        match param {
+            Param::Alpha => Field::Alpha,
+            Param::Period => Field::Period,
+            Param::AccelBound => Field::AccelBound,
+            Param::PositionTolerance => Field::PositionTolerance,
+            Param::Margin => Field::Margin,
+            Param::Position => Field::PositionLimit,
+            Param::Velocity => Field::VelocityLimit,
+        }
+    }
+}
+
+/// How many values a list needs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Count {
+    Exactly(usize),
+    /// One for every axis, or one per axis.
+    OneOr(usize),
+    /// One per joint of a robot of this many.
+    PerJoint(usize),
+}
+
+impl std::fmt::Display for Count {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Count::Exactly(n) => write!(f, "{n} values"),
+            Count::OneOr(n) => write!(f, "1 or {n} values"),
+            Count::PerJoint(n) => write!(f, "{n} values, one per joint"),
+        }
+    }
+}
+
+/// What is wrong with a field. The message completes "`<field>`: ...".
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum Problem {
+    #[error(transparent)]
+    Value(#[from] ValueError),
+    #[error("needs {expected}, got {got}")]
+    Length { expected: Count, got: usize },
+    #[error("applies to {0} only")]
+    AppliesTo(&'static str),
+    #[error("α h = {alpha_period} must be at most {MAX_ALPHA_PERIOD}, the range of OACA's guarantee (docs/guarantee.md §8)")]
+    OacaRange { alpha_period: f64 },
+    #[error("α h = {alpha_period} must be below 2, or the sampled PD loop is unstable (docs/paper.md §5)")]
+    UnstablePd { alpha_period: f64 },
+    /// The law's own rule, as it words it.
+    #[error("{}", .0.reason)]
+    Law(ParamError),
+    #[error("{0} is an independent-joint controller: it needs space = \"joint\"")]
+    JointSpaceOnly(&'static str),
+    #[error("{why} needs the joint posture it is built around ({dof} values)")]
+    PostureNeeded { why: &'static str, dof: usize },
+    #[error("task space of dimension {0} is not supported")]
+    TaskDimension(usize),
+    #[error("task space needs at least {task} joints, the robot has {dof}")]
+    TooFewJoints { task: usize, dof: usize },
+    #[error("OACA is built for a period of {law:e} s, the controller for {controller:e} s")]
+    PeriodMismatch { law: f64, controller: f64 },
+    #[error("needs lower < upper, got [{lower}, {upper}]")]
+    EmptyRange { lower: f64, upper: f64 },
+    #[error("torque limits must be given for every joint or for none")]
+    PartialTorqueLimits,
+    #[error("the position range [{lower}, {upper}] is narrower than the {reserve:e} OACA keeps inside it")]
+    NarrowRange {
+        lower: f64,
+        upper: f64,
+        reserve: f64,
+    },
+    #[error("the posture gives the joint no inertia, so no gain can be tuned from alpha")]
+    NoInertia,
+    #[error("alpha = {alpha:e} gives no usable gain (kp = {kp:e})")]
+    Gain { alpha: f64, kp: f64 },
+}
+
+/// A parameter a controller cannot be built with: nothing was built.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamsError {
+    pub field: Field,
+    /// The entry of a list (an axis, a joint) the problem is at, if it is at one.
+    pub index: Option<usize>,
+    pub problem: Problem,
+}
+
+impl ParamsError {
+    pub fn new(field: Field, problem: impl Into<Problem>) -> Self {
+        Self {
+            field,
+            index: None,
+            problem: problem.into(),
+        }
+    }
+
+    /// The problem at entry `index` of the field's list.
+    pub fn at(field: Field, index: usize, problem: impl Into<Problem>) -> Self {
+        Self {
+            index: Some(index),
+            ..Self::new(field, problem)
+        }
+    }
+
+    /// A law's parameter error, on its field.
+    pub fn law(e: ParamError) -> Self {
+        Self::new(Field::of(e.param), Problem::Law(e))
+    }
+}
+
+impl std::fmt::Display for ParamsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.field.name())?;
+        if let Some(i) = self.index {
+            write!(f, "[{i}]")?;
+        }
+        write!(f, ": {}", self.problem)
+    }
+}
+
+impl std::error::Error for ParamsError {}
+
+/// Everything a controller is built from, set with the builder's methods and checked
+/// once by [`ControllerParams::validate`] (what needs no robot) and
+/// [`build`](ControllerParams::build) (the rest, against the robot).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ControllerParams {
+    pub kind: Kind,
+    pub space: Space,
+    /// The critically damped gain α (1/s).
+    pub alpha: f64,
+    /// The control period `h` (s) each torque is held over.
+    pub period: f64,
+    /// OACA only: the bound on `|ë|`, one for every axis or one per axis; empty for none.
+    pub accel_bound: Vec<f64>,
+    /// OACA's arrival box (axis units): within it, and with `|ė| ≤ α` times it, the axis
+    /// counts as arrived and PD applies.
+    pub position_tolerance: f64,
+    /// OACA only: the share of the braking bound held back (0 to 0.5,
+    /// `docs/guarantee.md` §11).
+    pub margin: f64,
+    /// Task space: damping λ of the pseudo-inverse `Jᵀ(J Jᵀ + λ² I)⁻¹`; `None` for 0 on a
+    /// square Jacobian and [`REDUNDANT_DAMPING`] on a redundant arm.
+    pub damping: Option<f64>,
+    /// The robot's limits. OACA keeps them itself; PD, like an industrial drive, leaves them
+    /// to the plant's clipping; the independent-joint baselines bound their output by the
+    /// torque limits. `None`: no limits.
+    pub limits: Option<Limits>,
+    /// The joint posture the independent-joint baselines are tuned at, and that a redundant
+    /// arm's task-space null space pulls towards. Needed by those two, ignored by the rest.
+    pub posture: Option<Vec<f64>>,
+}
+
+/// Damping of the task-space pseudo-inverse for a redundant arm, unless set.
+pub const REDUNDANT_DAMPING: f64 = 1e-3;
+
+impl ControllerParams {
+    /// `kind` with gain `alpha` at the control period `period`, in joint space, with no
+    /// bound, OACA's default arrival box of 1e-6, no margin and no limits.
+    pub fn new(kind: Kind, alpha: f64, period: f64) -> Self {
+        Self {
+            kind,
+            space: Space::Joint,
+            alpha,
+            period,
+            accel_bound: Vec::new(),
+            position_tolerance: 1e-6,
+            margin: 0.0,
+            damping: None,
+            limits: None,
+            posture: None,
+        }
+    }
+
+    pub fn space(mut self, space: Space) -> Self {
+        self.space = space;
+        self
+    }
+
+    pub fn accel_bound(mut self, bound: Vec<f64>) -> Self {
+        self.accel_bound = bound;
+        self
+    }
+
+    pub fn position_tolerance(mut self, tolerance: f64) -> Self {
+        self.position_tolerance = tolerance;
+        self
+    }
+
+    pub fn margin(mut self, margin: f64) -> Self {
+        self.margin = margin;
+        self
+    }
+
+    pub fn damping(mut self, damping: Option<f64>) -> Self {
+        self.damping = damping;
+        self
+    }
+
+    pub fn limits(mut self, limits: Option<Limits>) -> Self {
+        self.limits = limits;
+        self
+    }
+
+    pub fn posture(mut self, posture: Option<Vec<f64>>) -> Self {
+        self.posture = posture;
+        self
+    }
+
+    /// Checks every value that does not depend on the robot; the first problem found is
+    /// returned. [`build`](Self::build) does it first.
+    pub fn validate(&self) -> Result<(), ParamsError> {
+        let oaca = self.kind == Kind::Oaca;
+        positive(self.period).map_err(|e| ParamsError::new(Field::Period, e))?;
+        positive(self.alpha).map_err(|e| ParamsError::new(Field::Alpha, e))?;
+        let alpha_period = self.alpha * self.period;
+        if oaca && alpha_period > MAX_ALPHA_PERIOD {
+            return Err(ParamsError::new(
+                Field::Alpha,
+                Problem::OacaRange { alpha_period },
+            ));
+        }
+        if !oaca && alpha_period >= 2.0 {
+            return Err(ParamsError::new(
+                Field::Alpha,
+                Problem::UnstablePd { alpha_period },
+            ));
+        }
+        if !self.accel_bound.is_empty() {
+            if !oaca {
+                return Err(ParamsError::new(
+                    Field::AccelBound,
+                    Problem::AppliesTo("OACA"),
+                ));
+            }
+            for (i, &v) in self.accel_bound.iter().enumerate() {
+                positive_or_infinite(v).map_err(|e| ParamsError::at(Field::AccelBound, i, e))?;
+            }
+        }
+        non_negative(self.position_tolerance)
+            .map_err(|e| ParamsError::new(Field::PositionTolerance, e))?;
+        if self.margin != 0.0 {
+            if !oaca {
+                return Err(ParamsError::new(Field::Margin, Problem::AppliesTo("OACA")));
+            }
+            self.axis_law(f64::INFINITY)
+                .build()
+                .map_err(ParamsError::law)?;
+        }
+        if let Some(d) = self.damping {
+            non_negative(d).map_err(|e| ParamsError::new(Field::Damping, e))?;
+            if self.space != Space::Task {
+                return Err(ParamsError::new(
+                    Field::Damping,
+                    Problem::AppliesTo("task space"),
+                ));
+            }
+        }
+        if !self.kind.is_model_based() && self.space == Space::Task {
+            return Err(ParamsError::new(
+                Field::Space,
+                Problem::JointSpaceOnly(self.kind.name()),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The parameters of OACA on one axis whose bound is `accel_bound`.
+    pub fn axis_law(&self, accel_bound: f64) -> OacaParams {
+        OacaParams {
+            accel_bound,
+            position_tolerance: self.position_tolerance,
+            margin: self.margin,
+            ..OacaParams::new(self.alpha, self.period)
+        }
+    }
+
+    /// The acceleration bound of each of `axes` axes: one value widened to all, none as
+    /// infinite.
+    pub(crate) fn accel_bounds(&self, axes: usize) -> Result<Vec<f64>, ParamsError> {
+        match self.accel_bound.as_slice() {
+            [] => Ok(vec![f64::INFINITY; axes]),
+            [b] => Ok(vec![*b; axes]),
+            b if b.len() == axes => Ok(b.to_vec()),
+            b => Err(ParamsError::new(
+                Field::AccelBound,
+                Problem::Length {
+                    expected: Count::OneOr(axes),
+                    got: b.len(),
+                },
+            )),
+        }
+    }
+
+    /// Whether the controller needs [`posture`](Self::posture) for a robot of `dof` joints
+    /// whose space has `axes` axes, and why.
+    pub fn needs_posture(&self, dof: usize, axes: usize) -> Option<&'static str> {
+        if !self.kind.is_model_based() {
+            Some("an independent-joint controller")
+        } else if self.space == Space::Task && dof > axes {
+            Some("task-space control of a redundant arm")
+        } else {
+            None
+        }
+    }
+}
