@@ -20,8 +20,8 @@
 //!
 //! Argument lengths are checked with `debug_assert!` only; [`checked`] has the same
 //! functions returning a [`SizeError`]. [`UrdfRobot`] puts a model behind the project's
-//! [`oaca_robot::Robot`] trait. [`timing`] is the harness behind `oaca bench dynamics`, not
-//! part of the dynamics API.
+//! [`oaca_robot::Robot`] trait. [`robots`] carries the UR5 and Panda URDFs as text.
+//! [`timing`] is the harness behind `oaca bench dynamics`, not part of the dynamics API.
 //!
 //! Internally each body frame has its `z` axis along its joint axis; see [`model`].
 //!
@@ -63,6 +63,7 @@ mod kinematics;
 pub mod model;
 mod rnea;
 mod robot;
+pub mod robots;
 pub mod spatial;
 pub mod timing;
 mod urdf;
