@@ -4,14 +4,15 @@
 //! * [`plot`]: figures as PNG and SVG (plotters), written atomically.
 //! * [`figures`]: the figures of a run and of the paper.
 //! * [`report`]: a report written once as Markdown, and its self-contained HTML.
-//! * [`paper`] and [`beyond`]: `oaca paper`, the article's experiments and the studies past it.
+//! * [`template`]: a report's prose as Markdown files under `templates/`, filled from results.
+//! * [`paper`]: `oaca paper`, the runs of [`oaca_lab::paper`] written up.
 
-pub mod beyond;
 pub mod figures;
 pub mod paper;
 pub mod plot;
 pub mod report;
 pub mod sweep;
+pub mod template;
 
 use figures::run_figure;
 use oaca_lab::output::{run_csv, write_atomic, Summary};

@@ -32,30 +32,27 @@ impl Document {
     }
 
     pub fn list(&mut self, items: Vec<String>) {
-        for i in items {
-            self.markdown += &format!("- {i}\n");
-        }
-        self.markdown += "\n";
+        self.markdown += &list(items);
+        self.markdown += "\n\n";
     }
 
     /// A table; a `|` in a cell is escaped, so it stays in its cell.
     pub fn table(&mut self, header: &[&str], rows: Vec<Vec<String>>) {
-        let row = |cells: Vec<String>| {
-            let cells: Vec<String> = cells.iter().map(|c| c.replace('|', "\\|")).collect();
-            format!("| {} |\n", cells.join(" | "))
-        };
-        self.markdown += &row(header.iter().map(|s| s.to_string()).collect());
-        self.markdown += &format!("|{}\n", "---|".repeat(header.len()));
-        for r in rows {
-            self.markdown += &row(r);
-        }
-        self.markdown += "\n";
+        self.markdown += &table(header, rows);
+        self.markdown += "\n\n";
     }
 
     /// A figure by file stem (`fig04_desired_path`), its PNG next to the report.
     pub fn figure(&mut self, stem: impl Into<String>, caption: impl Into<String>) {
         let (stem, caption) = (stem.into(), caption.into());
         self.markdown += &format!("![{caption}]({stem}.png)\n\n*{caption}*\n\n");
+    }
+
+    /// A document written whole, as a filled template: its title is its first line's
+    /// `# ` heading, and `None` without one.
+    pub fn from_markdown(markdown: String) -> Option<Self> {
+        let title = markdown.lines().next()?.strip_prefix("# ")?.to_string();
+        Some(Self { title, markdown })
     }
 
     /// The Markdown text (`report.md`).
@@ -67,6 +64,29 @@ impl Document {
     pub fn html(&self, dir: &Path) -> std::io::Result<String> {
         html(&self.title, &self.markdown, dir)
     }
+}
+
+/// A bullet list, as a block for a template (no blank line after it).
+pub fn list(items: Vec<String>) -> String {
+    let items: Vec<String> = items.iter().map(|i| format!("- {i}")).collect();
+    items.join("\n")
+}
+
+/// A table cell's text: a `|` escaped, so that it stays in its cell.
+pub fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
+/// A table, as a block for a template (no blank line after it).
+pub fn table<S: AsRef<str>>(header: &[S], rows: Vec<Vec<String>>) -> String {
+    let row = |cells: Vec<String>| {
+        let cells: Vec<String> = cells.iter().map(|c| cell(c)).collect();
+        format!("| {} |", cells.join(" | "))
+    };
+    let mut lines = vec![row(header.iter().map(|s| s.as_ref().to_string()).collect())];
+    lines.push(format!("|{}", "---|".repeat(header.len())));
+    lines.extend(rows.into_iter().map(row));
+    lines.join("\n")
 }
 
 const CSS: &str = "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;line-height:1.45;color:#222}\

@@ -1,8 +1,8 @@
 //! The studies' files say what their docs say they are.
 
 use oaca_lab::config::{ControllerKind, LimitSource};
+use oaca_lab::paper::limits::{self, Case, TORQUE_SHARES};
 use oaca_lab::run::run;
-use oaca_report::beyond::{self, Case, TORQUE_SHARES};
 use oaca_sweep::Plan;
 use std::path::Path;
 
@@ -15,17 +15,17 @@ fn study(name: &str) -> Plan {
     .unwrap()
 }
 
-/// The robustness study's torque limits are `beyond`'s rule: each share of PD's peak
+/// The robustness study's torque limits are `oaca_lab::paper::limits`'s rule: each share of PD's peak
 /// command with the example's α, never below 1.5× the postures' gravity torque; written
 /// rounded up to 0.1 N m.
 #[test]
 fn the_robustness_torque_limits_follow_the_rule() {
-    let peaks: Vec<Vec<f64>> = beyond::calibration()
+    let peaks: Vec<Vec<f64>> = limits::calibration()
         .unwrap()
         .iter()
         .map(|e| run(e).unwrap().metrics.peak_command)
         .collect();
-    let planned = beyond::plan(&peaks).unwrap();
+    let planned = limits::plan(&peaks).unwrap();
     let plan = study("robustness.toml");
     for (robot, part) in [("two-link", "two-link"), ("ur5", "ur5")] {
         for share in TORQUE_SHARES {

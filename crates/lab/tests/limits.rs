@@ -2,8 +2,8 @@
 //! position limit.
 
 use oaca_lab::config::{ControllerKind, Experiment, LimitSource};
+use oaca_lab::paper::limits::{calibration, plan, Case, FLOOR};
 use oaca_lab::run::run;
-use oaca_report::beyond::{calibration, plan, Case, FLOOR};
 use std::path::Path;
 
 fn worst(v: &[f64]) -> f64 {
