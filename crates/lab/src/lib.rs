@@ -1,5 +1,6 @@
-//! Experiments: configs, their one conversion into what runs, the runner, metrics and
-//! the run's files. Figures and reports are `oaca-report`'s.
+//! Experiments: configs, their one conversion into what runs, the runner, metrics,
+//! the run's files, and the article's experiments (`paper`). Figures and reports are
+//! `oaca-report`'s.
 
 pub mod config;
 pub mod controller;
@@ -8,6 +9,7 @@ mod initial;
 mod locate;
 pub mod metrics;
 pub mod output;
+pub mod paper;
 pub mod parse;
 pub mod query;
 mod reference;
