@@ -14,7 +14,7 @@ mod pd;
 mod pid;
 
 pub use grid::ROUNDING_MARGIN;
-pub use limits::{JointRange, Reach};
+pub use limits::{AccelRange, JointRange};
 pub use oaca::{
     check_gain, check_period, Law, Oaca, OacaCommand, OacaParams, Param, ParamError, StatefulOaca,
     MAX_ALPHA_PERIOD, MAX_MARGIN,

@@ -1,4 +1,4 @@
-//! Limits in discrete time: what one period may command (`Reach`), and the joint
+//! Limits in discrete time: what one period may command (`AccelRange`), and the joint
 //! accelerations that keep a joint able to stop before its position limits within its
 //! velocity limit (`JointRange`, `docs/guarantee.md` §11).
 //!
@@ -12,13 +12,13 @@ use crate::oaca::{check_margin, check_period, Param, ParamError};
 /// The accelerations one period may command, `lower ≤ a ≤ upper`: from torque limits at
 /// the current state, say. Not necessarily around zero.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Reach {
+pub struct AccelRange {
     pub lower: f64,
     pub upper: f64,
 }
 
-impl Reach {
-    pub const UNBOUNDED: Reach = Reach {
+impl AccelRange {
+    pub const UNBOUNDED: AccelRange = AccelRange {
         lower: f64::NEG_INFINITY,
         upper: f64::INFINITY,
     };
@@ -30,8 +30,8 @@ impl Reach {
 
     /// The reach of `−a`: an error acceleration `ë = ẍ_d − ẍ` when `self` bounds `ẍ`,
     /// offset by the reference's `ẍ_d`.
-    pub fn mirrored(&self, offset: f64) -> Reach {
-        Reach {
+    pub fn mirrored(&self, offset: f64) -> AccelRange {
+        AccelRange {
             lower: offset - self.upper,
             upper: offset - self.lower,
         }
@@ -95,7 +95,7 @@ impl JointRange {
 
     /// Whether the joint at `(q, q̇)` can still stop within its position limits and its
     /// speed limit, braking with at most what `reach` allows (rounding forgiven).
-    pub fn is_viable(&self, q: f64, dq: f64, reach: Reach) -> bool {
+    pub fn is_viable(&self, q: f64, dq: f64, reach: AccelRange) -> bool {
         let v = self.velocity * (1.0 + 4.0 * f64::EPSILON);
         dq.abs() <= v
             && self.toward_upper(q, dq, reach, 0.0).is_some()
@@ -107,7 +107,7 @@ impl JointRange {
     /// parabola), it can still stop before either position limit, and its speed is within
     /// the limit. Where no acceleration in `reach` does, the hardest braking in `reach`
     /// toward the limit at risk, which crosses it by the least amount.
-    pub fn viable(&self, q: f64, dq: f64, reach: Reach) -> Reach {
+    pub fn viable(&self, q: f64, dq: f64, reach: AccelRange) -> AccelRange {
         let h = self.period;
         // The speed limit at the next sample (the speed is linear inside the period).
         let (slowest, fastest) = ((-self.velocity - dq) / h, (self.velocity - dq) / h);
@@ -121,17 +121,17 @@ impl JointRange {
         // Both sides at risk at once (a state no viable past leads to): the upper's.
         let lo = lo.min(hi);
         if hi < reach.lower {
-            Reach {
+            AccelRange {
                 lower: reach.lower,
                 upper: reach.lower,
             }
         } else if lo > reach.upper {
-            Reach {
+            AccelRange {
                 lower: reach.upper,
                 upper: reach.upper,
             }
         } else {
-            Reach {
+            AccelRange {
                 lower: lo.max(reach.lower),
                 upper: hi.min(reach.upper),
             }
@@ -145,7 +145,7 @@ impl JointRange {
 
     /// The largest acceleration that leaves room to stop before `upper`, braking with
     /// `−reach.lower` less the share `held`; `None` if that needs more than the reach.
-    fn toward_upper(&self, q: f64, dq: f64, reach: Reach, held: f64) -> Option<f64> {
+    fn toward_upper(&self, q: f64, dq: f64, reach: AccelRange, held: f64) -> Option<f64> {
         if self.upper == f64::INFINITY {
             return Some(f64::INFINITY);
         }
@@ -155,7 +155,7 @@ impl JointRange {
     }
 
     /// The smallest acceleration that leaves room to stop before `lower`.
-    fn toward_lower(&self, q: f64, dq: f64, reach: Reach, held: f64) -> Option<f64> {
+    fn toward_lower(&self, q: f64, dq: f64, reach: AccelRange, held: f64) -> Option<f64> {
         if self.lower == f64::NEG_INFINITY {
             return Some(f64::NEG_INFINITY);
         }
@@ -178,7 +178,7 @@ mod tests {
     #[test]
     fn a_joint_at_rest_inside_its_range_may_move_either_way() {
         let range = JointRange::new(-1.0, 1.0, 2.0, 1e-3, 0.0).unwrap();
-        let reach = Reach {
+        let reach = AccelRange {
             lower: -50.0,
             upper: 30.0,
         };
@@ -189,7 +189,7 @@ mod tests {
     #[test]
     fn the_speed_limit_bounds_the_next_sample() {
         let range = JointRange::new(-10.0, 10.0, 2.0, 1e-3, 0.0).unwrap();
-        let r = range.viable(0.0, 1.99, Reach::UNBOUNDED);
+        let r = range.viable(0.0, 1.99, AccelRange::UNBOUNDED);
         assert!((r.upper - 10.0).abs() < 1e-9, "{r:?}");
         assert!((r.lower + 3990.0).abs() < 1e-9, "{r:?}");
     }
@@ -198,7 +198,7 @@ mod tests {
     fn near_the_upper_limit_the_joint_must_brake() {
         let (h, a) = (1e-3, 10.0);
         let range = JointRange::new(-1.0, 1.0, f64::INFINITY, h, 0.0).unwrap();
-        let reach = Reach {
+        let reach = AccelRange {
             lower: -a,
             upper: a,
         };

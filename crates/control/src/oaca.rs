@@ -6,7 +6,7 @@
 //! [`StatefulOaca`] adds one period of memory to finish what the last command meant.
 
 use crate::grid::{GridStop, ROUNDING_MARGIN};
-use crate::limits::Reach;
+use crate::limits::AccelRange;
 use crate::pd::{in_overshoot_region, pd_error_acceleration};
 
 /// The largest `α h` accepted: the guarantee is proven and tested up to here.
@@ -113,7 +113,7 @@ pub struct Oaca {
 /// The error accelerations one period may command, seen from the side where `e ≥ 0`
 /// (positive brakes an approach), and the braking bound its stops are planned with.
 #[derive(Clone, Copy, Debug)]
-struct Window {
+struct Authority {
     /// `ë ≤ brake`.
     brake: f64,
     /// `ë ≥ −push`.
@@ -121,7 +121,7 @@ struct Window {
     grid: GridStop,
 }
 
-impl Window {
+impl Authority {
     fn clamp(&self, a: f64) -> f64 {
         a.max(-self.push).min(self.brake)
     }
@@ -251,26 +251,26 @@ impl Oaca {
     /// Whether the state is in the covered set `S`: moving away, at rest, or with room for
     /// a stop on the grid (`|e| ≥ D(|ė|)`). From `S` the law never crosses zero.
     pub fn covers(&self, e: f64, de: f64) -> bool {
-        self.covers_within(e, de, Reach::UNBOUNDED)
+        self.covers_within(e, de, AccelRange::UNBOUNDED)
     }
 
     /// [`covers`](Self::covers) with the braking bound also limited by `reach`.
-    pub fn covers_within(&self, e: f64, de: f64, reach: Reach) -> bool {
+    pub fn covers_within(&self, e: f64, de: f64, reach: AccelRange) -> bool {
         let (side, (e, de)) = on_positive_side(e, de);
-        let window = self.window(side, reach, 0.0);
-        self.interval(e, de, &window).is_some()
+        let authority = self.authority(side, reach, 0.0);
+        self.interval(e, de, &authority).is_some()
     }
 
     /// The error acceleration for the coming period, from the error `e` and its rate `de`.
     pub fn update(&self, e: f64, de: f64) -> OacaCommand {
-        self.update_within(e, de, Reach::UNBOUNDED)
+        self.update_within(e, de, AccelRange::UNBOUNDED)
     }
 
     /// [`update`](Self::update) when only the error accelerations in `reach` can be
     /// commanded this period (from torque limits at the current state, say): the command
     /// stays in `reach` and within the bound, and stops are planned with the braking end
     /// of both, less the margin.
-    pub fn update_within(&self, e: f64, de: f64, reach: Reach) -> OacaCommand {
+    pub fn update_within(&self, e: f64, de: f64, reach: AccelRange) -> OacaCommand {
         let (side, (e, de)) = on_positive_side(e, de);
         let (a, law) = self.decide(e, de, side, reach);
         OacaCommand {
@@ -281,7 +281,7 @@ impl Oaca {
 
     /// What one period may command, seen from `side`, with stops planned with `1 − held`
     /// of the braking end.
-    fn window(&self, side: f64, reach: Reach, held: f64) -> Window {
+    fn authority(&self, side: f64, reach: AccelRange, held: f64) -> Authority {
         let (lower, upper) = if side > 0.0 {
             (reach.lower, reach.upper)
         } else {
@@ -289,7 +289,7 @@ impl Oaca {
         };
         let brake = upper.min(self.accel_bound);
         let push = (-lower).min(self.accel_bound);
-        Window {
+        Authority {
             brake,
             push,
             grid: GridStop::new(self.period, (1.0 - held) * brake.max(0.0)),
@@ -300,22 +300,22 @@ impl Oaca {
     /// is PD even in the overshoot region, so noise-level errors do not switch to CEA; the
     /// grid interval still applies, so the box changes nothing the guarantee states. A
     /// state without room for a stop planned with the margin is planned without it.
-    fn decide(&self, e: f64, de: f64, side: f64, reach: Reach) -> (f64, Law) {
+    fn decide(&self, e: f64, de: f64, side: f64, reach: AccelRange) -> (f64, Law) {
         let tol = self.position_tolerance;
         let arrived = e <= tol && de.abs() <= self.alpha * tol;
-        let hedged = self.window(side, reach, self.margin);
+        let planned = self.authority(side, reach, self.margin);
         let (article, law) = if !arrived && in_overshoot_region(self.alpha, e, de) {
             // ė²/2e (asked with the margin), ordered so that huge states overflow to ±∞
             // rather than ∞/∞.
             ((de / e) * (0.5 * de) / (1.0 - self.margin), Law::Cea)
         } else {
             (
-                hedged.clamp(pd_error_acceleration(self.alpha, e, de)),
+                planned.clamp(pd_error_acceleration(self.alpha, e, de)),
                 Law::Pd,
             )
         };
         // A plant short by up to the margin realises only `(1 − m)` of the least braking
-        // the hedged plan needs, so the margin asks for `1/(1 − m)` of it, as of CEA.
+        // the planned plan needs, so the margin asks for `1/(1 − m)` of it, as of CEA.
         let hedge = |(lo, hi): (f64, f64)| {
             let lo = if lo > 0.0 {
                 (lo / (1.0 - self.margin)).min(hi)
@@ -324,8 +324,8 @@ impl Oaca {
             };
             (lo, hi)
         };
-        let interval = self.interval(e, de, &hedged).map(hedge).or_else(|| {
-            let full = self.window(side, reach, 0.0);
+        let interval = self.interval(e, de, &planned).map(hedge).or_else(|| {
+            let full = self.authority(side, reach, 0.0);
             (self.margin > 0.0).then(|| self.interval(e, de, &full))?
         });
         match interval {
@@ -338,7 +338,7 @@ impl Oaca {
                 let stopped = (a - article).abs() > noise;
                 (a, if stopped { Law::Stop } else { law })
             }
-            None => (self.braking(de, &hedged), Law::Saturated),
+            None => (self.braking(de, &planned), Law::Saturated),
         }
     }
 
@@ -348,27 +348,27 @@ impl Oaca {
     /// ([`GridStop::least_braking`], which keeps rounding out of both decisions). Where
     /// there is no room for the rounding reserve, the lower end is the hardest braking
     /// allowed.
-    fn interval(&self, e: f64, de: f64, window: &Window) -> Option<(f64, f64)> {
+    fn interval(&self, e: f64, de: f64, authority: &Authority) -> Option<(f64, f64)> {
         let hi = if de <= 0.0 {
-            self.braking(de, window)
+            self.braking(de, authority)
         } else {
-            window.brake
+            authority.brake
         };
-        let least = window.grid.least_braking(e, de)?;
-        if least.tolerant.max(-window.push) > hi {
+        let least = authority.grid.least_braking(e, de)?;
+        if least.tolerant.max(-authority.push) > hi {
             return None;
         }
-        Some((least.strict.max(-window.push).min(hi), hi))
+        Some((least.strict.max(-authority.push).min(hi), hi))
     }
 
     /// The hardest braking against the rate `de` that does not reverse it within the
-    /// period, within the window: `min(A, |ė|/h)` for a symmetric bound `A`.
-    fn braking(&self, de: f64, window: &Window) -> f64 {
-        window.clamp(-de / self.period)
+    /// period, within the authority: `min(A, |ė|/h)` for a symmetric bound `A`.
+    fn braking(&self, de: f64, authority: &Authority) -> f64 {
+        authority.clamp(-de / self.period)
     }
 
     /// [`braking`](Self::braking) on the unflipped axis, within `reach` and the bound.
-    fn braking_within(&self, de: f64, reach: Reach) -> f64 {
+    fn braking_within(&self, de: f64, reach: AccelRange) -> f64 {
         let bound = self.accel_bound;
         (-de / self.period)
             .max(reach.lower.max(-bound))
@@ -443,12 +443,12 @@ fn finite(a: f64) -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StatefulOaca {
     law: Oaca,
-    stop: StopUnderWay,
+    pending: Pending,
 }
 
 /// What the last period's command meant to finish.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum StopUnderWay {
+enum Pending {
     None,
     /// An approach from this side (±1).
     Approach(f64),
@@ -473,7 +473,7 @@ impl StatefulOaca {
     pub fn new(law: Oaca) -> Self {
         Self {
             law,
-            stop: StopUnderWay::None,
+            pending: Pending::None,
         }
     }
 
@@ -483,15 +483,15 @@ impl StatefulOaca {
 
     /// Forgets the last period: the axis is as new.
     pub fn reset(&mut self) {
-        self.stop = StopUnderWay::None;
+        self.pending = Pending::None;
     }
 
     pub fn update(&mut self, e: f64, de: f64) -> OacaCommand {
-        self.update_within(e, de, Reach::UNBOUNDED)
+        self.update_within(e, de, AccelRange::UNBOUNDED)
     }
 
     /// [`Oaca::update_within`], with the memory of the last period.
-    pub fn update_within(&mut self, e: f64, de: f64, reach: Reach) -> OacaCommand {
+    pub fn update_within(&mut self, e: f64, de: f64, reach: AccelRange) -> OacaCommand {
         let h = self.law.period;
         let unclamped = -de / h;
         let brake = self.law.braking_within(de, reach);
@@ -503,12 +503,12 @@ impl StatefulOaca {
             |side: f64| side * e <= 0.0 && side * de < 0.0 && de.abs() * h > f64::EPSILON * e.abs();
         // Carried past zero by less than a period's travel.
         let crossed = |side: f64| moving_on(side) && e.abs() <= de.abs() * h;
-        let finish = match self.stop {
-            StopUnderWay::Saturated(side) => moving_on(side).then_some(Law::Saturated),
-            StopUnderWay::Approach(side) => crossed(side).then_some(Law::Saturated),
+        let finish = match self.pending {
+            Pending::Saturated(side) => moving_on(side).then_some(Law::Saturated),
+            Pending::Approach(side) => crossed(side).then_some(Law::Saturated),
             // What is left of the rate, if it is a leftover (not a jump, which brings a rate of
             // its own), the stateless law would not saturate here, and one period removes it.
-            StopUnderWay::LastPeriod { side, rate } => {
+            Pending::LastPeriod { side, rate } => {
                 let leftover = brake != 0.0
                     && de.abs() <= LEFTOVER * rate
                     && removable
@@ -519,7 +519,7 @@ impl StatefulOaca {
                     crossed(side).then_some(Law::Saturated)
                 }
             }
-            StopUnderWay::None => None,
+            Pending::None => None,
         };
         let command = match finish {
             Some(law) => OacaCommand {
@@ -535,27 +535,27 @@ impl StatefulOaca {
             && command.law != Law::Pd
             && planned_rate.abs() <= LAST_PERIOD * de.abs()
             && removable;
-        let side = match self.stop {
-            StopUnderWay::Saturated(side)
-            | StopUnderWay::Approach(side)
-            | StopUnderWay::LastPeriod { side, .. }
+        let side = match self.pending {
+            Pending::Saturated(side)
+            | Pending::Approach(side)
+            | Pending::LastPeriod { side, .. }
                 if finish.is_some() =>
             {
                 side
             }
             _ => e.signum(),
         };
-        self.stop = if last {
-            StopUnderWay::LastPeriod {
+        self.pending = if last {
+            Pending::LastPeriod {
                 side,
                 rate: de.abs(),
             }
         } else if command.law == Law::Saturated {
-            StopUnderWay::Saturated(side)
+            Pending::Saturated(side)
         } else if e * de < 0.0 {
-            StopUnderWay::Approach(e.signum())
+            Pending::Approach(e.signum())
         } else {
-            StopUnderWay::None
+            Pending::None
         };
         command
     }

@@ -11,7 +11,7 @@ use crate::limits::Limits;
 use crate::params::{Count, Field, ParamsError, Problem};
 use crate::task_space::{Posture, TaskWork};
 use oaca_control::StatefulOaca;
-use oaca_control::{check_gain, check_period, pd_error_acceleration, Law, Oaca, Reach};
+use oaca_control::{check_gain, check_period, pd_error_acceleration, AccelRange, Law, Oaca};
 use oaca_robot::Robot;
 
 /// The per-axis law that picks the error acceleration.
@@ -30,7 +30,13 @@ impl ErrorLaw {
     }
 
     /// The law's error acceleration; OACA keeps it within `reach`, PD ignores it.
-    fn error_acceleration(&mut self, axis: usize, e: f64, de: f64, reach: Reach) -> (f64, Law) {
+    fn error_acceleration(
+        &mut self,
+        axis: usize,
+        e: f64,
+        de: f64,
+        reach: AccelRange,
+    ) -> (f64, Law) {
         match self {
             ErrorLaw::Oaca(axes) => {
                 let c = axes[axis].update_within(e, de, reach);
@@ -257,7 +263,7 @@ impl<R: Robot> ComputedTorque<R> {
         for axis in 0..w.e.len() {
             let within = match (&w.limits, space) {
                 (Some(k), Space::Joint) => k.reach[axis].mirrored(acc[axis]),
-                _ => Reach::UNBOUNDED,
+                _ => AccelRange::UNBOUNDED,
             };
             let (dde, law) = self
                 .law

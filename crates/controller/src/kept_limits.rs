@@ -7,7 +7,7 @@ use crate::limits::Limits;
 use crate::params::{Field, ParamsError, Problem};
 use crate::torque_box::{box_centre, centre_shrink, Dynamics, TorqueBox};
 use nalgebra::DMatrix;
-use oaca_control::{JointRange, Reach};
+use oaca_control::{AccelRange, JointRange};
 use oaca_robot::Robot;
 
 /// How far inside its position limits (rad or m) and what share inside its velocity limit
@@ -38,8 +38,8 @@ pub(crate) struct LimitsWork {
     torque_box: TorqueBox,
     /// Per joint, the accelerations the torque box allows this period (what OACA plans
     /// its stops with), and those of them that keep the joint viable (what is commanded).
-    pub(crate) reach: Vec<Reach>,
-    pub(crate) viable: Vec<Reach>,
+    pub(crate) reach: Vec<AccelRange>,
+    pub(crate) viable: Vec<AccelRange>,
 }
 
 impl KeptLimits {
@@ -95,8 +95,8 @@ impl KeptLimits {
             q_ahead: vec![0.0; dof],
             need: vec![0.0; dof],
             torque_box: TorqueBox::new(dof, period),
-            reach: vec![Reach::UNBOUNDED; dof],
-            viable: vec![Reach::UNBOUNDED; dof],
+            reach: vec![AccelRange::UNBOUNDED; dof],
+            viable: vec![AccelRange::UNBOUNDED; dof],
         };
         Ok((Self { torque, ranges }, work))
     }
@@ -143,7 +143,7 @@ impl KeptLimits {
                 };
                 k.torque_box.compute(&arm, &k.need, torque, &mut k.reach);
             }
-            None => k.reach.fill(Reach::UNBOUNDED),
+            None => k.reach.fill(AccelRange::UNBOUNDED),
         }
         for i in 0..q.len() {
             k.viable[i] = self.ranges[i].viable(q[i], dq[i], k.reach[i]);

@@ -3,7 +3,7 @@
 //! (`docs/guarantee.md` §11).
 
 use nalgebra::DMatrix;
-use oaca_control::Reach;
+use oaca_control::AccelRange;
 
 /// The share of each torque limit the box's centre may use; the rest is the box's.
 pub const CENTRE_SHARE: f64 = 0.75;
@@ -97,7 +97,13 @@ impl TorqueBox {
         }
     }
 
-    pub fn compute(&mut self, arm: &Dynamics, need: &[f64], torque: &[f64], out: &mut [Reach]) {
+    pub fn compute(
+        &mut self,
+        arm: &Dynamics,
+        need: &[f64],
+        torque: &[f64],
+        out: &mut [AccelRange],
+    ) {
         let n = arm.bias.len();
         assert_eq!(arm.mass.shape(), (n, n), "the mass matrix is n × n");
         // B's entries by (row, column), from its column-major storage: one bounds check.
@@ -172,7 +178,7 @@ impl TorqueBox {
             } else {
                 (0.0, 0.0)
             };
-            out[j] = Reach {
+            out[j] = AccelRange {
                 lower: mid - self.floor[j] - down,
                 upper: mid + self.floor[j] + up,
             };

@@ -3,7 +3,7 @@
 //! with biases up to and beyond what the limits can hold, and any need or velocity.
 
 use nalgebra::{DMatrix, DVector};
-use oaca_control::Reach;
+use oaca_control::AccelRange;
 use oaca_controller::{box_centre, Dynamics, TorqueBox};
 use proptest::prelude::*;
 
@@ -51,7 +51,7 @@ proptest! {
         let mut centre = vec![0.0; n];
         box_centre(&bias, &free, torque, &mut centre);
         let arm = Dynamics { mass: &b, bias: &bias, centre: &centre, velocity: &velocity[..n] };
-        let mut out = vec![Reach::UNBOUNDED; n];
+        let mut out = vec![AccelRange::UNBOUNDED; n];
         TorqueBox::new(n, 1e-3).compute(&arm, &need[..n], torque, &mut out);
         for r in &out {
             prop_assert!(r.lower <= r.upper && r.lower.is_finite() && r.upper.is_finite(), "{out:?}");
@@ -125,7 +125,7 @@ fn extreme_magnitudes_give_finite_boxes_within_the_limits() {
             centre: &centre,
             velocity: &vec![0.0; n],
         };
-        let mut out = vec![Reach::UNBOUNDED; n];
+        let mut out = vec![AccelRange::UNBOUNDED; n];
         TorqueBox::new(n, 1e-3).compute(&arm, &need, &torque, &mut out);
         for (j, r) in out.iter().enumerate() {
             assert!(
@@ -161,7 +161,7 @@ fn a_need_within_reach_is_granted_and_a_joint_at_rest_may_start() {
     // floor, from rest; joint 1 moving up may brake (down) beyond the floor but not speed up.
     let b = DMatrix::from_row_slice(2, 2, &[1.0, 0.1, 0.1, 1.0]);
     let torque = [100.0, 100.0];
-    let mut out = [Reach::UNBOUNDED; 2];
+    let mut out = [AccelRange::UNBOUNDED; 2];
     let mut boxed = TorqueBox::new(2, 1e-3);
     let arm = Dynamics {
         mass: &b,

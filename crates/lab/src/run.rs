@@ -6,7 +6,7 @@ use crate::robot::Arm;
 use crate::setup::{Setup, ELBOW};
 use oaca_controller::Space;
 use oaca_robot::TwoLinkArm;
-use oaca_sim::{simulate, PeriodError, Record, State, Stop};
+use oaca_sim::{simulate, Halt, PeriodError, Record, State};
 use std::time::Instant;
 
 /// One finished run (it may have stopped early: see `stop`).
@@ -15,7 +15,7 @@ pub struct RunOutput {
     pub experiment: Experiment,
     pub record: Record,
     pub metrics: RunMetrics,
-    pub stop: Option<Stop>,
+    pub stop: Option<Halt>,
     /// Wall time of the simulation alone (s).
     pub seconds: f64,
 }

@@ -272,7 +272,7 @@ error = [0.1, -0.05]
         exp.duration = 5.0;
         let out = run_or_stop(&exp);
         let stop = out.stop.as_ref().expect("the run diverges");
-        assert!(matches!(stop, oaca_sim::Stop::Diverged { .. }), "{stop}");
+        assert!(matches!(stop, oaca_sim::Halt::Diverged { .. }), "{stop}");
         assert!(out.record.len() > 1 && out.record.len() < 2501);
         assert!(Summary::of(&out).stopped.unwrap().contains("diverged"));
     }

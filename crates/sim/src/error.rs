@@ -1,5 +1,5 @@
 //! Typed errors: what is wrong before a run ([`SetupError`]) and why a run stopped early
-//! ([`Stop`]).
+//! ([`Halt`]).
 
 use oaca_controller::{ControlError, LengthError, ParamsError, ValueError};
 
@@ -39,7 +39,7 @@ pub enum SetupError {
 
 /// Why a run stopped before its end. The record up to that point is kept.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum Stop {
+pub enum Halt {
     #[error("the run stopped at t = {t} s: the simulation diverged: joint {joint} reached q = {q:e}, q̇ = {dq:e}")]
     Diverged {
         t: f64,
@@ -51,11 +51,11 @@ pub enum Stop {
     Control { t: f64, error: ControlError },
 }
 
-impl Stop {
+impl Halt {
     /// The time of the sample the run stopped at (s).
     pub fn t(&self) -> f64 {
         match self {
-            Stop::Diverged { t, .. } | Stop::Control { t, .. } => *t,
+            Halt::Diverged { t, .. } | Halt::Control { t, .. } => *t,
         }
     }
 }

@@ -16,7 +16,7 @@ mod simulate;
 pub mod trajectory;
 mod watch;
 
-pub use error::{SetupError, Stop};
+pub use error::{Halt, SetupError};
 pub use plant::{PeriodError, Plant, State, DEFAULT_SUBSTEPS, MAX_SUBSTEPS};
 pub use record::{Record, Target};
 pub use simulate::{samples, simulate, Run, SimOptions, MAX_VALUES};

@@ -1,7 +1,7 @@
 //! The sampled-data loop: the controller runs every period `h`, its torque is held over
 //! the period (zero-order hold), and the plant is integrated with RK4 substeps.
 
-use crate::error::{SetupError, Stop};
+use crate::error::{Halt, SetupError};
 use crate::plant::{Plant, State};
 use crate::record::{Record, ToolOf};
 use crate::trajectory::Trajectory;
@@ -25,7 +25,7 @@ pub struct SimOptions {
 #[derive(Clone, Debug)]
 pub struct Run {
     pub record: Record,
-    pub stop: Option<Stop>,
+    pub stop: Option<Halt>,
 }
 
 /// Most values one run may record (about 400 MB): a typo like `period = 1e-9` is refused
@@ -158,7 +158,7 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
             record.violations = watch.done;
             return Ok(Run {
                 record,
-                stop: Some(Stop::Control { t, error }),
+                stop: Some(Halt::Control { t, error }),
             });
         }
         record.tau_cmd.extend_from_slice(&out.tau);
@@ -183,7 +183,7 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
         let (q, dq) = (&state.q, &state.dq);
         if let Some(i) = (0..dof).find(|&i| !(q[i].abs() < DIVERGED && dq[i].abs() < DIVERGED)) {
             record.violations = watch.done;
-            let stop = Stop::Diverged {
+            let stop = Halt::Diverged {
                 t: t + period,
                 joint: record.joint_names[i].clone(),
                 q: q[i],

@@ -7,7 +7,7 @@ use oaca_controller::{
 };
 use oaca_robot::{Elbow, TwoLinkArm, TwoLinkParams};
 use oaca_sim::trajectory::{Ellipse, Interpolation, TwoLinkJointPath, Waypoints};
-use oaca_sim::{simulate, Plant, Run, SetupError, SimOptions, State, Stop, Trajectory};
+use oaca_sim::{simulate, Halt, Plant, Run, SetupError, SimOptions, State, Trajectory};
 use proptest::prelude::*;
 
 /// Runs `ctl` on the arm for `duration` with 4 RK4 steps per control period.
@@ -175,7 +175,7 @@ fn a_singular_jacobian_stops_the_run_with_a_named_error() {
     .unwrap();
     let failure = failure.expect("the run should stop");
     assert!(
-        matches!(failure, Stop::Control { t: 0.0, .. }) && failure.to_string().contains("singular"),
+        matches!(failure, Halt::Control { t: 0.0, .. }) && failure.to_string().contains("singular"),
         "{failure}"
     );
     assert_eq!(rec.len(), 0);
@@ -200,7 +200,7 @@ fn an_unstable_sampling_rate_is_reported_as_divergence() {
     )
     .unwrap();
     let failure = failure.expect("the run should diverge");
-    assert!(matches!(failure, Stop::Diverged { .. }), "{failure}");
+    assert!(matches!(failure, Halt::Diverged { .. }), "{failure}");
     assert!(rec.len() > 1 && rec.t.last().unwrap() < &20.0);
     assert!(rec.q.iter().all(|v| v.is_finite()));
 }
@@ -435,7 +435,7 @@ fn a_controller_whose_shape_is_not_the_plants_is_refused_or_stopped() {
     assert!(
         matches!(
             stop,
-            Some(Stop::Control {
+            Some(Halt::Control {
                 error: ControlError::Length {
                     signal: Signal::TorqueOutput,
                     ..

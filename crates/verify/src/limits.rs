@@ -16,7 +16,7 @@ use crate::check::{Outcome, Violation};
 use crate::spec::{grid_limit, in_covered_set, step, CROSSING_TOLERANCE, GROWTH_TOLERANCE};
 use crate::strata::{draw, Case, Ranges, Stratum, Unit};
 use crate::track::Track;
-use oaca_control::{JointRange, Oaca, Reach, StatefulOaca};
+use oaca_control::{AccelRange, JointRange, Oaca, StatefulOaca};
 
 /// Where the start sits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -145,7 +145,7 @@ pub fn limited_run(c: &LimitedCase, max_periods: u64) -> Option<(Outcome, u64)> 
         .and_then(|l| l.with_margin(c.margin))
         .ok()?;
     let range = JointRange::new(c.lower, c.upper, c.velocity, h, c.margin).ok()?;
-    let reach = Reach {
+    let reach = AccelRange {
         lower: -bound,
         upper: bound,
     };
