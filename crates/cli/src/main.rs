@@ -873,8 +873,7 @@ fn bench_control(args: &BenchControlArgs) -> Result<(), String> {
         .urdf
         .as_ref()
         .map_or(args.robot.clone(), |p| p.display().to_string());
-    let r = bench(&config, args.limits, args.calls, args.runs, args.rounds)
-        .map_err(|e| flag_error(e))?;
+    let r = bench(&config, args.limits, args.calls, args.runs, args.rounds).map_err(flag_error)?;
     let limits = match (args.limits, r.limits) {
         (false, _) => "no limits",
         (true, true) => "the URDF's limits (ComputedTorque::with_limits)",

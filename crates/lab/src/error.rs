@@ -3,6 +3,7 @@
 //! terms (a flag, a keyword) without reading the message.
 
 use oaca_controller::{Count, Field, ParamsError, Problem, ValueError};
+use std::fmt;
 
 /// One step of a key path: a table's key or an array's index.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -76,8 +77,8 @@ impl From<String> for KeyPath {
     }
 }
 
-impl std::fmt::Display for KeyPath {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl fmt::Display for KeyPath {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.0.is_empty() {
             return f.write_str("config");
         }
@@ -92,9 +93,18 @@ impl std::fmt::Display for KeyPath {
     }
 }
 
+/// Compares the path as displayed with a dotted literal, without building either.
 impl PartialEq<&str> for KeyPath {
     fn eq(&self, other: &&str) -> bool {
-        self.to_string() == *other
+        struct Rest<'a>(&'a str);
+        impl fmt::Write for Rest<'_> {
+            fn write_str(&mut self, s: &str) -> fmt::Result {
+                self.0 = self.0.strip_prefix(s).ok_or(fmt::Error)?;
+                Ok(())
+            }
+        }
+        let mut rest = Rest(other);
+        fmt::write(&mut rest, format_args!("{self}")).is_ok() && rest.0.is_empty()
     }
 }
 
