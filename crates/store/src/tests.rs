@@ -97,7 +97,6 @@ fn writes_whole_files_and_removes_only_dead_runs_temps() {
     }
 }
 
-
 #[test]
 fn a_second_writer_is_refused_until_the_first_lets_go() {
     let dir = tempfile::tempdir().unwrap();
@@ -107,7 +106,10 @@ fn a_second_writer_is_refused_until_the_first_lets_go() {
     let e = DirLock::take(&out, ".lock").unwrap_err();
     assert!(matches!(&e, StoreError::Busy { dir } if *dir == out), "{e}");
     drop(first);
-    assert!(!out.join(".lock").exists(), "dropping the lock removes its file");
+    assert!(
+        !out.join(".lock").exists(),
+        "dropping the lock removes its file"
+    );
     // A lock file left by a killed writer is no one's.
     let held = std::fs::File::create(out.join(".lock")).unwrap();
     drop(held);
@@ -161,7 +163,11 @@ fn clean_up_removes_our_files_only_and_follows_no_link() {
     let dir = tempfile::tempdir().unwrap();
     let sub = dir.path().join("sub");
     std::fs::create_dir_all(&sub).unwrap();
-    for name in ["0.csv", "1.csv", &format!(".oaca-{}-abc123.tmp", dead_pid())] {
+    for name in [
+        "0.csv",
+        "1.csv",
+        &format!(".oaca-{}-abc123.tmp", dead_pid()),
+    ] {
         std::fs::write(sub.join(name), "x").unwrap();
     }
     remove_ours(&sub, ours).unwrap();

@@ -3,19 +3,35 @@
 //! run in `results.parquet` and `results.csv`.
 //!
 //! - [`plan`]: the sweep file and its expansion into runs;
-//! - [`table`]: the results' columns and rows, as CSV text and Parquet;
-//! - [`run`](mod@run): running a sweep (or a shard of it) into a directory, and merging
-//!   shards.
+//! - [`figure`]: the figures a sweep file asks its report for;
+//! - [`table`]: the results' columns, and their rows as CSV text;
+//! - [`run()`]: running a sweep (or a shard of it) into a directory, resumably, on the
+//!   store's files (`oaca-store`); [`merge`]: merging shards;
+//! - [`results()`]: a finished sweep's results, read once into typed columns.
 
 pub mod figure;
 pub mod plan;
-pub mod run;
 pub mod table;
 
+mod columns;
+mod dir;
+mod finish;
+mod journal;
+mod manifest;
+mod results;
+mod runner;
+mod shard;
+mod validate;
+
+pub use columns::Values;
+pub use finish::merge;
 pub use plan::Plan;
-pub use run::{merge, results, run, Options, Outcome, Progress, Results, Shard};
+pub use results::{results, Results};
+pub use runner::{run, Options, Outcome, Progress};
+pub use shard::Shard;
 
 use oaca_lab::config::ConfigError;
+use oaca_store::StoreError;
 use std::path::{Path, PathBuf};
 
 /// Why a sweep could not run, or a merge could not be made.
@@ -80,6 +96,20 @@ impl SweepError {
         Self::Config {
             path: path.to_path_buf(),
             error,
+        }
+    }
+}
+
+/// The store's errors are a sweep's: its one JSON file is the manifest.
+impl From<StoreError> for SweepError {
+    fn from(e: StoreError) -> Self {
+        match e {
+            StoreError::Io { path, source } => Self::Io { path, source },
+            StoreError::Busy { dir } => Self::Busy { dir },
+            StoreError::NotJson { path, source } => Self::Corrupt {
+                path,
+                reason: format!("not a sweep manifest: {source}"),
+            },
         }
     }
 }

@@ -1,24 +1,15 @@
-//! The results table: its columns, one row per run as CSV text, and the Parquet file made
-//! from that text.
+//! The results table: its columns, and one row per run as CSV text.
 //!
 //! A row is CSV text from the moment its run ends: chunks, shards and the final file hold
 //! the same bytes, so the results are byte-identical however the runs were spread. The
-//! Parquet file is a function of the CSV text and the column types alone. Numbers are
+//! Parquet file is made from that text, read into [`Values`](crate::Values). Numbers are
 //! written shortest-round-trip (ryu) and read back exactly; an empty cell is a missing
 //! value (a metric that is not finite, or a joint a smaller robot does not have).
 
 use crate::plan::KeyShape;
-use crate::SweepError;
-use arrow_array::builder::{BooleanBuilder, Float64Builder, Int64Builder, StringBuilder};
-use arrow_array::{ArrayRef, RecordBatch};
-use arrow_schema::{DataType, Field, Schema};
 use oaca_control::Law;
 use oaca_lab::output::Summary;
-use parquet::arrow::ArrowWriter;
-use parquet::basic::Compression;
-use parquet::file::properties::WriterProperties;
 use serde::{Deserialize, Serialize};
-use std::sync::Arc;
 
 /// A column's type, in the CSV's text and in Parquet.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -293,7 +284,7 @@ fn oaca_control_laws() -> impl Iterator<Item = &'static str> {
 }
 
 /// A finite number as its shortest round-trip text; nothing for NaN and infinities.
-fn float(x: f64) -> String {
+pub(crate) fn float(x: f64) -> String {
     if x.is_finite() {
         ryu::Buffer::new().format_finite(x).to_string()
     } else {
@@ -344,89 +335,6 @@ pub fn read_rows(bytes: &[u8], width: usize) -> Result<Vec<csv::StringRecord>, S
         rows.push(record);
     }
     Ok(rows)
-}
-
-/// Rows in a batch of the Parquet file.
-const BATCH: usize = 1 << 16;
-
-/// The Parquet file of these rows: one nullable column per layout column, Snappy pages.
-pub fn parquet(layout: &Layout, rows: &[csv::StringRecord]) -> Result<Vec<u8>, SweepError> {
-    let kind_type = |k: Kind| match k {
-        Kind::Int => DataType::Int64,
-        Kind::Float => DataType::Float64,
-        Kind::Bool => DataType::Boolean,
-        Kind::Text => DataType::Utf8,
-    };
-    let schema = Arc::new(Schema::new(
-        layout
-            .columns
-            .iter()
-            .map(|c| Field::new(&c.name, kind_type(c.kind), true))
-            .collect::<Vec<_>>(),
-    ));
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .build();
-    let fail = |e: &dyn std::fmt::Display| SweepError::Parquet(e.to_string());
-    let mut out = Vec::new();
-    let mut writer =
-        ArrowWriter::try_new(&mut out, schema.clone(), Some(props)).map_err(|e| fail(&e))?;
-    for batch in rows.chunks(BATCH) {
-        let arrays = layout
-            .columns
-            .iter()
-            .enumerate()
-            .map(|(j, c)| array(c, j, batch))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| fail(&e))?;
-        let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| fail(&e))?;
-        writer.write(&batch).map_err(|e| fail(&e))?;
-    }
-    writer.close().map_err(|e| fail(&e))?;
-    Ok(out)
-}
-
-/// Column `j` of these rows as an Arrow array of its kind; an empty cell is null.
-fn array(c: &Column, j: usize, rows: &[csv::StringRecord]) -> Result<ArrayRef, String> {
-    let cells = rows.iter().map(|r| &r[j]);
-    let bad = |cell: &str| format!("column {}: `{cell}` is not {:?}", c.name, c.kind);
-    fn parsed<T: std::str::FromStr>(cell: &str) -> Result<Option<T>, ()> {
-        if cell.is_empty() {
-            Ok(None)
-        } else {
-            cell.parse().map(Some).map_err(|_| ())
-        }
-    }
-    Ok(match c.kind {
-        Kind::Int => {
-            let mut b = Int64Builder::with_capacity(rows.len());
-            for cell in cells {
-                b.append_option(parsed::<i64>(cell).map_err(|_| bad(cell))?);
-            }
-            Arc::new(b.finish())
-        }
-        Kind::Float => {
-            let mut b = Float64Builder::with_capacity(rows.len());
-            for cell in cells {
-                b.append_option(parsed::<f64>(cell).map_err(|_| bad(cell))?);
-            }
-            Arc::new(b.finish())
-        }
-        Kind::Bool => {
-            let mut b = BooleanBuilder::with_capacity(rows.len());
-            for cell in cells {
-                b.append_option(parsed::<bool>(cell).map_err(|_| bad(cell))?);
-            }
-            Arc::new(b.finish())
-        }
-        Kind::Text => {
-            let mut b = StringBuilder::new();
-            for cell in cells {
-                b.append_option((!cell.is_empty()).then_some(cell));
-            }
-            Arc::new(b.finish())
-        }
-    })
 }
 
 #[cfg(test)]
