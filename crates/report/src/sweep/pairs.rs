@@ -53,13 +53,15 @@ impl Data {
                 .filter(|g| g != "oaca")
                 .collect();
             for other in &others {
-                let pairs: Vec<(usize, usize)> = sets
+                let mut pairs: Vec<(usize, usize)> = sets
                     .values()
                     .filter_map(|set| {
                         let find = |k: &str| set.iter().copied().find(|&r| self.key(r, by) == k);
                         Some((find("oaca")?, find(other)?))
                     })
                     .collect();
+                // In run order, not the map's: of equal losses, the first is named.
+                pairs.sort_unstable();
                 if pairs.is_empty() {
                     continue;
                 }
