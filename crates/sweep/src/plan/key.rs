@@ -61,6 +61,6 @@ mod tests {
         );
         assert_eq!(lookup(&t, "plant.payload"), Some(&toml::Value::Float(3.0)));
         let e = set(&mut t, "controller.alpha.x", toml::Value::Float(1.0)).unwrap_err();
-        assert_eq!(e.field, "controller.alpha");
+        assert_eq!(e.path, "controller.alpha");
     }
 }

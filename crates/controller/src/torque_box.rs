@@ -1,74 +1,9 @@
-//! A robot's limits, shared by the plant and the controllers: torque, joint position and
-//! joint velocity, one value per joint, infinite where there is none.
+//! The torque box: a box of joint accelerations whose torques `B q̈ + n` stay within the
+//! torque limits, shaped each period by what every joint's law asks for
+//! (`docs/guarantee.md` §11).
 
-use crate::error::LimitsError;
 use nalgebra::DMatrix;
-use oaca_control::Reach;
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Limits {
-    /// `|τ_i| ≤ torque[i]` (N·m or N).
-    pub torque: Vec<f64>,
-    /// `lower[i] ≤ q_i ≤ upper[i]`.
-    pub lower: Vec<f64>,
-    pub upper: Vec<f64>,
-    /// `|q̇_i| ≤ velocity[i]`.
-    pub velocity: Vec<f64>,
-}
-
-impl Limits {
-    /// No limit at all, for `dof` joints.
-    pub fn none(dof: usize) -> Self {
-        Self {
-            torque: vec![f64::INFINITY; dof],
-            lower: vec![f64::NEG_INFINITY; dof],
-            upper: vec![f64::INFINITY; dof],
-            velocity: vec![f64::INFINITY; dof],
-        }
-    }
-
-    pub fn dof(&self) -> usize {
-        self.torque.len()
-    }
-
-    pub fn has_torque(&self) -> bool {
-        self.torque.iter().any(|t| t.is_finite())
-    }
-
-    pub fn has_motion(&self) -> bool {
-        self.lower.iter().any(|l| l.is_finite())
-            || self.upper.iter().any(|u| u.is_finite())
-            || self.velocity.iter().any(|v| v.is_finite())
-    }
-
-    /// The first inconsistent value.
-    pub fn check(&self, dof: usize) -> Result<(), LimitsError> {
-        for (what, v) in [
-            ("torque", &self.torque),
-            ("lower", &self.lower),
-            ("upper", &self.upper),
-            ("velocity", &self.velocity),
-        ] {
-            if v.len() != dof {
-                return Err(LimitsError::Length {
-                    what,
-                    expected: dof,
-                    got: v.len(),
-                });
-            }
-        }
-        for joint in 0..dof {
-            if !(self.torque[joint] > 0.0 && self.velocity[joint] > 0.0) {
-                return Err(LimitsError::NotPositive { joint });
-            }
-            let (lower, upper) = (self.lower[joint], self.upper[joint]);
-            if lower.is_nan() || upper.is_nan() || lower >= upper {
-                return Err(LimitsError::EmptyRange { joint });
-            }
-        }
-        Ok(())
-    }
-}
+use oaca_control::AccelRange;
 
 /// The share of each torque limit the box's centre may use; the rest is the box's.
 pub const CENTRE_SHARE: f64 = 0.75;
@@ -162,7 +97,13 @@ impl TorqueBox {
         }
     }
 
-    pub fn compute(&mut self, arm: &Dynamics, need: &[f64], torque: &[f64], out: &mut [Reach]) {
+    pub fn compute(
+        &mut self,
+        arm: &Dynamics,
+        need: &[f64],
+        torque: &[f64],
+        out: &mut [AccelRange],
+    ) {
         let n = arm.bias.len();
         assert_eq!(arm.mass.shape(), (n, n), "the mass matrix is n × n");
         // B's entries by (row, column), from its column-major storage: one bounds check.
@@ -237,112 +178,10 @@ impl TorqueBox {
             } else {
                 (0.0, 0.0)
             };
-            out[j] = Reach {
+            out[j] = AccelRange {
                 lower: mid - self.floor[j] - down,
                 upper: mid + self.floor[j] + up,
             };
         }
-    }
-}
-
-/// One stretch of time a joint spent beyond a limit, as the plant saw it at every
-/// integration step.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Violation {
-    pub joint: usize,
-    pub kind: ViolationKind,
-    /// First and last integration step beyond the limit (s).
-    pub start: f64,
-    pub end: f64,
-    /// Largest distance beyond it (rad or m, rad/s or m/s).
-    pub amount: f64,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ViolationKind {
-    Position,
-    Velocity,
-}
-
-impl ViolationKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            ViolationKind::Position => "position",
-            ViolationKind::Velocity => "velocity",
-        }
-    }
-}
-
-/// Tracks the stretches beyond each limit. Allocates only when a violation begins.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct Watch {
-    /// Per joint and kind, the index in `done` of the stretch still open.
-    open: Vec<[Option<usize>; 2]>,
-    pub(crate) done: Vec<Violation>,
-}
-
-impl Watch {
-    pub(crate) fn new(dof: usize) -> Self {
-        Self {
-            open: vec![[None; 2]; dof],
-            done: Vec::new(),
-        }
-    }
-
-    pub(crate) fn observe(&mut self, t: f64, q: &[f64], dq: &[f64], limits: &Limits) {
-        for i in 0..q.len() {
-            let position = (limits.lower[i] - q[i]).max(q[i] - limits.upper[i]);
-            let velocity = dq[i].abs() - limits.velocity[i];
-            for (k, (kind, beyond)) in [
-                (ViolationKind::Position, position),
-                (ViolationKind::Velocity, velocity),
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                match (self.open[i][k], beyond > 0.0) {
-                    (Some(v), true) => {
-                        let v = &mut self.done[v];
-                        v.end = t;
-                        v.amount = v.amount.max(beyond);
-                    }
-                    (Some(_), false) => self.open[i][k] = None,
-                    (None, true) => {
-                        self.open[i][k] = Some(self.done.len());
-                        self.done.push(Violation {
-                            joint: i,
-                            kind,
-                            start: t,
-                            end: t,
-                            amount: beyond,
-                        });
-                    }
-                    (None, false) => {}
-                }
-            }
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_watch_keeps_one_stretch_per_excursion() {
-        let limits = Limits {
-            torque: vec![1.0],
-            lower: vec![-1.0],
-            upper: vec![1.0],
-            velocity: vec![2.0],
-        };
-        let mut w = Watch::new(1);
-        for (k, q) in [0.0, 1.1, 1.3, 0.9, 1.05, 0.0].iter().enumerate() {
-            w.observe(k as f64, &[*q], &[0.0], &limits);
-        }
-        assert_eq!(w.done.len(), 2);
-        assert_eq!((w.done[0].start, w.done[0].end), (1.0, 2.0));
-        assert!((w.done[0].amount - 0.3).abs() < 1e-12);
-        assert!((w.done[1].amount - 0.05).abs() < 1e-12);
     }
 }
