@@ -6,9 +6,6 @@ use oaca_sim::Record;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
-/// The store's, named here for the report's figures and paper until they name `oaca_store`.
-pub use oaca_store::write_atomic;
-
 /// Column names of a run CSV: `t, q1.., dq1.., q1_ref.., x, y[, z], x_ref.., tau1..,
 /// tau_cmd1.., law1..`: `tau` is the torque applied, `tau_cmd` the controller's command
 /// before the plant clipped it to the torque limits. A shaped reference (`kind = "ruckig"`)

@@ -15,8 +15,9 @@ pub mod sweep;
 pub mod template;
 
 use figures::run_figure;
-use oaca_lab::output::{run_csv, write_atomic, Summary};
+use oaca_lab::output::{run_csv, Summary};
 use oaca_lab::run::RunOutput;
+use oaca_store::write_atomic;
 use plot::{render, PlotError};
 use std::path::{Path, PathBuf};
 

@@ -40,7 +40,7 @@ mod tests;
 
 use std::path::{Path, PathBuf};
 
-use oaca_lab::output::write_atomic;
+use oaca_store::write_atomic;
 
 use draw::{draw_png, draw_svg};
 pub use figure::{
