@@ -113,7 +113,7 @@ pub fn limits_config(
     if let Some(l) = limits {
         table.insert("limits".into(), toml_value(l.as_any(), "limits")?);
     }
-    oaca_lab::config::parse_table::<LimitsTable>(table)
+    oaca_lab::parse::parse_table::<LimitsTable>(table)
         .map(|t| t.limits)
         .map_err(crate::arrays::value_error)
 }

@@ -8,7 +8,7 @@ use numpy::PyArray1;
 use oaca_controller::{
     ControlError, Controller, ControllerParams, Input, Kind, Output, Signal, Space,
 };
-use oaca_lab::config::ConfigError;
+use oaca_lab::error::ConfigError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use std::sync::Mutex;

@@ -7,7 +7,7 @@ use crate::error::check;
 pub use crate::error::ConfigError;
 pub use crate::parse::{parse_table, parse_toml};
 use oaca_controller::value::{finite, non_negative, positive, positive_or_infinite};
-use oaca_controller::{ControllerParams, Count, Space};
+use oaca_controller::{ControllerParams, Count, Kind, Space};
 use oaca_sim::trajectory::Interpolation;
 use oaca_sim::{DEFAULT_SUBSTEPS, MAX_SUBSTEPS};
 use serde::de::{DeserializeOwned, Error as _};
@@ -204,7 +204,7 @@ impl LimitsConfig {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
-    pub kind: ControllerKind,
+    pub kind: Kind,
     /// The space the errors live in.
     #[serde(default)]
     pub space: Space,

@@ -1,7 +1,8 @@
 //! The robot a config names: the paper's two-link arm or a URDF robot, loaded once. The
 //! controller's model, the plant and the limits are made from it.
 
-use crate::config::{ConfigError, LimitSource, LimitsConfig, PlantConfig, RobotConfig};
+use crate::config::{LimitSource, LimitsConfig, PlantConfig, RobotConfig};
+use crate::error::ConfigError;
 use nalgebra::Vector3;
 use oaca_controller::Limits;
 use oaca_dynamics::{Inertia, JointLimits, Model, ModelError, UrdfRobot};

@@ -1,6 +1,7 @@
 //! Runs a [`Setup`] and measures it.
 
-use crate::config::{ConfigError, Experiment, TrajectoryConfig};
+use crate::config::{Experiment, TrajectoryConfig};
+use crate::error::ConfigError;
 use crate::metrics::RunMetrics;
 use crate::robot::Arm;
 use crate::setup::{Setup, ELBOW};

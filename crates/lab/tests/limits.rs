@@ -1,7 +1,8 @@
 //! Limits on real arms: the UR5 at a quarter of PD's torque, and references beyond a
 //! position limit.
 
-use oaca_lab::config::{ControllerKind, Experiment, LimitSource};
+use oaca_controller::Kind;
+use oaca_lab::config::{Experiment, LimitSource};
 use oaca_lab::paper::limits::{calibration, plan, Case, FLOOR};
 use oaca_lab::run::run;
 use std::path::Path;
@@ -20,9 +21,7 @@ fn the_ur5_keeps_every_limit_at_a_quarter_of_pds_torque() {
     let planned = plan(&peaks).unwrap();
     let cases = [Case::Nominal, Case::Torque(0.25), Case::BeyondLimits];
     for p in planned.iter().filter(|p| {
-        p.robot == "ur5"
-            && cases.contains(&p.case)
-            && p.experiment.controller.kind == ControllerKind::Oaca
+        p.robot == "ur5" && cases.contains(&p.case) && p.experiment.controller.kind == Kind::Oaca
     }) {
         let r = run(&p.experiment).unwrap();
         let m = &r.metrics;
@@ -84,7 +83,7 @@ fn a_reference_beyond_the_upper_limit_stops_the_joint_at_the_limit() {
     // PD, only clipped, tracks the ramp and runs past the limit where the clamped
     // reference stops short: a verdict, not an error.
     let mut pd = exp.clone();
-    pd.controller.kind = ControllerKind::Pd;
+    pd.controller.kind = Kind::Pd;
     let r = run(&pd).unwrap();
     assert!(r.stop.is_none());
     assert!(

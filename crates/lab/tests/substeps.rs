@@ -7,7 +7,8 @@
 //! The whole table (docs/dynamics.md, "Plant substeps"):
 //! `cargo test --release -p oaca-lab --test substeps -- --ignored --nocapture`
 
-use oaca_lab::config::{ControllerKind, Experiment, LimitSource};
+use oaca_controller::Kind;
+use oaca_lab::config::{Experiment, LimitSource};
 use oaca_lab::run::integration_error;
 use oaca_sim::DEFAULT_SUBSTEPS;
 use std::path::Path;
@@ -22,7 +23,7 @@ fn example(name: &str) -> Experiment {
 }
 
 /// `exp` with another controller, gain and duration.
-fn with(exp: &Experiment, kind: ControllerKind, alpha: f64, duration: f64) -> Experiment {
+fn with(exp: &Experiment, kind: Kind, alpha: f64, duration: f64) -> Experiment {
     let mut e = exp.clone();
     e.controller.kind = kind;
     e.controller.alpha = alpha;
@@ -41,7 +42,7 @@ fn unlimited(mut exp: Experiment) -> Experiment {
 /// The motions of one robot: the repository's examples, and fast joint steps by OACA at a
 /// high gain, with the robot's torque limits binding and without any limit.
 fn motions(robot: &str) -> Vec<(String, Experiment)> {
-    use ControllerKind::{IjPid, Oaca, Pd};
+    use Kind::{IjPid, Oaca, Pd};
     let named = |name: &str, e: Experiment| (name.to_string(), e);
     match robot {
         "two-link" => {
@@ -125,7 +126,7 @@ fn every_example_keeps_the_plant_within_the_tolerance() {
         let exp = example(&name);
         // `oaca paper` runs Table III with every controller.
         let kinds = match name.starts_with("table3") {
-            true => ControllerKind::ALL.to_vec(),
+            true => Kind::ALL.to_vec(),
             false => vec![exp.controller.kind],
         };
         for kind in kinds {

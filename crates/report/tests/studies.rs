@@ -1,6 +1,7 @@
 //! The studies' files say what their docs say they are.
 
-use oaca_lab::config::{ControllerKind, LimitSource};
+use oaca_controller::Kind;
+use oaca_lab::config::LimitSource;
 use oaca_lab::paper::limits::{self, Case, TORQUE_SHARES};
 use oaca_lab::run::run;
 use oaca_sweep::Plan;
@@ -34,7 +35,7 @@ fn the_robustness_torque_limits_follow_the_rule() {
                 .find(|p| {
                     p.robot == robot
                         && p.case == Case::Torque(share)
-                        && p.experiment.controller.kind == ControllerKind::Pd
+                        && p.experiment.controller.kind == Kind::Pd
                 })
                 .map(|p| match &p.experiment.limits.torque {
                     Some(LimitSource::Values(v)) => v.clone(),

@@ -3,7 +3,7 @@
 
 use crate::plan::KeyShape;
 use crate::table::is_metric;
-use oaca_lab::config::ConfigError;
+use oaca_lab::error::ConfigError;
 use serde::Deserialize;
 
 /// One figure of the report. `metric` is a result column (`overshoot_joint_2`,

@@ -30,7 +30,7 @@ pub use results::{results, Results};
 pub use runner::{run, Options, Outcome, Progress};
 pub use shard::Shard;
 
-use oaca_lab::config::ConfigError;
+use oaca_lab::error::ConfigError;
 use oaca_store::StoreError;
 use std::path::{Path, PathBuf};
 

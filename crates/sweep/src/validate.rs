@@ -5,7 +5,7 @@ use crate::plan::{sha256_hex, Plan, PART};
 use crate::table::Layout;
 use crate::Progress;
 use crate::SweepError;
-use oaca_lab::config::ConfigError;
+use oaca_lab::error::ConfigError;
 use oaca_lab::robot::Arms;
 use oaca_lab::setup::Setup;
 use rayon::prelude::*;

@@ -3,8 +3,10 @@
 //! computed-torque PD and the independent-joint PID.
 
 use super::parse;
-use crate::config::{ConfigError, ControllerKind, Experiment, LimitSource, TrajectoryConfig};
+use crate::config::{Experiment, LimitSource, TrajectoryConfig};
+use crate::error::ConfigError;
 use crate::run::{posture_gravity, run as run_one, RunOutput};
+use oaca_controller::Kind;
 use oaca_dynamics::robots::{PANDA_URDF, UR5_URDF};
 use rayon::prelude::*;
 
@@ -40,11 +42,7 @@ pub const ROBOTS: [StudyArm; 3] = [
     },
 ];
 
-pub const KINDS: [ControllerKind; 3] = [
-    ControllerKind::Oaca,
-    ControllerKind::Pd,
-    ControllerKind::IjPid,
-];
+pub const KINDS: [Kind; 3] = [Kind::Oaca, Kind::Pd, Kind::IjPid];
 
 /// OACA's stated margin in every run here: a plant that brakes up to 20% less than asked,
 /// or torque limits that fall by up to 20% along a stop, still stop in time.
@@ -114,7 +112,7 @@ pub fn calibration() -> Result<Vec<Experiment>, ConfigError> {
         .map(|arm| {
             let mut e = base(arm)?;
             e.name = format!("beyond-{}-calibration", arm.name);
-            e.controller.kind = ControllerKind::Pd;
+            e.controller.kind = Kind::Pd;
             Ok(e)
         })
         .collect()
@@ -151,7 +149,7 @@ pub fn plan(pd_peaks: &[Vec<f64>]) -> Result<Vec<Planned>, ConfigError> {
             for kind in KINDS {
                 let mut run = e.clone();
                 run.controller.kind = kind;
-                if kind == ControllerKind::Oaca {
+                if kind == Kind::Oaca {
                     run.controller.margin = MARGIN;
                 }
                 all.push(Planned {

@@ -8,8 +8,10 @@
 
 pub mod limits;
 
-use crate::config::{ConfigError, ControllerKind, Experiment};
+use crate::config::Experiment;
+use crate::error::ConfigError;
 use crate::run::RunOutput;
+use oaca_controller::Kind;
 use rayon::prelude::*;
 use std::path::Path;
 
@@ -67,7 +69,7 @@ pub struct PaperRuns {
 
 impl PaperRuns {
     /// The Table III runs of one controller, by experiment.
-    pub fn table3(&self, kind: ControllerKind) -> Vec<&RunOutput> {
+    pub fn table3(&self, kind: Kind) -> Vec<&RunOutput> {
         self.article
             .iter()
             .filter(|(g, r)| matches!(g, Group::Table3(_)) && r.experiment.controller.kind == kind)
@@ -96,7 +98,7 @@ fn parse(text: &str) -> Result<Experiment, ConfigError> {
     Experiment::from_toml(text, Path::new("examples"))
 }
 
-fn with_kind(exp: &Experiment, kind: ControllerKind) -> Experiment {
+fn with_kind(exp: &Experiment, kind: Kind) -> Experiment {
     let mut e = exp.clone();
     e.controller.kind = kind;
     e
@@ -107,16 +109,16 @@ pub fn experiments() -> Result<Vec<(Group, Experiment)>, ConfigError> {
     let mut all = Vec::new();
     for (i, text) in TABLE3.iter().enumerate() {
         let exp = parse(text)?;
-        for kind in ControllerKind::ALL {
+        for kind in Kind::ALL {
             all.push((Group::Table3(i + 1), with_kind(&exp, kind)));
         }
     }
     let fig10 = parse(FIG10)?;
-    for kind in [ControllerKind::Oaca, ControllerKind::Pd] {
+    for kind in [Kind::Oaca, Kind::Pd] {
         all.push((Group::Fig10, with_kind(&fig10, kind)));
     }
     let fig11 = parse(FIG11)?;
-    for kind in [ControllerKind::Oaca, ControllerKind::IjPid] {
+    for kind in [Kind::Oaca, Kind::IjPid] {
         all.push((Group::Fig11, with_kind(&fig11, kind)));
     }
     let base = parse(TABLE3[0])?;
@@ -131,7 +133,7 @@ pub fn experiments() -> Result<Vec<(Group, Experiment)>, ConfigError> {
             e.controller.alpha = alpha;
             e.initial.error = vec![REGION_ERROR];
             e.initial.error_rate = vec![-rate * alpha * REGION_ERROR];
-            for kind in [ControllerKind::Oaca, ControllerKind::Pd] {
+            for kind in [Kind::Oaca, Kind::Pd] {
                 all.push((Group::Region, with_kind(&e, kind)));
             }
         }

@@ -4,7 +4,7 @@ use super::{limits, run_file, PaperError};
 use crate::report::{list, number as f, table, Document};
 use crate::template::Template;
 use oaca_control::Law;
-use oaca_lab::config::ControllerKind;
+use oaca_controller::Kind;
 use oaca_lab::metrics::{AxisMetrics, RunMetrics};
 use oaca_lab::paper::{Group, PaperRuns, PAPER_TABLE3, REGION_ALPHAS, REGION_ERROR, REGION_RATES};
 use oaca_lab::run::RunOutput;
@@ -54,7 +54,7 @@ pub fn report(runs: &PaperRuns, timings: &[(&str, f64)]) -> Result<Document, Pap
         .iter()
         .map(|(n, s)| format!("{n} {s:.3} s"))
         .collect();
-    let controllers = ControllerKind::ALL
+    let controllers = Kind::ALL
         .iter()
         .map(|k| format!("`{}`: {}", k.name(), k.describe()))
         .collect();
@@ -88,7 +88,7 @@ fn table3(runs: &PaperRuns) -> String {
             format!("{:.6}", paper[0]),
             format!("{:.6}", paper[1]),
         ];
-        for kind in ControllerKind::ALL {
+        for kind in Kind::ALL {
             let m = &runs.table3(kind)[i].metrics.task.mae;
             row.push(format!("{:.6}", m[0]));
             row.push(format!("{:.6}", m[1]));
@@ -113,7 +113,7 @@ type Values = Vec<(&'static str, String)>;
 
 /// Claim 1: MAE falls as α rises, with diminishing returns.
 fn mae_falls(runs: &PaperRuns) -> Values {
-    let oaca = runs.table3(ControllerKind::Oaca);
+    let oaca = runs.table3(Kind::Oaca);
     let falls = oaca.windows(2).all(|w| mae(w[1]) < mae(w[0]));
     let steps: Vec<String> = oaca
         .windows(2)
@@ -151,9 +151,9 @@ fn mae_falls(runs: &PaperRuns) -> Values {
 
 /// Claim 2: OACA has lower MAE than PD at every α.
 fn oaca_against_pd(runs: &PaperRuns) -> Values {
-    let oaca = runs.table3(ControllerKind::Oaca);
-    let pd = runs.table3(ControllerKind::Pd);
-    let ij_pd = runs.table3(ControllerKind::IjPd);
+    let oaca = runs.table3(Kind::Oaca);
+    let pd = runs.table3(Kind::Pd);
+    let ij_pd = runs.table3(Kind::IjPd);
     let diffs: Vec<f64> = oaca
         .iter()
         .zip(&pd)
@@ -239,7 +239,7 @@ fn region(runs: &PaperRuns) -> Values {
         joint_columns(),
     );
     let region_table = table(&header, rows);
-    let offgrid = |kind: ControllerKind, worst: fn(f64, f64) -> f64, init: f64| {
+    let offgrid = |kind: Kind, worst: fn(f64, f64) -> f64, init: f64| {
         region
             .iter()
             .filter(|r| {
@@ -253,13 +253,10 @@ fn region(runs: &PaperRuns) -> Values {
         ("region_error", REGION_ERROR.to_string()),
         ("rate_on_grid", REGION_RATES[0].to_string()),
         ("rate_off_grid", REGION_RATES[1].to_string()),
-        (
-            "oaca_offgrid_growth",
-            f(offgrid(ControllerKind::Oaca, f64::max, 0.0)),
-        ),
+        ("oaca_offgrid_growth", f(offgrid(Kind::Oaca, f64::max, 0.0))),
         (
             "pd_offgrid_growth",
-            f(offgrid(ControllerKind::Pd, f64::min, f64::INFINITY)),
+            f(offgrid(Kind::Pd, f64::min, f64::INFINITY)),
         ),
     ]
 }

@@ -4,7 +4,7 @@
 use super::PaperError;
 use crate::report::{cell, number as f, table};
 use crate::template::Template;
-use oaca_lab::config::ControllerKind;
+use oaca_controller::Kind;
 use oaca_lab::metrics::{RunMetrics, WITHIN};
 use oaca_lab::paper::limits::{
     Case, Planned, FLOOR, GRAVITY_FLOOR, MARGIN, MASS_SCALES, ROBOTS, TORQUE_SHARES,
@@ -44,7 +44,7 @@ fn goal(
 fn goals(runs: &[(Planned, RunOutput)]) -> Vec<(&'static str, String)> {
     let oaca = |exact: bool| {
         runs.iter().filter(move |(p, r)| {
-            p.case.exact_model() == exact && r.experiment.controller.kind == ControllerKind::Oaca
+            p.case.exact_model() == exact && r.experiment.controller.kind == Kind::Oaca
         })
     };
     let violations: Vec<String> = oaca(true)
@@ -76,9 +76,7 @@ fn goals(runs: &[(Planned, RunOutput)]) -> Vec<(&'static str, String)> {
     let mut worse = Vec::new();
     for (p, o) in oaca(false) {
         let pd = runs.iter().find(|(q, r)| {
-            q.robot == p.robot
-                && q.case == p.case
-                && r.experiment.controller.kind == ControllerKind::Pd
+            q.robot == p.robot && q.case == p.case && r.experiment.controller.kind == Kind::Pd
         });
         if let Some((_, pd)) = pd {
             for (j, (a, b)) in o
@@ -105,8 +103,7 @@ fn goals(runs: &[(Planned, RunOutput)]) -> Vec<(&'static str, String)> {
     let over: Vec<String> = runs
         .iter()
         .filter(|(_, r)| {
-            r.experiment.controller.kind == ControllerKind::Oaca
-                && r.metrics.command_over_limit > 1.0
+            r.experiment.controller.kind == Kind::Oaca && r.metrics.command_over_limit > 1.0
         })
         .map(|(p, r)| {
             format!(
@@ -141,7 +138,7 @@ fn goals(runs: &[(Planned, RunOutput)]) -> Vec<(&'static str, String)> {
 /// The section, as a block of the report.
 pub fn section(runs: &PaperRuns) -> Result<String, PaperError> {
     let runs = &runs.limits;
-    let find = |robot: &str, case: &Case, kind: ControllerKind| {
+    let find = |robot: &str, case: &Case, kind: Kind| {
         runs.iter()
             .find(|(p, r)| {
                 p.robot == robot && p.case == *case && r.experiment.controller.kind == kind
@@ -149,8 +146,8 @@ pub fn section(runs: &PaperRuns) -> Result<String, PaperError> {
             .map(|(_, r)| &r.metrics)
             .ok_or(PaperError::MissingRun("UR5 nominal"))
     };
-    let o = find("ur5", &Case::Nominal, ControllerKind::Oaca)?;
-    let p = find("ur5", &Case::Nominal, ControllerKind::Pd)?;
+    let o = find("ur5", &Case::Nominal, Kind::Oaca)?;
+    let p = find("ur5", &Case::Nominal, Kind::Pd)?;
     let percent: Vec<String> = TORQUE_SHARES
         .iter()
         .map(|s| format!("{:.0}%", 100.0 * s))

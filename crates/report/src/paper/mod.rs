@@ -8,7 +8,8 @@ mod limits;
 use crate::figures;
 use crate::plot::{render, Figure};
 use crate::template::TemplateError;
-use oaca_lab::config::{ConfigError, ControllerKind};
+use oaca_controller::Kind;
+use oaca_lab::error::ConfigError;
 use oaca_lab::output::run_csv;
 use oaca_lab::paper::{Group, PaperRuns, PAPER_TABLE3};
 use oaca_lab::run::RunOutput;
@@ -146,7 +147,7 @@ fn table3_text(runs: &PaperRuns) -> String {
         "Table III: MAE in x / y (m); joint-space errors, e0 = 1 rad, de0 = 0.1 rad/s\n",
     );
     s += &format!("{:>3} {:>6}  {:>21}", "exp", "alpha", "paper");
-    for kind in ControllerKind::ALL {
+    for kind in Kind::ALL {
         s += &format!("  {:>21}", kind.name());
     }
     s += "\n";
@@ -158,7 +159,7 @@ fn table3_text(runs: &PaperRuns) -> String {
             paper[0],
             paper[1]
         );
-        for kind in ControllerKind::ALL {
+        for kind in Kind::ALL {
             let r = &runs.table3(kind)[i];
             s += &format!(
                 "  {:>10.6}/{:<10.6}",
@@ -172,13 +173,13 @@ fn table3_text(runs: &PaperRuns) -> String {
 
 /// The paper's figures by file stem; `templates/paper.md` shows them by these stems.
 fn paper_figures(runs: &PaperRuns) -> Vec<(&'static str, Figure)> {
-    let oaca = runs.table3(ControllerKind::Oaca);
+    let oaca = runs.table3(Kind::Oaca);
     let picked: Vec<&RunOutput> = oaca
         .iter()
         .copied()
         .filter(|r| [1.0, 10.0, 400.0].contains(&r.experiment.controller.alpha))
         .collect();
-    let by_controller = ControllerKind::ALL
+    let by_controller = Kind::ALL
         .iter()
         .map(|&k| {
             let points = runs

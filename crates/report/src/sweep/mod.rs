@@ -52,7 +52,7 @@ pub enum SweepReportError {
 /// `.svg`) from the finished sweep in `dir`.
 pub fn write_sweep_report(dir: &Path) -> Result<Written, SweepReportError> {
     let results = oaca_sweep::results(dir)?;
-    let file: SweepFile = oaca_lab::config::parse_toml(&results.definition)
+    let file: SweepFile = oaca_lab::parse::parse_toml(&results.definition)
         .map_err(|e| SweepReportError::Definition(format!("sweep.json's definition: {e}")))?;
     let data = Data::new(results);
     let mut d = Document::new(format!("Sweep {}", data.results.name));

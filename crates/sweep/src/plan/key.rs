@@ -1,6 +1,6 @@
 //! Dotted config keys (`controller.alpha`) on TOML tables: looked up, and set.
 
-use oaca_lab::config::ConfigError;
+use oaca_lab::error::ConfigError;
 
 /// The value at a dotted key, if the table has one.
 pub(super) fn lookup<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {

@@ -16,7 +16,9 @@ pub use shape::KeyShape;
 
 use crate::SweepError;
 use key::{lookup, lookup_mut, set};
-use oaca_lab::config::{check_file_name, parse_toml, ConfigError, Experiment};
+use oaca_lab::config::{check_file_name, Experiment};
+use oaca_lab::error::ConfigError;
+use oaca_lab::parse::parse_toml;
 use part::{part_specs, Part};
 use sha2::{Digest, Sha256};
 use shape::merge_shapes;
