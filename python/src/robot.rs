@@ -5,7 +5,7 @@ use crate::config::limits_config;
 use nalgebra::{DMatrix, Vector3};
 use oaca_dynamics::{aba, crba, frame_jacobian, gravity_torque, link_pose, rnea, Data, Model, Se3};
 use oaca_lab::config::RobotConfig;
-use oaca_lab::robot::Arm;
+use oaca_lab::robot::LoadedRobot;
 use oaca_robot::{Robot, TwoLinkArm, TwoLinkParams};
 use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
@@ -33,11 +33,11 @@ enum Dynamics<'a> {
     TwoLink(&'a mut TwoLinkArm),
 }
 
-fn workspace(arm: &Arm, model: Option<&Model>) -> Workspace {
+fn workspace(arm: &LoadedRobot, model: Option<&Model>) -> Workspace {
     match (model, arm) {
         (Some(model), _) => Workspace::Urdf(Data::new(model)),
-        (None, Arm::TwoLink(p)) => Workspace::TwoLink(TwoLinkArm::new(*p)),
-        (None, Arm::Urdf(_)) => unreachable!("a URDF robot keeps its model"),
+        (None, LoadedRobot::TwoLink(p)) => Workspace::TwoLink(TwoLinkArm::new(*p)),
+        (None, LoadedRobot::Urdf(_)) => unreachable!("a URDF robot keeps its model"),
     }
 }
 
@@ -61,7 +61,7 @@ enum Frame {
 /// with the GIL released.
 #[pyclass(frozen, name = "Robot", module = "oaca")]
 pub struct PyRobot {
-    pub arm: Arm,
+    pub arm: LoadedRobot,
     /// A URDF robot's model, shared by the threads of a batch.
     model: Option<Model>,
     joint_names: Vec<String>,
@@ -73,10 +73,10 @@ pub struct PyRobot {
 }
 
 impl PyRobot {
-    fn new(arm: Arm) -> Self {
+    fn new(arm: LoadedRobot) -> Self {
         let model = match &arm {
-            Arm::TwoLink(_) => None,
-            Arm::Urdf(r) => Some(r.model().clone()),
+            LoadedRobot::TwoLink(_) => None,
+            LoadedRobot::Urdf(r) => Some(r.model().clone()),
         };
         let links = match &model {
             None => vec![TWO_LINK_TOOL.to_string()],
@@ -113,11 +113,11 @@ impl PyRobot {
             return Ok(Frame::Tool);
         };
         match &self.arm {
-            Arm::TwoLink(_) if name == TWO_LINK_TOOL => Ok(Frame::Tool),
-            Arm::TwoLink(_) => Err(value_error(format!(
+            LoadedRobot::TwoLink(_) if name == TWO_LINK_TOOL => Ok(Frame::Tool),
+            LoadedRobot::TwoLink(_) => Err(value_error(format!(
                 "link: the two-link arm has one frame, \"{TWO_LINK_TOOL}\" (its tool point), not \"{name}\""
             ))),
-            Arm::Urdf(r) => r.model().find_link(name).map(Frame::Link).map_err(|e| {
+            LoadedRobot::Urdf(r) => r.model().find_link(name).map(Frame::Link).map_err(|e| {
                 value_error(format!("link: {e} (the links are in Robot.links)"))
             }),
         }
@@ -245,7 +245,9 @@ impl PyRobot {
             tool_offset: tool_offset.map(|o| vec![o.0, o.1, o.2]),
             ..RobotConfig::default()
         };
-        Arm::load(&config).map(Self::new).map_err(value_error)
+        LoadedRobot::load(&config)
+            .map(Self::new)
+            .map_err(value_error)
     }
 
     /// The article's two-link planar arm (closed-form dynamics, with its motors), moving in
@@ -261,7 +263,7 @@ impl PyRobot {
         params
             .validate()
             .map_err(|e| value_error(format!("gravity: {e}")))?;
-        Ok(Self::new(Arm::TwoLink(params)))
+        Ok(Self::new(LoadedRobot::TwoLink(params)))
     }
 
     /// The number of joint positions.
@@ -441,8 +443,8 @@ impl PyRobot {
 
     fn __repr__(&self) -> String {
         match &self.arm {
-            Arm::TwoLink(_) => "oaca.Robot.two_link()".to_string(),
-            Arm::Urdf(r) => format!(
+            LoadedRobot::TwoLink(_) => "oaca.Robot.two_link()".to_string(),
+            LoadedRobot::Urdf(r) => format!(
                 "<oaca.Robot {:?}: {} joints, tool {:?}>",
                 r.model().name(),
                 self.nv,
@@ -456,8 +458,8 @@ impl PyRobot {
     /// A URDF robot's tool link and point.
     fn tool(&self) -> Option<(usize, Vector3<f64>)> {
         match &self.arm {
-            Arm::TwoLink(_) => None,
-            Arm::Urdf(r) => Some((
+            LoadedRobot::TwoLink(_) => None,
+            LoadedRobot::Urdf(r) => Some((
                 r.model()
                     .find_link(r.tool_link())
                     .expect("the tool link exists"),

@@ -23,7 +23,7 @@ use oaca_control::{OacaParams, StatefulOaca};
 use oaca_dynamics::Model;
 use oaca_lab::config::{Experiment, RobotConfig};
 use oaca_lab::query::{answer, parse_list, Query};
-use oaca_lab::robot::Arm;
+use oaca_lab::robot::LoadedRobot;
 use oaca_lab::run::run;
 use oaca_report::paper::run_paper;
 use oaca_report::write_run;
@@ -350,7 +350,7 @@ fn run_one(config: &Path, out: Option<PathBuf>) -> Result<(), String> {
         "wrote {} (run.csv, summary.json, tracking.png/svg)",
         dir.display()
     );
-    match result.stop {
+    match result.halt {
         None => Ok(()),
         Some(stop) => Err(format!(
             "{stop} (the samples up to then are in {})",
@@ -558,8 +558,12 @@ fn dynamics(args: &DynamicsArgs) -> Result<(), String> {
 
 /// The robot `--robot`/`--urdf`/`--gravity` name, loaded as a config's `[robot]` is;
 /// errors name the flag.
-fn arm(robot: &str, urdf: &Option<PathBuf>, gravity: &Option<String>) -> Result<Arm, String> {
-    Arm::load(&robot_config(robot, urdf, gravity)?).map_err(flag_error)
+fn arm(
+    robot: &str,
+    urdf: &Option<PathBuf>,
+    gravity: &Option<String>,
+) -> Result<LoadedRobot, String> {
+    LoadedRobot::load(&robot_config(robot, urdf, gravity)?).map_err(flag_error)
 }
 
 /// A config error of a robot given by flags, naming the flag.
@@ -733,8 +737,8 @@ fn verify_arm(args: &VerifyArmArgs) -> Result<(), String> {
         return Err("--runs must be positive".into());
     }
     let robot = match arm(&args.robot, &args.urdf, &None)? {
-        Arm::TwoLink(_) => ArmRobot::TwoLink,
-        Arm::Urdf(r) => ArmRobot::Urdf(Box::new(r.model().clone())),
+        LoadedRobot::TwoLink(_) => ArmRobot::TwoLink,
+        LoadedRobot::Urdf(r) => ArmRobot::Urdf(Box::new(r.model().clone())),
     };
     let name = args
         .urdf
@@ -868,7 +872,10 @@ fn bench_control(args: &BenchControlArgs) -> Result<(), String> {
         return Err("--calls, --runs and --rounds must be positive".into());
     }
     let config = robot_config(&args.robot, &args.urdf, &None)?;
-    let dof = Arm::load(&config).map_err(flag_error)?.model().dof();
+    let dof = LoadedRobot::load(&config)
+        .map_err(flag_error)?
+        .model()
+        .dof();
     let name = args
         .urdf
         .as_ref()

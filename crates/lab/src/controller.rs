@@ -4,7 +4,7 @@
 use crate::config::{ControllerConfig, LimitsConfig};
 use crate::error::ConfigError;
 use crate::reference::space_dim;
-use crate::robot::Arm;
+use crate::robot::LoadedRobot;
 use oaca_controller::{Controller, ControllerParams, Limits};
 
 /// A controller alone, for a loop the caller runs (an external simulator or a robot): the
@@ -30,7 +30,7 @@ impl ControllerSpec {
     /// task-space null space pulls towards; the others ignore it).
     pub fn params(
         &self,
-        arm: &Arm,
+        arm: &LoadedRobot,
         posture: Option<&[f64]>,
     ) -> Result<ControllerParams, ConfigError> {
         let limits = limits(arm, &self.limits)?;
@@ -44,7 +44,7 @@ impl ControllerSpec {
     /// The controller for `arm`, built around `posture` ([`params`](Self::params)).
     pub fn build(
         &self,
-        arm: &Arm,
+        arm: &LoadedRobot,
         posture: Option<&[f64]>,
     ) -> Result<Box<dyn Controller>, ConfigError> {
         Ok(self.params(arm, posture)?.build(arm.model())?)
@@ -52,8 +52,8 @@ impl ControllerSpec {
 }
 
 /// The limits `l` names for `arm`, checked as a config's are and URDF values filled in.
-pub fn limits(arm: &Arm, l: &LimitsConfig) -> Result<Limits, ConfigError> {
-    l.validate(matches!(arm, Arm::Urdf(_)))?;
+pub fn limits(arm: &LoadedRobot, l: &LimitsConfig) -> Result<Limits, ConfigError> {
+    l.validate(matches!(arm, LoadedRobot::Urdf(_)))?;
     l.check_sizes(arm.model().dof())?;
     arm.limits(l)
 }
@@ -63,7 +63,7 @@ pub fn limits(arm: &Arm, l: &LimitsConfig) -> Result<Limits, ConfigError> {
 /// are tuned), or the start `q0` (where a redundant arm's null space pulls).
 pub fn posture_for(
     params: &ControllerParams,
-    arm: &Arm,
+    arm: &LoadedRobot,
     tuning: &[f64],
     start: &[f64],
 ) -> Option<Vec<f64>> {

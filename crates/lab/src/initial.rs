@@ -4,7 +4,7 @@
 
 use crate::config::Experiment;
 use crate::error::ConfigError;
-use crate::robot::Arm;
+use crate::robot::LoadedRobot;
 use crate::setup::ELBOW;
 use oaca_controller::Space;
 use oaca_sim::Trajectory;
@@ -12,7 +12,7 @@ use oaca_sim::Trajectory;
 /// `q0, q̇0`: given, or from the reference at t = 0 and the initial error.
 pub(crate) fn initial_state(
     exp: &Experiment,
-    arm: &Arm,
+    arm: &LoadedRobot,
     reference: &dyn Trajectory,
 ) -> Result<(Vec<f64>, Vec<f64>), ConfigError> {
     let space = exp.controller.space;

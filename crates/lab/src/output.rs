@@ -184,7 +184,7 @@ impl Summary {
                 .collect(),
             reference_beyond: record.reference_beyond.clone(),
             law_share: Law::ALL.iter().map(|&l| (l.name(), m.share(l))).collect(),
-            stopped: run.stop.as_ref().map(|s| s.to_string()),
+            stopped: run.halt.as_ref().map(|s| s.to_string()),
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use crate::config::{Experiment, PerAxis, TrajectoryConfig};
 use crate::error::{check, ConfigError};
-use crate::robot::Arm;
+use crate::robot::LoadedRobot;
 use crate::setup::{per_axis, ELBOW};
 use crate::waypoints::{trajectory_error, waypoint_rows};
 use oaca_controller::value::{finite, positive};
@@ -16,7 +16,7 @@ use oaca_sim::Trajectory;
 /// The reference in the controller's space.
 pub(crate) fn reference(
     exp: &Experiment,
-    arm: &Arm,
+    arm: &LoadedRobot,
     model: &dyn Robot,
     joint_limits: &Limits,
 ) -> Result<Box<dyn Trajectory>, ConfigError> {

@@ -10,7 +10,7 @@ use oaca_robot::{Robot, TwoLinkArm, TwoLinkParams};
 
 /// A loaded robot, before its copies for controller and plant are made.
 #[derive(Clone, Debug)]
-pub enum Arm {
+pub enum LoadedRobot {
     TwoLink(TwoLinkParams),
     Urdf(Box<UrdfRobot>),
 }
@@ -18,21 +18,22 @@ pub enum Arm {
 /// Robots already loaded, by their `[robot]`: the runs of a sweep share a few robots, and
 /// parsing a URDF costs as much as many periods. Shared by threads.
 #[derive(Debug, Default)]
-pub struct Arms(std::sync::Mutex<Vec<(RobotConfig, Arm)>>);
+pub struct RobotCache(std::sync::Mutex<Vec<(RobotConfig, LoadedRobot)>>);
 
-impl Arms {
+impl RobotCache {
     /// The most robots kept (a sweep that draws a robot key at random keeps the first).
     const MAX: usize = 16;
 
-    /// [`Arm::load`], once per distinct `[robot]`.
-    pub fn load(&self, r: &RobotConfig) -> Result<Arm, ConfigError> {
-        let known =
-            |arms: &[(RobotConfig, Arm)]| arms.iter().find(|(c, _)| c == r).map(|(_, a)| a.clone());
+    /// [`LoadedRobot::load`], once per distinct `[robot]`.
+    pub fn load(&self, r: &RobotConfig) -> Result<LoadedRobot, ConfigError> {
+        let known = |arms: &[(RobotConfig, LoadedRobot)]| {
+            arms.iter().find(|(c, _)| c == r).map(|(_, a)| a.clone())
+        };
         if let Some(arm) = known(&self.0.lock().expect("arms")) {
             return Ok(arm);
         }
         // Loaded unlocked: other threads go on meanwhile.
-        let arm = Arm::load(r)?;
+        let arm = LoadedRobot::load(r)?;
         let mut arms = self.0.lock().expect("arms");
         if arms.len() < Self::MAX && known(&arms).is_none() {
             arms.push((r.clone(), arm.clone()));
@@ -41,7 +42,7 @@ impl Arms {
     }
 }
 
-impl Arm {
+impl LoadedRobot {
     /// Loads `[robot]`; errors name `robot.urdf`, `robot.gravity` or `robot.tool`.
     pub fn load(r: &RobotConfig) -> Result<Self, ConfigError> {
         let Some(path) = &r.urdf else {
@@ -55,7 +56,7 @@ impl Arm {
                 }
                 p.g = -g[1];
             }
-            return Ok(Arm::TwoLink(p));
+            return Ok(LoadedRobot::TwoLink(p));
         };
         let bad =
             |e: ModelError| ConfigError::new("robot.urdf", format!("{}: {e}", path.display()));
@@ -95,30 +96,30 @@ impl Arm {
                     ConfigError::new(field, e.to_string())
                 })?;
         }
-        Ok(Arm::Urdf(Box::new(robot)))
+        Ok(LoadedRobot::Urdf(Box::new(robot)))
     }
 
     /// A fresh copy of the robot as the controller knows it.
     pub fn model(&self) -> Box<dyn Robot> {
         match self {
-            Arm::TwoLink(p) => Box::new(TwoLinkArm::new(*p)),
-            Arm::Urdf(r) => r.clone(),
+            LoadedRobot::TwoLink(p) => Box::new(TwoLinkArm::new(*p)),
+            LoadedRobot::Urdf(r) => r.clone(),
         }
     }
 
     /// The closed-form arm, which has inverse kinematics.
     pub fn two_link(&self) -> Option<TwoLinkArm> {
         match self {
-            Arm::TwoLink(p) => Some(TwoLinkArm::new(*p)),
-            Arm::Urdf(_) => None,
+            LoadedRobot::TwoLink(p) => Some(TwoLinkArm::new(*p)),
+            LoadedRobot::Urdf(_) => None,
         }
     }
 
     /// The limits `[limits]` names, URDF values filled in.
     pub fn limits(&self, l: &LimitsConfig) -> Result<Limits, ConfigError> {
         let urdf: &[oaca_dynamics::Joint] = match self {
-            Arm::TwoLink(_) => &[],
-            Arm::Urdf(r) => r.model().joints(),
+            LoadedRobot::TwoLink(_) => &[],
+            LoadedRobot::Urdf(r) => r.model().joints(),
         };
         let dof = self.model().dof();
         // Unset entries take the URDF's values; the two-link arm has none.
@@ -174,7 +175,7 @@ impl Arm {
     /// The simulated robot: the model with the mismatch the controller does not know.
     pub fn plant(&self, pc: &PlantConfig) -> Result<Box<dyn Robot>, ConfigError> {
         match self {
-            Arm::TwoLink(p) => {
+            LoadedRobot::TwoLink(p) => {
                 let mut p = *p;
                 if let Some(s) = pc.mass_scale {
                     for v in [
@@ -192,7 +193,7 @@ impl Arm {
                 }
                 Ok(Box::new(TwoLinkArm::new(p.with_tip_payload(pc.payload))))
             }
-            Arm::Urdf(r) => {
+            LoadedRobot::Urdf(r) => {
                 let mut r = r.clone();
                 let bad = |field: &'static str| {
                     move |e: ModelError| ConfigError::new(field, e.to_string())

@@ -3,20 +3,20 @@
 use crate::config::{Experiment, TrajectoryConfig};
 use crate::error::ConfigError;
 use crate::metrics::RunMetrics;
-use crate::robot::Arm;
+use crate::robot::LoadedRobot;
 use crate::setup::{Setup, ELBOW};
 use oaca_controller::Space;
 use oaca_robot::TwoLinkArm;
 use oaca_sim::{simulate, Halt, PeriodError, Record, State};
 use std::time::Instant;
 
-/// One finished run (it may have stopped early: see `stop`).
+/// One finished run (it may have stopped early: see `halt`).
 #[derive(Clone, Debug)]
 pub struct RunOutput {
     pub experiment: Experiment,
     pub record: Record,
     pub metrics: RunMetrics,
-    pub stop: Option<Halt>,
+    pub halt: Option<Halt>,
     /// Wall time of the simulation alone (s).
     pub seconds: f64,
 }
@@ -48,7 +48,7 @@ impl Setup {
             experiment: self.experiment,
             record,
             metrics,
-            stop: run.stop,
+            halt: run.halt,
             seconds,
         })
     }
@@ -64,10 +64,10 @@ pub fn integration_error(
     substeps: &[usize],
 ) -> Result<Vec<PeriodError>, ConfigError> {
     let out = run(exp)?;
-    if let Some(stop) = &out.stop {
+    if let Some(halt) = &out.halt {
         return Err(ConfigError::new(
             "experiment",
-            format!("the run stopped early: {stop}"),
+            format!("the run stopped early: {halt}"),
         ));
     }
     let mut plant = Setup::try_from(exp)?.plant;
@@ -108,7 +108,7 @@ fn fill_joint_reference(record: &mut Record, arm: &TwoLinkArm) {
 /// Per joint, the largest gravity torque `|g(q)|` over the postures of a joint-space
 /// waypoint reference (N·m): below it no controller holds the arm there.
 pub fn posture_gravity(exp: &Experiment) -> Result<Vec<f64>, ConfigError> {
-    let arm = Arm::load(&exp.robot)?;
+    let arm = LoadedRobot::load(&exp.robot)?;
     let mut model = arm.model();
     let n = model.dof();
     let TrajectoryConfig::Waypoints {

@@ -7,7 +7,7 @@ use crate::controller::posture_for;
 use crate::error::{ConfigError, KeyPath};
 use crate::initial::initial_state;
 use crate::reference::reference;
-use crate::robot::Arms;
+use crate::robot::RobotCache;
 use oaca_controller::{Controller, Count, Field, Limits, ParamsError, Space};
 use oaca_robot::{Elbow, Robot, TwoLinkArm};
 use oaca_sim::{Plant, Record, SimOptions, State, Trajectory};
@@ -32,15 +32,15 @@ impl TryFrom<&Experiment> for Setup {
 
     /// Checks the experiment and builds it; the first problem is returned with its field.
     fn try_from(exp: &Experiment) -> Result<Self, ConfigError> {
-        Self::with_arms(exp, &Arms::default())
+        Self::with_cache(exp, &RobotCache::default())
     }
 }
 
 impl Setup {
-    /// As [`TryFrom`], taking the robot from `arms` when it is there.
-    pub fn with_arms(exp: &Experiment, arms: &Arms) -> Result<Self, ConfigError> {
+    /// As [`TryFrom`], taking the robot from `cache` when it is there.
+    pub fn with_cache(exp: &Experiment, cache: &RobotCache) -> Result<Self, ConfigError> {
         exp.validate()?;
-        let arm = arms.load(&exp.robot)?;
+        let arm = cache.load(&exp.robot)?;
         let model = arm.model();
         check_sizes(exp, model.dof(), model.task_dim())?;
         let space = exp.controller.space;
@@ -191,7 +191,7 @@ mod tests {
     use super::*;
     use crate::controller::ControllerSpec;
     use crate::output::Summary;
-    use crate::robot::Arm;
+    use crate::robot::LoadedRobot;
     use oaca_control::Law;
     use oaca_controller::{Input, Output};
     use std::path::Path;
@@ -237,7 +237,7 @@ error = [0.1, -0.05]
             ("ij-pid", Some(Law::Pid)),
         ] {
             let out = Setup::try_from(&step(kind, "")).unwrap().run().unwrap();
-            assert!(out.stop.is_none(), "{kind}: {:?}", out.stop);
+            assert!(out.halt.is_none(), "{kind}: {:?}", out.halt);
             assert_eq!(
                 out.record.len(),
                 151,
@@ -271,8 +271,8 @@ error = [0.1, -0.05]
         exp.controller.alpha = 800.0;
         exp.duration = 5.0;
         let out = run_or_stop(&exp);
-        let stop = out.stop.as_ref().expect("the run diverges");
-        assert!(matches!(stop, oaca_sim::Halt::Diverged { .. }), "{stop}");
+        let halt = out.halt.as_ref().expect("the run diverges");
+        assert!(matches!(halt, oaca_sim::Halt::Diverged { .. }), "{halt}");
         assert!(out.record.len() > 1 && out.record.len() < 2501);
         assert!(Summary::of(&out).stopped.unwrap().contains("diverged"));
     }
@@ -281,7 +281,7 @@ error = [0.1, -0.05]
     fn a_controller_spec_builds_the_controller_a_config_runs() {
         let spec = |text: &str| ControllerSpec::from_table(toml::from_str(text).unwrap());
         let exp = step("oaca", "");
-        let arm = Arm::load(&exp.robot).unwrap();
+        let arm = LoadedRobot::load(&exp.robot).unwrap();
         let mut alone = spec("period = 2e-3\n[controller]\nkind = \"oaca\"\nalpha = 20.0")
             .unwrap()
             .build(&arm, None)

@@ -6,7 +6,7 @@ use crate::config::{
     ConfigError, ControllerConfig, ControllerKind, Experiment, InitialConfig, LimitSource,
     LimitsConfig, PlantConfig, RobotConfig, TrajectoryConfig,
 };
-use crate::robot::Arm;
+use crate::robot::LoadedRobot;
 use crate::setup::Setup;
 use oaca_controller::{Input, Output, Space};
 use oaca_sim::trajectory::Interpolation;
@@ -47,7 +47,7 @@ pub struct ControlReport {
 /// arm, which starts moving towards it (mid-approach), with the robot's own limits for the
 /// controller and the plant if `limits` (none otherwise), and the default substeps.
 pub fn experiment(robot: &RobotConfig, limits: bool) -> Result<Experiment, ConfigError> {
-    let arm = Arm::load(robot)?;
+    let arm = LoadedRobot::load(robot)?;
     let model = arm.model();
     let n = model.dof();
     let ranges = arm.limits(&LimitsConfig::default())?;
@@ -135,7 +135,7 @@ pub fn bench(
         ..
     } = Setup::try_from(&exp)?;
     let kept = limits && {
-        let l = Arm::load(robot)?.limits(&exp.limits)?;
+        let l = LoadedRobot::load(robot)?.limits(&exp.limits)?;
         l.has_torque() || l.has_motion()
     };
     let substeps = plant
@@ -188,7 +188,7 @@ pub fn bench(
             let t = Instant::now();
             let result = black_box(setup.run()?);
             run += t.elapsed().as_secs_f64();
-            if let Some(stop) = result.stop {
+            if let Some(stop) = result.halt {
                 return Err(bad(&stop));
             }
         }

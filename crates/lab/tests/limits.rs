@@ -26,7 +26,7 @@ fn the_ur5_keeps_every_limit_at_a_quarter_of_pds_torque() {
         let r = run(&p.experiment).unwrap();
         let m = &r.metrics;
         let name = p.case.name();
-        assert!(r.stop.is_none(), "{name}: {:?}", r.stop);
+        assert!(r.halt.is_none(), "{name}: {:?}", r.halt);
         assert!(
             r.record.violations.is_empty(),
             "{name}: {:?}",
@@ -85,7 +85,7 @@ fn a_reference_beyond_the_upper_limit_stops_the_joint_at_the_limit() {
     let mut pd = exp.clone();
     pd.controller.kind = Kind::Pd;
     let r = run(&pd).unwrap();
-    assert!(r.stop.is_none());
+    assert!(r.halt.is_none());
     assert!(
         r.record.violations.iter().any(|v| v.joint == 0),
         "{:?}",

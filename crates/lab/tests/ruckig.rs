@@ -193,7 +193,7 @@ fn metrics_measure_against_the_raw_target() {
 
     let points = format!("[[0.0, 0.0, 0.9], [0.1, 1.0, 0.9], [0.5, {ahead:?}, 0.9]]");
     let out = setup(&config(&points, LIMITS)).unwrap().run().unwrap();
-    assert!(out.stop.is_none());
+    assert!(out.halt.is_none());
     let r = &out.record;
     let target = r.target.as_ref().expect("a shaped run keeps its target");
     assert_eq!(target.q.len(), r.q_ref.len());

@@ -25,7 +25,7 @@ pub struct SimOptions {
 #[derive(Clone, Debug)]
 pub struct Run {
     pub record: Record,
-    pub stop: Option<Halt>,
+    pub halt: Option<Halt>,
 }
 
 /// Most values one run may record (about 400 MB): a typo like `period = 1e-9` is refused
@@ -158,7 +158,7 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
             record.violations = watch.done;
             return Ok(Run {
                 record,
-                stop: Some(Halt::Control { t, error }),
+                halt: Some(Halt::Control { t, error }),
             });
         }
         record.tau_cmd.extend_from_slice(&out.tau);
@@ -183,7 +183,7 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
         let (q, dq) = (&state.q, &state.dq);
         if let Some(i) = (0..dof).find(|&i| !(q[i].abs() < DIVERGED && dq[i].abs() < DIVERGED)) {
             record.violations = watch.done;
-            let stop = Halt::Diverged {
+            let halt = Halt::Diverged {
                 t: t + period,
                 joint: record.joint_names[i].clone(),
                 q: q[i],
@@ -191,12 +191,12 @@ pub fn simulate<R: Robot, C: Controller + ?Sized>(
             };
             return Ok(Run {
                 record,
-                stop: Some(stop),
+                halt: Some(halt),
             });
         }
     }
     record.violations = watch.done;
-    Ok(Run { record, stop: None })
+    Ok(Run { record, halt: None })
 }
 
 /// Clamps a joint-space reference to the position limits, at rest where it is clamped, and

@@ -85,7 +85,7 @@ fn computed_torque_pd_follows_the_closed_form_error() {
     let (q0, dq0) = ([target[0] - e0, target[1] - e0], [-de0, -de0]);
     let Run {
         record: rec,
-        stop: failure,
+        halt: failure,
     } = run(&arm, &mut ctl, &hold(target), &q0, &dq0, 2.0).unwrap();
     assert!(failure.is_none());
     let mut worst = 0.0_f64;
@@ -145,7 +145,7 @@ fn task_space_oaca_tracks_the_tip_path() {
     let q0 = arm.inverse_kinematics(1.4, 0.6, Elbow::Down).unwrap();
     let Run {
         record: rec,
-        stop: failure,
+        halt: failure,
     } = run(&arm, &mut ctl, &path, &q0, &[0.0, 0.0], 5.0).unwrap();
     assert!(failure.is_none(), "{failure:?}");
     let last = rec.len() - 1;
@@ -163,7 +163,7 @@ fn a_singular_jacobian_stops_the_run_with_a_named_error() {
     // Stretched out: sin θ2 = 0.
     let Run {
         record: rec,
-        stop: failure,
+        halt: failure,
     } = run(
         &arm,
         &mut ctl,
@@ -189,7 +189,7 @@ fn an_unstable_sampling_rate_is_reported_as_divergence() {
     let mut ctl = pd(arm.clone(), alpha, h);
     let Run {
         record: rec,
-        stop: failure,
+        halt: failure,
     } = run(
         &arm,
         &mut ctl,
@@ -278,7 +278,7 @@ proptest! {
         let dq0 = [0, 1].map(|j| (depth[j] * 0.5 * alpha * e0[j]).clamp(-2.0, 2.0));
         let mut ctl = ComputedTorque::new("oaca", arm.clone(), Space::Joint, oaca(alpha, h, 2), h).unwrap();
         let duration = 30.0 / alpha;
-        let Run { record: rec, stop: failure } = run(&arm, &mut ctl, &hold(target), &q0, &dq0, duration).unwrap();
+        let Run { record: rec, halt: failure } = run(&arm, &mut ctl, &hold(target), &q0, &dq0, duration).unwrap();
         prop_assert!(failure.is_none());
         for j in 0..2 {
             let worst = (0..rec.len()).map(|k| -(target[j] - rec.q[2 * k + j]) * e0[j].signum()).fold(0.0, f64::max);
@@ -304,7 +304,7 @@ fn the_feedforward_held_over_a_period_is_the_references_at_mid_period() {
         ComputedTorque::new("oaca", arm.clone(), Space::Joint, oaca(alpha, h, 2), h).unwrap();
     let Run {
         record: rec,
-        stop: failure,
+        halt: failure,
     } = run(&arm, &mut ctl, &path, &q_start, &dq_start, 10.0).unwrap();
     assert!(failure.is_none(), "{failure:?}");
     for j in 0..2 {
@@ -344,9 +344,9 @@ fn independent_joint_pid_records_the_pid_law() {
             &[1e3, 1e3],
         )
         .unwrap();
-        let Run { record, stop } =
+        let Run { record, halt } =
             run(&arm, &mut ctl, &hold(target), &[0.3, 0.8], &[0.0, 0.0], 0.1).unwrap();
-        assert!(stop.is_none());
+        assert!(halt.is_none());
         assert!(record.laws.iter().all(|&l| l == law), "{law:?}");
     }
 }
@@ -422,7 +422,7 @@ fn a_controller_whose_shape_is_not_the_plants_is_refused_or_stopped() {
         axes: 2,
         grow: true,
     };
-    let Run { record, stop } = run(
+    let Run { record, halt } = run(
         &arm,
         &mut ctl,
         &reference(2),
@@ -434,7 +434,7 @@ fn a_controller_whose_shape_is_not_the_plants_is_refused_or_stopped() {
     assert_eq!(record.len(), 0);
     assert!(
         matches!(
-            stop,
+            halt,
             Some(Halt::Control {
                 error: ControlError::Length {
                     signal: Signal::TorqueOutput,
@@ -443,7 +443,7 @@ fn a_controller_whose_shape_is_not_the_plants_is_refused_or_stopped() {
                 ..
             })
         ),
-        "{stop:?}"
+        "{halt:?}"
     );
 }
 

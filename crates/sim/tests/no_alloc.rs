@@ -64,7 +64,7 @@ fn a_run_allocates_the_same_however_long_it_is() {
         };
         let before = allocations();
         let run = simulate(&mut plant, &mut ctl, &reference, &start, &opts).unwrap();
-        assert!(run.stop.is_none() && run.record.violations.is_empty());
+        assert!(run.halt.is_none() && run.record.violations.is_empty());
         allocations() - before
     };
     assert_eq!(count(0.05), count(0.5));
@@ -102,7 +102,7 @@ fn a_shaped_reference_samples_without_allocating_and_its_run_allocates_the_same_
         };
         let before = allocations();
         let run = simulate(&mut plant, &mut ctl, &reference, &start, &opts).unwrap();
-        assert!(run.stop.is_none());
+        assert!(run.halt.is_none());
         assert!(run.record.target.is_some());
         allocations() - before
     };

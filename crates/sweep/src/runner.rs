@@ -13,7 +13,7 @@ use crate::table::{csv_rows, Layout};
 use crate::validate::{layout, validate};
 use crate::SweepError;
 use oaca_lab::output::{run_csv, Summary};
-use oaca_lab::robot::Arms;
+use oaca_lab::robot::RobotCache;
 use oaca_lab::setup::Setup;
 use oaca_store::{remove_ours, write_atomic, write_atomic_unsynced, DirLock};
 use rayon::prelude::*;
@@ -86,14 +86,14 @@ fn run_in_pool(
 ) -> Result<Outcome, SweepError> {
     let start = Instant::now();
     let share = Share::new(plan.runs(), opts.shard);
-    let arms = Arms::default();
+    let robots = RobotCache::default();
     progress.checking(plan.runs());
     let dir = &opts.out;
-    let inputs = validate(plan, &arms, progress)?;
+    let inputs = validate(plan, &robots, progress)?;
     if progress.cancelled() {
         return Err(SweepError::Cancelled { dir: dir.clone() });
     }
-    let layout = layout(plan, &arms)?;
+    let layout = layout(plan, &robots)?;
     let manifest = Manifest {
         oaca: env!("CARGO_PKG_VERSION").to_string(),
         name: plan.file.name.clone(),
@@ -158,7 +158,7 @@ fn run_in_pool(
                 if progress.cancelled() {
                     return Err(SweepError::Cancelled { dir: dir.clone() });
                 }
-                let row = run_row(plan, &arms, &manifest.layout, r, dir, keep_width);
+                let row = run_row(plan, &robots, &manifest.layout, r, dir, keep_width);
                 progress.run_finished();
                 row
             })
@@ -194,7 +194,7 @@ fn run_in_pool(
 /// Runs run `r` and gives its row; a run that stops early, or cannot run, is a row too.
 fn run_row(
     plan: &Plan,
-    arms: &Arms,
+    robots: &RobotCache,
     layout: &Layout,
     r: u64,
     dir: &Path,
@@ -202,7 +202,7 @@ fn run_row(
 ) -> Result<Vec<String>, SweepError> {
     let values = plan.values(r);
     let output = plan.experiment(r).and_then(|exp| {
-        Setup::with_arms(&exp, arms)
+        Setup::with_cache(&exp, robots)
             .and_then(Setup::run)
             .map_err(|e| plan.run_error(r, e))
     });

@@ -6,7 +6,7 @@ use crate::table::Layout;
 use crate::Progress;
 use crate::SweepError;
 use oaca_lab::error::ConfigError;
-use oaca_lab::robot::Arms;
+use oaca_lab::robot::RobotCache;
 use oaca_lab::setup::Setup;
 use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
@@ -18,7 +18,7 @@ use std::path::PathBuf;
 /// A cancelled check stops checking (its result is then the caller's to discard).
 pub fn validate(
     plan: &Plan,
-    arms: &Arms,
+    robots: &RobotCache,
     progress: &dyn Progress,
 ) -> Result<BTreeMap<String, String>, SweepError> {
     /// What the runs checked so far found: the first bad run, how many are bad, and the
@@ -49,7 +49,7 @@ pub fn validate(
                 return found;
             }
             let checked = plan.experiment(r).and_then(|exp| {
-                Setup::with_arms(&exp, arms).map_err(|error| plan.run_error(r, error))?;
+                Setup::with_cache(&exp, robots).map_err(|error| plan.run_error(r, error))?;
                 Ok(exp)
             });
             match checked {
@@ -103,7 +103,7 @@ pub fn validate(
 /// The columns: the most joints and task axes of any robot of the sweep. Only the keys
 /// `robot`, `robot.urdf` and `robot.model` change them, so one run per distinct value of
 /// those is loaded.
-pub fn layout(plan: &Plan, arms: &Arms) -> Result<Layout, SweepError> {
+pub fn layout(plan: &Plan, cache: &RobotCache) -> Result<Layout, SweepError> {
     let robot_keys: Vec<usize> = (0..plan.keys().len())
         .filter(|&i| {
             [PART, "robot", "robot.urdf", "robot.model"].contains(&plan.keys()[i].as_str())
@@ -126,7 +126,7 @@ pub fn layout(plan: &Plan, arms: &Arms) -> Result<Layout, SweepError> {
     let (mut dof, mut task_dim) = (0, 0);
     for &r in robots.values() {
         let exp = plan.experiment(r)?;
-        let model = arms
+        let model = cache
             .load(&exp.robot)
             .map_err(|e| plan.run_error(r, e))?
             .model();

@@ -35,7 +35,7 @@ fn shares(m: &RunMetrics) -> String {
 }
 
 fn stopped(r: &RunOutput) -> String {
-    r.stop.as_ref().map(|f| f.to_string()).unwrap_or_default()
+    r.halt.as_ref().map(|f| f.to_string()).unwrap_or_default()
 }
 
 fn pct(v: f64) -> String {

@@ -198,7 +198,7 @@ fn robots(runs: &[(Planned, RunOutput)]) -> String {
                     f(mean_mae(m)),
                     within.map(|t| format!("{t:.3}")).unwrap_or("never".into()),
                     f(m.reference_beyond),
-                    r.stop.as_ref().map(|e| e.to_string()).unwrap_or_default(),
+                    r.halt.as_ref().map(|e| e.to_string()).unwrap_or_default(),
                 ]
             })
             .collect();

@@ -113,7 +113,7 @@ pub fn run_paper(out: &Path, log: &mut dyn FnMut(&str)) -> Result<PaperSummary, 
 
     let failures = all
         .iter()
-        .filter_map(|r| r.stop.as_ref().map(|f| format!("{}: {f}", run_file(r))))
+        .filter_map(|r| r.halt.as_ref().map(|f| format!("{}: {f}", run_file(r))))
         .collect();
     Ok(PaperSummary {
         out: out.to_path_buf(),
