@@ -1,11 +1,13 @@
-//! One controller update and one simulated control period of the two-link arm, the UR5 and
-//! the Panda, and whole simulated seconds of the arms.
+//! One simulated control period of the two-link arm, the UR5 and the Panda (the controller's
+//! update and the plant's steps, apart and together), and whole simulated seconds of the
+//! arms. The per-axis law and the two-link controller alone are `oaca-control`'s and
+//! `oaca-controller`'s benches.
 //!
-//! `cargo bench -p oaca-sim` (release, thin LTO, one codegen unit). The controller
-//! benches use a state in the middle of an approach, so OACA runs its full decision.
+//! `cargo bench -p oaca-sim` (release, thin LTO, one codegen unit). The arms are in the
+//! middle of an approach, so OACA runs its full decision.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use oaca_control::{Law, Oaca, StatefulOaca};
+use oaca_control::Oaca;
 use oaca_controller::{ComputedTorque, Controller, ErrorLaw, Input, Limits, Output, Space};
 use oaca_dynamics::UrdfRobot;
 use oaca_robot::TwoLinkArm;
@@ -14,70 +16,9 @@ use oaca_sim::{simulate, Plant, SimOptions, State, DEFAULT_SUBSTEPS};
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
-    let (alpha, h) = (40.0, 1e-3);
-    let law = Oaca::new(alpha, h).unwrap();
-
-    let mut g = c.benchmark_group("per-axis law");
-    // One state per law, each checked so the bench measures what it names.
-    let bounded = law.with_accel_bound(40.0).unwrap();
-    let cases = [
-        ("pd", law, 0.5, -1.0, Law::Pd),
-        ("cea", law, 0.5, -30.0, Law::Cea),
-        // CEA's stop time 1.5 periods: the grid interval moves it.
-        ("stop", law, 0.5, -0.5 / 0.75e-3, Law::Stop),
-        // Just inside the grid limit, where CEA brakes too little: a stop at the bound.
-        (
-            "stop at the bound",
-            bounded,
-            bounded.stop_distance(2.02) * (1.0 + 1e-9),
-            -2.02,
-            Law::Stop,
-        ),
-        ("saturated", bounded, 0.01, -2.0, Law::Saturated),
-    ];
-    for (name, l, e, de, expected) in cases {
-        assert_eq!(l.update(e, de).law, expected, "{name}");
-        g.bench_function(format!("oaca, {name}"), |b| {
-            b.iter(|| l.update(black_box(e), black_box(de)))
-        });
-    }
-    let mut axis = StatefulOaca::new(law);
-    g.bench_function("oaca axis (with memory)", |b| {
-        b.iter(|| axis.update(black_box(0.5), black_box(-1.0)))
-    });
-    g.finish();
-
+    let law = Oaca::new(40.0, 1e-3).unwrap();
     let arm = TwoLinkArm::default();
     let (q, dq) = ([0.3, 1.1], [0.5, -0.4]);
-    let (pos, vel, acc) = ([0.5, 0.9], [0.1, 0.2], [0.0, 0.0]);
-    let joint_input = Input {
-        q: &q,
-        dq: &dq,
-        ref_pos: &pos,
-        ref_vel: &vel,
-        ref_acc: &acc,
-    };
-
-    let mut g = c.benchmark_group("two-link controller update");
-    for (name, space, law) in [
-        ("oaca joint", Space::Joint, ErrorLaw::oaca([law; 2])),
-        ("pd joint", Space::Joint, ErrorLaw::Pd { alpha }),
-        ("oaca task", Space::Task, ErrorLaw::oaca([law; 2])),
-    ] {
-        let mut ctl = ComputedTorque::new(name, arm.clone(), space, law, h).unwrap();
-        let mut out = Output::for_controller(&ctl);
-        let input = match space {
-            Space::Task => Input {
-                ref_pos: &[1.2, 0.8],
-                ..joint_input
-            },
-            Space::Joint => joint_input,
-        };
-        g.bench_function(name, |b| {
-            b.iter(|| ctl.update(black_box(&input), &mut out).unwrap())
-        });
-    }
-    g.finish();
 
     let mut plant = Plant::new(arm, 2.5e-4).unwrap();
     let start = State {
