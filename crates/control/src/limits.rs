@@ -111,8 +111,8 @@ impl JointRange {
         let h = self.period;
         // The speed limit at the next sample (the speed is linear inside the period).
         let (slowest, fastest) = ((-self.velocity - dq) / h, (self.velocity - dq) / h);
-        let upper = self.hedged(|held| self.toward_upper(q, dq, reach, held));
-        let lower = self.hedged(|held| self.toward_lower(q, dq, reach, held));
+        let upper = self.margin_first(|held| self.toward_upper(q, dq, reach, held));
+        let lower = self.margin_first(|held| self.toward_lower(q, dq, reach, held));
         // Past the point of no return on a side: brake as hard as the reach allows
         // without turning back, which crosses by the least amount.
         let stop = -dq / h;
@@ -139,7 +139,7 @@ impl JointRange {
     }
 
     /// The bound planned with the margin, or without it where the margin leaves no room.
-    fn hedged(&self, side: impl Fn(f64) -> Option<f64>) -> Option<f64> {
+    fn margin_first(&self, side: impl Fn(f64) -> Option<f64>) -> Option<f64> {
         side(self.margin).or_else(|| (self.margin > 0.0).then(|| side(0.0))?)
     }
 

@@ -58,7 +58,7 @@ pub fn clear(dir: &Path) -> Result<(), SweepError> {
 /// Removes what a killed process left in a directory we hold: temporary files, and, in a
 /// sweep's directory, chunks no journal counts (the journal is removed before them once the
 /// results are written). Best effort: what cannot be removed is left.
-pub fn tidy(dir: &Path, ours: bool) {
+pub fn clean_up(dir: &Path, ours: bool) {
     remove_orphan_temps(dir);
     for sub in [dir.join(CHUNKS), dir.join(RUNS)] {
         if is_real_dir(&sub) {

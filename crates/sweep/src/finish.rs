@@ -2,7 +2,7 @@
 //! one process's chunks or from the shards of many.
 
 use crate::columns::parquet;
-use crate::dir::{refuse_foreign, tidy, JOURNAL, LOCK, MANIFEST, RESULTS_CSV, RESULTS_PARQUET};
+use crate::dir::{clean_up, refuse_foreign, JOURNAL, LOCK, MANIFEST, RESULTS_CSV, RESULTS_PARQUET};
 use crate::manifest::Manifest;
 use crate::results::{parse_results, read_results, stopped};
 use crate::shard::Share;
@@ -172,7 +172,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Outcome, SweepError> {
         Some(_) => {}
         None => refuse_foreign(out)?,
     }
-    tidy(out, true);
+    clean_up(out, true);
     manifest.write(&out.join(MANIFEST))?;
     header.append(&mut rows);
     let csv = csv_rows(&header);

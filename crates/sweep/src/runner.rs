@@ -1,7 +1,7 @@
 //! Running a sweep (or a shard of it) into a directory on a pool of workers, resumably:
 //! chunk by chunk, each recorded in the journal once its file is in place.
 
-use crate::dir::{chunk_path, clear, is_chunk, refuse_foreign, tidy, CHUNKS, JOURNAL};
+use crate::dir::{chunk_path, clean_up, clear, is_chunk, refuse_foreign, CHUNKS, JOURNAL};
 use crate::dir::{LOCK, MANIFEST, RESULTS_CSV, RUNS};
 use crate::finish::finish;
 use crate::journal::ChunkJournal;
@@ -114,7 +114,7 @@ fn run_in_pool(
     } else {
         Manifest::read(&dir.join(MANIFEST))?
     };
-    tidy(dir, found.is_some());
+    clean_up(dir, found.is_some());
     let journal_path = dir.join(JOURNAL);
     match found {
         Some(found) => {

@@ -48,7 +48,7 @@ pub const ALPHA_PERIODS: [f64; 3] = [0.04, 0.2, 1.0];
 
 /// The bound `A`, as a multiple of the CEA demand at the region's boundary `α² e0 / 8`:
 /// the fastest start (`k = 4`) asks for 16 of them, so every start is in `S`, and with a
-/// margin above 0.2 its hedged plan needs more than the bound.
+/// margin above 0.2 its planned stop needs more than the bound.
 const BOUND_SHARE: f64 = 20.0;
 
 /// The worst crossing from `starts` starts, each run until it has come to rest: over all
@@ -68,14 +68,14 @@ pub fn worst_crossing(
         .and_then(|l| l.with_accel_bound(bound))
         .and_then(|l| l.with_margin(margin))
         .expect("valid parameters");
-    let hedged = Oaca::new(alpha, h)
+    let reduced = Oaca::new(alpha, h)
         .and_then(|l| l.with_accel_bound((1.0 - margin) * bound))
         .expect("valid parameters");
     let (mut worst, mut worst_planned) = (0.0_f64, 0.0_f64);
     for _ in 0..starts {
         let k = 1.0 + 3.0 * u.unit();
         let de0 = -k * alpha * e0 / 2.0;
-        let planned = hedged.covers(e0, de0);
+        let planned = reduced.covers(e0, de0);
         // Long enough for the slowest approach to settle: 40 time constants.
         let periods = (40.0 / alpha_period) as usize + 200;
         let run_worst = crossing(law, shortfall, (e0, de0), periods);
@@ -124,10 +124,10 @@ pub fn worst_share_any(
         let bound = alpha * alpha / 8.0 * 10f64.powf(-3.0 + 6.0 * u.unit());
         let rate =
             10f64.powf(-3.0 + 6.0 * u.unit()) * alpha * if u.unit() < 0.5 { -1.0 } else { 1.0 };
-        let hedged = Oaca::new(alpha, h)
+        let reduced = Oaca::new(alpha, h)
             .and_then(|l| l.with_accel_bound((1.0 - margin) * bound))
             .expect("valid parameters");
-        if !hedged.covers(1.0, rate) {
+        if !reduced.covers(1.0, rate) {
             continue;
         }
         let law = Oaca::new(alpha, h)
