@@ -20,8 +20,7 @@
 //!
 //! Argument lengths are checked with `debug_assert!` only; [`checked`] has the same
 //! functions returning a [`SizeError`]. [`UrdfRobot`] puts a model behind the project's
-//! [`oaca_robot::Robot`] trait. [`timing`] is the harness behind `oaca bench dynamics`, not
-//! part of the dynamics API.
+//! [`oaca_robot::Robot`] trait.
 //!
 //! Internally each body frame has its `z` axis along its joint axis; see [`model`].
 //!
@@ -64,7 +63,6 @@ pub mod model;
 mod rnea;
 mod robot;
 pub mod spatial;
-pub mod timing;
 mod urdf;
 
 pub use aba::aba;

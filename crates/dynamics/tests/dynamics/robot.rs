@@ -2,7 +2,6 @@
 
 use crate::common::{load, urdf_path};
 use nalgebra::{DMatrix, Vector3};
-use oaca_dynamics::timing::bench;
 use oaca_dynamics::*;
 use oaca_robot::Robot;
 
@@ -78,19 +77,6 @@ fn adapter_matches_the_free_functions() {
 }
 
 #[test]
-fn bench_reports_times_per_call() {
-    let model = load("two_link.urdf");
-    let r = bench(&model, 200, 3, 8);
-    for t in [r.rnea_us, r.crba_us, r.aba_us] {
-        assert!(t.is_finite() && t > 0.0, "{r}");
-    }
-    assert!(r.to_string().starts_with("rnea "));
-    // Degenerate arguments are clamped, not a panic.
-    let r = bench(&model, 0, 0, 0);
-    assert!(r.aba_us.is_finite());
-}
-
-#[test]
 fn a_robot_without_moving_joints_works() {
     let xml = r#"<robot name="statue"><link name="base"/><link name="head">
         <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
@@ -110,5 +96,4 @@ fn a_robot_without_moving_joints_works() {
     let mut x = [0.0; 3];
     robot.tool_position(&[], &mut x);
     assert_eq!(x, [0.0, 0.0, 1.0]);
-    assert!(bench(robot.model(), 10, 1, 1).rnea_us >= 0.0);
 }

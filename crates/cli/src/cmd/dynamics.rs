@@ -1,37 +1,40 @@
-//! One dynamics query (`oaca dynamics`): every quantity of the robot at one state, as
-//! the JSON object other tools read.
+//! `oaca dynamics`: every quantity of a robot at one state, as the JSON object other tools
+//! read; one state from the flags, or one per line of a file.
 
+use crate::args::{DynamicsArgs, Numbers};
+use anyhow::Context;
 use nalgebra::DMatrix;
 use oaca_robot::Robot;
 use serde::{Deserialize, Serialize};
+use std::io::{BufRead, Write};
 
 /// A state to evaluate; `tau` is optional and adds forward dynamics.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Query {
-    pub q: Vec<f64>,
-    pub v: Vec<f64>,
-    pub a: Vec<f64>,
+struct Query {
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
     #[serde(default)]
-    pub tau: Option<Vec<f64>>,
+    tau: Option<Vec<f64>>,
 }
 
 #[derive(Clone, Debug, Serialize)]
-pub struct Answer {
-    pub joints: Vec<String>,
+struct Answer {
+    joints: Vec<String>,
     /// Inverse dynamics at (q, v, a).
-    pub tau: Vec<f64>,
-    pub mass_matrix: Vec<Vec<f64>>,
-    pub gravity_torque: Vec<f64>,
+    tau: Vec<f64>,
+    mass_matrix: Vec<Vec<f64>>,
+    gravity_torque: Vec<f64>,
     /// Coriolis/centrifugal plus gravity torque.
-    pub bias: Vec<f64>,
+    bias: Vec<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub qdd: Option<Vec<f64>>,
+    qdd: Option<Vec<f64>>,
 }
 
-/// A query or a flag that cannot be evaluated, by name.
+/// A query that cannot be evaluated, by the vector's name.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum QueryError {
+enum QueryError {
     #[error("{name} needs {expected} values (joints {joints}), got {got}")]
     Length {
         name: &'static str,
@@ -41,12 +44,40 @@ pub enum QueryError {
     },
     #[error("{name}[{index}] is not finite")]
     NonFinite { name: &'static str, index: usize },
-    #[error("{flag}: {text:?} is not a number")]
-    NotANumber { flag: String, text: String },
+}
+
+pub fn run(args: &DynamicsArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let mut robot = args.robot.load(args.gravity)?.model();
+    let mut emit = |query: &Query| -> anyhow::Result<()> {
+        let a = answer(robot.as_mut(), query)?;
+        let json = serde_json::to_string(&a).expect("an answer serialises");
+        Ok(writeln!(out, "{json}")?)
+    };
+    let Some(path) = &args.batch else {
+        let list = |v: &Option<Numbers>| v.clone().map(|Numbers(x)| x).unwrap_or_default();
+        return emit(&Query {
+            q: list(&args.q),
+            v: list(&args.v),
+            a: list(&args.a),
+            tau: args.tau.clone().map(|Numbers(t)| t),
+        });
+    };
+    let file =
+        std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
+        let at = || format!("{} line {}", path.display(), i + 1);
+        let line = line.with_context(at)?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let query: Query = serde_json::from_str(&line).with_context(at)?;
+        emit(&query).with_context(at)?;
+    }
+    Ok(())
 }
 
 /// Evaluates `query` on `robot`, after checking lengths and finiteness by name.
-pub fn answer(robot: &mut dyn Robot, query: &Query) -> Result<Answer, QueryError> {
+fn answer(robot: &mut dyn Robot, query: &Query) -> Result<Answer, QueryError> {
     let n = robot.dof();
     let mut vectors = vec![("q", &query.q), ("v", &query.v), ("a", &query.a)];
     if let Some(tau) = &query.tau {
@@ -88,18 +119,6 @@ pub fn answer(robot: &mut dyn Robot, query: &Query) -> Result<Answer, QueryError
         bias,
         qdd,
     })
-}
-
-/// Parses a comma-separated list of numbers, naming the flag in errors.
-pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>, QueryError> {
-    text.split(',')
-        .map(|s| {
-            s.trim().parse::<f64>().map_err(|_| QueryError::NotANumber {
-                flag: flag.to_string(),
-                text: s.trim().to_string(),
-            })
-        })
-        .collect()
 }
 
 #[cfg(test)]
@@ -153,9 +172,5 @@ mod tests {
                 index: 1
             }
         );
-        assert!(parse_list("--q", "1,x")
-            .unwrap_err()
-            .to_string()
-            .contains("--q"));
     }
 }
