@@ -20,7 +20,7 @@
 //!
 //! Argument lengths are checked with `debug_assert!` only; [`checked`] has the same
 //! functions returning a [`SizeError`]. [`UrdfRobot`] puts a model behind the project's
-//! [`oaca_robot::Robot`] trait.
+//! [`oaca_robot::Robot`] trait. [`robots`] carries the UR5 and Panda URDFs as text.
 //!
 //! Internally each body frame has its `z` axis along its joint axis; see [`model`].
 //!
@@ -62,6 +62,7 @@ mod kinematics;
 pub mod model;
 mod rnea;
 mod robot;
+pub mod robots;
 pub mod spatial;
 mod urdf;
 
