@@ -359,7 +359,10 @@ mod tests {
     #[test]
     fn lists_and_gravity_parse_or_say_why() {
         assert_eq!("0.3, -1.2".parse(), Ok(Numbers(vec![0.3, -1.2])));
-        assert_eq!("1,x".parse::<Numbers>(), Err("\"x\" is not a number".into()));
+        assert_eq!(
+            "1,x".parse::<Numbers>(),
+            Err("\"x\" is not a number".into())
+        );
         assert!("".parse::<Numbers>().is_err());
         assert_eq!("0,0,-9.81".parse(), Ok(Gravity([0.0, 0.0, -9.81])));
         for bad in ["1,0", "1,nan,0", "0,0,0,0"] {

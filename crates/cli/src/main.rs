@@ -14,12 +14,15 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let mut out = Stdout(std::io::stdout().lock());
-    let result = run(cli.command, &mut out).and_then(|()| Ok(out.flush()?));
+    let result = run(cli.command, &mut out);
+    // Flushed whatever the verdict, so the lines before an error are all out.
+    let result = result.and(out.flush().map_err(anyhow::Error::from));
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        // A reader that stops early (`| head`) ends the output, quietly: what a command
-        // prints after its work is in its files already.
-        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        // The one rule for a reader that stops early (`| head`): the output ends, quietly,
+        // as a success. What a command prints is in its files already, and a verdict
+        // (`oaca verify`, a run that stopped) is decided before its lines are printed.
+        Err(e) if is_closed_stdout(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {}", message(&e));
             ExitCode::FAILURE
@@ -40,30 +43,38 @@ fn run(command: Command, out: &mut dyn Write) -> anyhow::Result<()> {
     }
 }
 
-/// Standard output, whose errors say where they happened.
+/// Standard output, whose errors say they are stdout's.
 struct Stdout(std::io::StdoutLock<'static>);
 
 impl Write for Stdout {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.0.write(buf).map_err(stdout_error)
+        self.0.write(buf).map_err(StdoutError::wrap)
     }
 
     fn flush(&mut self) -> std::io::Result<()> {
-        self.0.flush().map_err(stdout_error)
+        self.0.flush().map_err(StdoutError::wrap)
     }
 }
 
-/// `e`, of the same kind, saying it is stdout's.
-fn stdout_error(e: std::io::Error) -> std::io::Error {
-    std::io::Error::new(e.kind(), format!("writing stdout: {e}"))
+/// A failed write to standard output, told apart from a library's own I/O errors.
+#[derive(Debug, thiserror::Error)]
+#[error("writing stdout: {0}")]
+struct StdoutError(std::io::Error);
+
+impl StdoutError {
+    /// `e`, of the same kind, marked as stdout's.
+    fn wrap(e: std::io::Error) -> std::io::Error {
+        std::io::Error::new(e.kind(), StdoutError(e))
+    }
 }
 
-/// Whether `e` is a write to a closed pipe.
-fn is_broken_pipe(e: &anyhow::Error) -> bool {
+/// Whether `e` is a write to a stdout whose reader has gone.
+fn is_closed_stdout(e: &anyhow::Error) -> bool {
     e.chain().any(|cause| {
-        cause
-            .downcast_ref::<std::io::Error>()
-            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+        cause.downcast_ref::<std::io::Error>().is_some_and(|io| {
+            io.kind() == std::io::ErrorKind::BrokenPipe
+                && io.get_ref().is_some_and(|inner| inner.is::<StdoutError>())
+        })
     })
 }
 
@@ -79,4 +90,31 @@ fn message(e: &anyhow::Error) -> String {
         }
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::{Error, ErrorKind};
+
+    #[test]
+    fn only_stdout_s_closed_pipe_is_quiet() {
+        let stdout = anyhow::Error::from(StdoutError::wrap(ErrorKind::BrokenPipe.into()));
+        assert!(is_closed_stdout(&stdout.context("printing")));
+        // A library's pipe, or stdout's full disk, is an error.
+        assert!(!is_closed_stdout(
+            &Error::from(ErrorKind::BrokenPipe).into()
+        ));
+        let full = anyhow::Error::from(StdoutError::wrap(Error::other("disk full")));
+        assert!(!is_closed_stdout(&full));
+        assert_eq!(message(&full), "writing stdout: disk full");
+    }
+
+    #[test]
+    fn a_cause_the_message_quotes_is_not_said_twice() {
+        let e = anyhow::Error::from(Error::other("no such file")).context("cannot read x");
+        assert_eq!(message(&e), "cannot read x: no such file");
+        let quoted = anyhow::Error::from(Error::other("disk full")).context("writing x: disk full");
+        assert_eq!(message(&quoted), "writing x: disk full");
+    }
 }

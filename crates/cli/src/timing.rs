@@ -103,7 +103,10 @@ mod tests {
         assert_eq!(rounds(0, false, Pick::Median, &mut round), Ok([3.0, -3.0]));
         assert_eq!(seen[..3], [Round::WarmUp, Round::Timed(1), Round::Timed(2)]);
         assert_eq!(seen.len(), 1 + 4 + 3 + 3 + 1);
-        assert_eq!(rounds(2, false, Pick::Median, |_| Err::<[f64; 1], _>(7)), Err(7));
+        assert_eq!(
+            rounds(2, false, Pick::Median, |_| Err::<[f64; 1], _>(7)),
+            Err(7)
+        );
     }
 
     #[test]

@@ -51,7 +51,11 @@ pub fn run(args: &BenchControlArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         args.calls,
         args.rounds
     )?;
-    writeln!(out, "controller update          {:>8.3} us", r.controller_us)?;
+    writeln!(
+        out,
+        "controller update          {:>8.3} us",
+        r.controller_us
+    )?;
     writeln!(
         out,
         "plant, {} RK4 substep{}      {:>8.3} us (the default)",

@@ -21,7 +21,8 @@ pub fn run(urdf: &Path, calls: usize, rounds: usize, out: &mut dyn Write) -> any
     if calls == 0 || rounds == 0 {
         bail!("--calls and --rounds must be positive");
     }
-    let model = Model::from_urdf_file(urdf).with_context(|| format!("--urdf {}", urdf.display()))?;
+    let model =
+        Model::from_urdf_file(urdf).with_context(|| format!("--urdf {}", urdf.display()))?;
     writeln!(
         out,
         "{}: nv = {}, {calls} calls per round over {STATES} random states, median of {rounds} rounds",
@@ -110,16 +111,9 @@ fn random_states(model: &Model, states: usize, seed: u64) -> [Vec<f64>; 4] {
 mod tests {
     use super::*;
 
-    fn urdf(name: &str) -> String {
-        format!(
-            "{}/../dynamics/tests/urdf/{name}",
-            env!("CARGO_MANIFEST_DIR")
-        )
-    }
-
     #[test]
     fn states_are_within_the_joint_limits() {
-        let ur5 = Model::from_urdf_file(urdf("ur5_robot.urdf")).unwrap();
+        let ur5 = Model::from_urdf_str(oaca_dynamics::robots::UR5_URDF).unwrap();
         let [q, ..] = random_states(&ur5, 16, 3);
         assert_eq!(q.len(), 16 * 6);
         for (k, x) in q.iter().enumerate() {
@@ -133,8 +127,8 @@ mod tests {
 
     #[test]
     fn every_algorithm_takes_time_per_call() {
-        let model = Model::from_urdf_file(urdf("two_link.urdf")).unwrap();
-        for t in time(&model, 200, 3) {
+        let ur5 = Model::from_urdf_str(oaca_dynamics::robots::UR5_URDF).unwrap();
+        for t in time(&ur5, 200, 3) {
             assert!(t.is_finite() && t > 0.0, "{t}");
         }
         // A robot without moving joints times too.
