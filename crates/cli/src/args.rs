@@ -1,9 +1,9 @@
 //! The command line: every command's flags, and the flag groups they share.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use oaca_lab::config::{ConfigError, RobotConfig, RobotModel};
-use oaca_lab::error::{ConfigErrorKind, Key};
-use oaca_lab::robot::Arm;
+use oaca_lab::config::{RobotConfig, RobotModel};
+use oaca_lab::error::{ConfigError, ConfigErrorKind, Key};
+use oaca_lab::robot::LoadedRobot;
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -91,8 +91,8 @@ impl RobotArgs {
     }
 
     /// The robot, loaded as a config's `[robot]` is; an error names the flag.
-    pub fn load(&self, gravity: Option<Gravity>) -> anyhow::Result<Arm> {
-        Arm::load(&self.config(gravity)).map_err(robot_flag_error)
+    pub fn load(&self, gravity: Option<Gravity>) -> anyhow::Result<LoadedRobot> {
+        LoadedRobot::load(&self.config(gravity)).map_err(robot_flag_error)
     }
 
     /// The robot as the output names it: the URDF's path, else the built-in's name.

@@ -28,7 +28,7 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         )
     });
     // The verdict first: a closed stdout does not hide it.
-    if let Some(stop) = result.stop {
+    if let Some(stop) = result.halt {
         bail!(
             "{stop} (the samples up to then are in {})",
             dir.join("run.csv").display()

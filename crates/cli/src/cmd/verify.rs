@@ -4,7 +4,7 @@
 use crate::args::{VerifyArmArgs, VerifyCommand};
 use crate::progress;
 use anyhow::{anyhow, bail};
-use oaca_lab::robot::Arm;
+use oaca_lab::robot::LoadedRobot;
 use oaca_verify::arm::{campaign, ArmRobot, Bounds, Start};
 use oaca_verify::campaign::Campaign;
 use std::io::Write;
@@ -61,8 +61,8 @@ fn arm(args: &VerifyArmArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         bail!("--runs must be positive");
     }
     let robot = match args.robot.load(None)? {
-        Arm::TwoLink(_) => ArmRobot::TwoLink,
-        Arm::Urdf(r) => ArmRobot::Urdf(Box::new(r.model().clone())),
+        LoadedRobot::TwoLink(_) => ArmRobot::TwoLink,
+        LoadedRobot::Urdf(r) => ArmRobot::Urdf(Box::new(r.model().clone())),
     };
     let bar = progress::bar(args.runs, "{bar:40} {pos}/{len} runs, {eta} left");
     let report = campaign(&robot, args.runs, args.seed, &|n| bar.inc(n));

@@ -5,12 +5,13 @@
 use crate::args::{robot_flag_error, BenchControlArgs};
 use crate::timing::{per_call, rounds, Pick};
 use anyhow::{bail, Context};
-use oaca_controller::{Input, Output, Space};
+use oaca_controller::{Input, Kind, Output, Space};
 use oaca_lab::config::{
-    ControllerConfig, ControllerKind, Experiment, InitialConfig, LimitSource, LimitsConfig,
-    PlantConfig, RobotConfig, TrajectoryConfig,
+    ControllerConfig, Experiment, InitialConfig, LimitSource, LimitsConfig, PlantConfig,
+    RobotConfig, TrajectoryConfig,
 };
-use oaca_lab::robot::Arm;
+use oaca_lab::error::ConfigError;
+use oaca_lab::robot::LoadedRobot;
 use oaca_lab::setup::Setup;
 use oaca_sim::trajectory::Interpolation;
 use oaca_sim::DEFAULT_SUBSTEPS;
@@ -102,9 +103,9 @@ struct Times {
 /// controller and the plant if `limits` (none otherwise), and the default substeps.
 fn experiment(
     robot: &RobotConfig,
-    arm: &Arm,
+    arm: &LoadedRobot,
     limits: bool,
-) -> Result<Experiment, oaca_lab::config::ConfigError> {
+) -> Result<Experiment, ConfigError> {
     let n = arm.model().dof();
     let ranges = arm.limits(&LimitsConfig::default())?;
     let (mut q0, mut target, mut dq0) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -139,7 +140,7 @@ fn experiment(
             },
         },
         controller: ControllerConfig {
-            kind: ControllerKind::Oaca,
+            kind: Kind::Oaca,
             space: Space::Joint,
             alpha: ALPHA,
             accel_bound: None,
@@ -224,7 +225,7 @@ fn time(exp: &Experiment, calls: usize, runs: usize, count: usize) -> anyhow::Re
                 let t = Instant::now();
                 let result = black_box(setup.run()?);
                 seconds += t.elapsed().as_secs_f64();
-                if let Some(stop) = result.stop {
+                if let Some(stop) = result.halt {
                     bail!("experiment: {stop}");
                 }
             }
