@@ -12,45 +12,9 @@ set -euo pipefail
 
 MUJOCO_VERSION="4.0.1"
 
-REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-VENV="${OACA_MUJOCO_VENV:-.venv-mujoco}"
-case "$VENV" in
-  /*) ;;
-  *) VENV="$REPO_ROOT/$VENV" ;;
-esac
+source "$(dirname "${BASH_SOURCE[0]}")/../scripts/venv_lib.sh"
+venv_open mujoco_env "${OACA_MUJOCO_VENV:-.venv-mujoco}"
 
-log() { echo "mujoco_env: $*" >&2; }
-
-mkdir -p "$VENV"
-LOCK="$VENV/.oaca-lock"
-exec 9>"$LOCK"
-if command -v flock >/dev/null 2>&1; then
-  flock -w 1800 9 || { log "timed out waiting for lock $LOCK"; exit 1; }
-fi
-
-STAMP="$VENV/.oaca-mujoco-stamp"
 WANT="mujoco==$MUJOCO_VERSION mujoco-core==$MUJOCO_VERSION"
 CHECK="import mujoco, sys; sys.exit(0 if mujoco.__version__ == '$MUJOCO_VERSION' else 1)"
-
-if [[ -f "$STAMP" && "$(cat "$STAMP")" == "$WANT" && -x "$VENV/bin/python" ]] \
-   && "$VENV/bin/python" -c "$CHECK" >/dev/null 2>&1; then
-  echo "$VENV"
-  exit 0
-fi
-
-PYTHON="${PYTHON:-python3}"
-if [[ ! -x "$VENV/bin/python" ]]; then
-  log "creating venv at $VENV"
-  if ! "$PYTHON" -m venv "$VENV" >&2; then
-    log "'$PYTHON -m venv' failed; on Debian: apt-get install -y python3-venv"
-    exit 1
-  fi
-fi
-
-export PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_NO_INPUT=1
-log "installing $WANT"
-"$VENV/bin/python" -m pip install -q --upgrade pip </dev/null >&2
-"$VENV/bin/python" -m pip install -q $WANT </dev/null >&2
-"$VENV/bin/python" -c "$CHECK" >&2 || { log "mujoco $MUJOCO_VERSION not importable after install"; exit 1; }
-echo "$WANT" >"$STAMP"
-echo "$VENV"
+venv_pinned .oaca-mujoco-stamp "$WANT" "$CHECK" "mujoco $MUJOCO_VERSION"

@@ -11,28 +11,14 @@
 # pinned versions. The package itself is reinstalled on every call, so it is the tree's.
 set -euo pipefail
 
-REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-VENV="${OACA_PY_VENV:-.venv-py}"
-case "$VENV" in
-  /*) ;;
-  *) VENV="$REPO_ROOT/$VENV" ;;
-esac
+source "$(dirname "${BASH_SOURCE[0]}")/venv_lib.sh"
+venv_open python_env "${OACA_PY_VENV:-.venv-py}"
 
 WANT="pytest==9.2.0 numpy==2.4.6 pyarrow==26.0.1 pin==4.1.0 mujoco==4.0.1 mujoco-core==4.0.1 matplotlib==3.11.2 ray==2.61.0 mypy==2.5.0"
 
-log() { echo "python_env: $*" >&2; }
-
-mkdir -p "$VENV"
-exec 9>"$VENV/.oaca-lock"
-if command -v flock >/dev/null 2>&1; then
-  flock -w 1800 9 || { log "timed out waiting for lock $VENV/.oaca-lock"; exit 1; }
-fi
-
-PYTHON="${PYTHON:-python3}"
 export PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_NO_INPUT=1
 if [[ ! -x "$VENV/bin/python" ]]; then
-  log "creating venv at $VENV"
-  "$PYTHON" -m venv "$VENV" >&2 || { log "'$PYTHON -m venv' failed; on Debian: apt-get install -y python3-venv"; exit 1; }
+  venv_new
   "$VENV/bin/python" -m pip install -q --upgrade pip </dev/null >&2
   # What the README promises: the package and its dependencies into a fresh venv.
   log "pip install ./python"
