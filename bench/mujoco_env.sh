@@ -10,11 +10,10 @@
 # (flock) and with no stdin.
 set -euo pipefail
 
-MUJOCO_VERSION="4.0.1"
-
 source "$(dirname "${BASH_SOURCE[0]}")/../scripts/venv_lib.sh"
 venv_open mujoco_env "${OACA_MUJOCO_VENV:-.venv-mujoco}"
 
+MUJOCO_VERSION="4.0.1"
 WANT="mujoco==$MUJOCO_VERSION mujoco-core==$MUJOCO_VERSION"
 CHECK="import mujoco, sys; sys.exit(0 if mujoco.__version__ == '$MUJOCO_VERSION' else 1)"
 venv_pinned .oaca-mujoco-stamp "$WANT" "$CHECK" "mujoco $MUJOCO_VERSION"
