@@ -189,12 +189,11 @@ pub fn same_rows(batches: &[(&str, &Batch)]) -> PyResult<Option<usize>> {
     Ok(b0.rows)
 }
 
+/// A float64 array for Python, or the error that stopped it.
+pub type ArrayResult<'py> = PyResult<Bound<'py, PyAny>>;
+
 /// A float64 array of `shape` holding `values` in C order.
-pub fn array<'py>(
-    py: Python<'py>,
-    values: Vec<f64>,
-    shape: &[usize],
-) -> PyResult<Bound<'py, PyAny>> {
+pub fn array<'py>(py: Python<'py>, values: Vec<f64>, shape: &[usize]) -> ArrayResult<'py> {
     let a = PyArray1::from_vec(py, values);
     match shape {
         [_] => Ok(a.into_any()),

@@ -1,8 +1,10 @@
 //! `oaca.Robot`: a robot's rigid-body dynamics and kinematics, one state or a batch.
 
-use crate::arrays::{array, batch, filled, result_shape, same_rows, value_error, Batch, Floats};
+use crate::arrays::{
+    array, batch, filled, result_shape, same_rows, value_error, ArrayResult, Batch, Floats,
+};
 use crate::config::limits_config;
-use nalgebra::{DMatrix, Vector3};
+use nalgebra::{DMatrix, DVector, Vector3};
 use oaca_dynamics::{aba, crba, frame_jacobian, gravity_torque, link_pose, rnea, Data, Model, Se3};
 use oaca_lab::config::RobotConfig;
 use oaca_lab::robot::LoadedRobot;
@@ -41,6 +43,11 @@ fn workspace(arm: &LoadedRobot, model: Option<&Model>) -> Workspace {
     }
 }
 
+/// A URDF robot's `rnea` or `aba`: `(q, v, x)` to an `nv` vector.
+type UrdfVector = for<'d> fn(&Model, &'d mut Data, &[f64], &[f64], &[f64]) -> &'d DVector<f64>;
+/// The two-link arm's `inverse_dynamics` or `forward_dynamics`: `(q, v, x)` into the last.
+type TwoLinkVector = fn(&mut TwoLinkArm, &[f64], &[f64], &[f64], &mut [f64]);
+
 /// Batches of at least this many states are spread over every core.
 const PARALLEL_AT: usize = 256;
 
@@ -64,9 +71,17 @@ pub struct PyRobot {
     pub arm: LoadedRobot,
     /// A URDF robot's model, shared by the threads of a batch.
     model: Option<Model>,
+    /// The moving joints, in the order of every vector.
+    #[pyo3(get)]
     joint_names: Vec<String>,
+    /// The frames `fk` and `jacobian` can name.
+    #[pyo3(get)]
     links: Vec<String>,
+    /// The number of joint positions.
+    #[pyo3(get)]
     nq: usize,
+    /// The number of joint velocities, the length of every vector.
+    #[pyo3(get)]
     nv: usize,
     /// The workspace of one-state calls, made once.
     workspace: Mutex<Workspace>,
@@ -132,7 +147,7 @@ impl PyRobot {
         inputs: &[(&str, &Floats)],
         item: &[usize],
         f: impl Fn(Dynamics, &[&[f64]], &mut [f64]) + Send + Sync,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    ) -> ArrayResult<'py> {
         let batches = inputs
             .iter()
             .map(|&(name, a)| batch(name, a, self.nv))
@@ -191,6 +206,23 @@ impl PyRobot {
             }),
         }
         array(py, out, &result_shape(rows, item))
+    }
+
+    /// `rnea` and `aba`: `urdf`, or the two-link arm's `two_link`, on each state of the
+    /// three batches `(q, v, x)`, each state's result an `nv` vector.
+    fn each_vector<'py>(
+        &self,
+        py: Python<'py>,
+        inputs: &[(&str, &Floats); 3],
+        urdf: UrdfVector,
+        two_link: TwoLinkVector,
+    ) -> ArrayResult<'py> {
+        self.each(py, inputs, &[self.nv], |d, x, out| match d {
+            Dynamics::Urdf { model, data } => {
+                out.copy_from_slice(urdf(model, data, x[0], x[1], x[2]).as_slice())
+            }
+            Dynamics::TwoLink(arm) => two_link(arm, x[0], x[1], x[2], out),
+        })
     }
 }
 
@@ -266,53 +298,14 @@ impl PyRobot {
         Ok(Self::new(LoadedRobot::TwoLink(params)))
     }
 
-    /// The number of joint positions.
-    #[getter]
-    fn nq(&self) -> usize {
-        self.nq
-    }
-
-    /// The number of joint velocities, the length of every vector.
-    #[getter]
-    fn nv(&self) -> usize {
-        self.nv
-    }
-
-    /// The moving joints, in the order of every vector.
-    #[getter]
-    fn joint_names(&self) -> Vec<String> {
-        self.joint_names.clone()
-    }
-
-    /// The frames `fk` and `jacobian` can name.
-    #[getter]
-    fn links(&self) -> Vec<String> {
-        self.links.clone()
-    }
-
     /// Inverse dynamics: `tau = M(q) a + C(q, v) v + g(q)`.
-    fn rnea<'py>(
-        &self,
-        py: Python<'py>,
-        q: Floats,
-        v: Floats,
-        a: Floats,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.each(
-            py,
-            &[("q", &q), ("v", &v), ("a", &a)],
-            &[self.nv],
-            |d, x, out| match d {
-                Dynamics::Urdf { model, data } => {
-                    out.copy_from_slice(rnea(model, data, x[0], x[1], x[2]).as_slice())
-                }
-                Dynamics::TwoLink(arm) => arm.inverse_dynamics(x[0], x[1], x[2], out),
-            },
-        )
+    fn rnea<'py>(&self, py: Python<'py>, q: Floats, v: Floats, a: Floats) -> ArrayResult<'py> {
+        let inputs = [("q", &q), ("v", &v), ("a", &a)];
+        self.each_vector(py, &inputs, rnea, TwoLinkArm::inverse_dynamics)
     }
 
     /// The joint-space mass matrix `M(q)`, `(nv, nv)`.
-    fn crba<'py>(&self, py: Python<'py>, q: Floats) -> PyResult<Bound<'py, PyAny>> {
+    fn crba<'py>(&self, py: Python<'py>, q: Floats) -> ArrayResult<'py> {
         let n = self.nv;
         self.each(py, &[("q", &q)], &[n, n], move |d, x, out| match d {
             Dynamics::Urdf { model, data } => rows_of(crba(model, data, x[0]), out),
@@ -325,28 +318,13 @@ impl PyRobot {
     }
 
     /// Forward dynamics: `qdd = M(q)^-1 (tau - C(q, v) v - g(q))`.
-    fn aba<'py>(
-        &self,
-        py: Python<'py>,
-        q: Floats,
-        v: Floats,
-        tau: Floats,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.each(
-            py,
-            &[("q", &q), ("v", &v), ("tau", &tau)],
-            &[self.nv],
-            |d, x, out| match d {
-                Dynamics::Urdf { model, data } => {
-                    out.copy_from_slice(aba(model, data, x[0], x[1], x[2]).as_slice())
-                }
-                Dynamics::TwoLink(arm) => arm.forward_dynamics(x[0], x[1], x[2], out),
-            },
-        )
+    fn aba<'py>(&self, py: Python<'py>, q: Floats, v: Floats, tau: Floats) -> ArrayResult<'py> {
+        let inputs = [("q", &q), ("v", &v), ("tau", &tau)];
+        self.each_vector(py, &inputs, aba, TwoLinkArm::forward_dynamics)
     }
 
     /// The gravity torque `g(q)`.
-    fn gravity<'py>(&self, py: Python<'py>, q: Floats) -> PyResult<Bound<'py, PyAny>> {
+    fn gravity<'py>(&self, py: Python<'py>, q: Floats) -> ArrayResult<'py> {
         self.each(py, &[("q", &q)], &[self.nv], |d, x, out| match d {
             Dynamics::Urdf { model, data } => {
                 out.copy_from_slice(gravity_torque(model, data, x[0]).as_slice())
@@ -358,12 +336,7 @@ impl PyRobot {
     /// The world placement of a frame as a 4×4 homogeneous matrix: the link `link`'s
     /// frame, or with `link=None` the tool point (the tool link's axes at the tool point).
     #[pyo3(signature = (q, link=None))]
-    fn fk<'py>(
-        &self,
-        py: Python<'py>,
-        q: Floats,
-        link: Option<&str>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn fk<'py>(&self, py: Python<'py>, q: Floats, link: Option<&str>) -> ArrayResult<'py> {
         let frame = self.frame(link)?;
         let tool = self.tool();
         self.each(py, &[("q", &q)], &[4, 4], move |d, x, out| {
@@ -384,12 +357,7 @@ impl PyRobot {
     /// The Jacobian `(6, nv)` of a frame's origin, rows `[v; w]` in world axes (Pinocchio's
     /// `LOCAL_WORLD_ALIGNED`): the link `link`, or with `link=None` the tool point.
     #[pyo3(signature = (q, link=None))]
-    fn jacobian<'py>(
-        &self,
-        py: Python<'py>,
-        q: Floats,
-        link: Option<&str>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn jacobian<'py>(&self, py: Python<'py>, q: Floats, link: Option<&str>) -> ArrayResult<'py> {
         let frame = self.frame(link)?;
         let tool = self.tool();
         let n = self.nv;
