@@ -53,10 +53,20 @@ struct Cycle {
 /// point; a redundant arm's null space then pulls towards `posture`.
 #[pyclass(frozen, name = "Controller", module = "oaca")]
 pub struct PyController {
+    /// `"oaca"`, `"pd"`, `"ij-pd"` or `"ij-pid"`.
+    #[pyo3(get)]
     kind: &'static str,
+    /// `"joint"` or `"task"`.
+    #[pyo3(get)]
     space: &'static str,
+    /// The number of joints: the length of `q`, `dq` and `tau`.
+    #[pyo3(get)]
     dof: usize,
+    /// The number of axes in the controller's space: the length of the reference's vectors.
+    #[pyo3(get)]
     axes: usize,
+    /// The control period (s) each torque is held over.
+    #[pyo3(get)]
     period: f64,
     cycle: Mutex<Cycle>,
 }
@@ -161,32 +171,6 @@ impl PyController {
         let tau = PyArray1::from_slice(py, &output.tau);
         let laws = PyTuple::new(py, output.laws.iter().map(|&l| law_name(py, l)))?;
         Ok((tau, laws))
-    }
-
-    /// `"oaca"`, `"pd"`, `"ij-pd"` or `"ij-pid"`.
-    #[getter]
-    fn kind(&self) -> &'static str {
-        self.kind
-    }
-    /// `"joint"` or `"task"`.
-    #[getter]
-    fn space(&self) -> &'static str {
-        self.space
-    }
-    /// The number of joints: the length of `q`, `dq` and `tau`.
-    #[getter]
-    fn dof(&self) -> usize {
-        self.dof
-    }
-    /// The number of axes in the controller's space: the length of the reference's vectors.
-    #[getter]
-    fn axes(&self) -> usize {
-        self.axes
-    }
-    /// The control period (s) each torque is held over.
-    #[getter]
-    fn period(&self) -> f64 {
-        self.period
     }
 
     fn __repr__(&self) -> String {
