@@ -105,7 +105,34 @@ fn update_many<'py>(
 /// and PD applies; `margin` (0 to 0.5) holds back a share of the braking bound for model
 /// error.
 #[pyclass(frozen, name = "Oaca", module = "oaca")]
-pub struct PyOaca(pub Oaca);
+pub struct PyOaca {
+    law: Oaca,
+    // The law's parameters, copied out for Python's attributes.
+    #[pyo3(get)]
+    alpha: f64,
+    #[pyo3(get)]
+    period: f64,
+    /// `inf` when there is no bound.
+    #[pyo3(get)]
+    accel_bound: f64,
+    #[pyo3(get)]
+    position_tolerance: f64,
+    #[pyo3(get)]
+    margin: f64,
+}
+
+impl From<Oaca> for PyOaca {
+    fn from(law: Oaca) -> Self {
+        Self {
+            alpha: law.alpha(),
+            period: law.period(),
+            accel_bound: law.accel_bound(),
+            position_tolerance: law.position_tolerance(),
+            margin: law.margin(),
+            law,
+        }
+    }
+}
 
 #[pymethods]
 impl PyOaca {
@@ -118,7 +145,7 @@ impl PyOaca {
         position_tolerance: f64,
         margin: f64,
     ) -> PyResult<Self> {
-        build(alpha, period, accel_bound, position_tolerance, margin).map(Self)
+        build(alpha, period, accel_bound, position_tolerance, margin).map(Self::from)
     }
 
     /// `(dde, law)` for the error `e` and its rate `de`; `law` is one of `oaca.LAWS`.
@@ -128,7 +155,7 @@ impl PyOaca {
         e: f64,
         de: f64,
     ) -> PyResult<(f64, Bound<'py, PyString>)> {
-        command(py, e, de, |e, de| self.0.update(e, de))
+        command(py, e, de, |e, de| self.law.update(e, de))
     }
 
     /// `update` on every element of the arrays `e` and `de` (same shape): `(dde, laws)`,
@@ -139,40 +166,18 @@ impl PyOaca {
         e: Floats,
         de: Floats,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let law = self.0;
+        let law = self.law;
         update_many(py, e, de, move |e, de| law.update(e, de))
     }
 
     /// Whether the state `(e, de)` is in the region where the law avoids a crossing.
     fn covers(&self, e: f64, de: f64) -> PyResult<bool> {
         check_state(e, de)?;
-        Ok(self.0.covers(e, de))
-    }
-
-    #[getter]
-    fn alpha(&self) -> f64 {
-        self.0.alpha()
-    }
-    #[getter]
-    fn period(&self) -> f64 {
-        self.0.period()
-    }
-    /// `inf` when there is no bound.
-    #[getter]
-    fn accel_bound(&self) -> f64 {
-        self.0.accel_bound()
-    }
-    #[getter]
-    fn position_tolerance(&self) -> f64 {
-        self.0.position_tolerance()
-    }
-    #[getter]
-    fn margin(&self) -> f64 {
-        self.0.margin()
+        Ok(self.law.covers(e, de))
     }
 
     fn __repr__(&self) -> String {
-        repr("Oaca", &self.0)
+        repr("Oaca", &self.law)
     }
 }
 
@@ -243,7 +248,7 @@ impl PyStatefulOaca {
     /// The stateless law this axis runs.
     #[getter]
     fn law(&self) -> PyOaca {
-        PyOaca(*self.0.law())
+        PyOaca::from(*self.0.law())
     }
 
     fn __repr__(&self) -> String {
