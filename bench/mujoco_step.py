@@ -27,6 +27,7 @@ usage or environment error.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import os
 import pathlib
@@ -34,7 +35,6 @@ import statistics
 import subprocess
 import sys
 import time
-import xml.etree.ElementTree as ET
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parent.parent
 DEFAULT_URDFS = ["crates/dynamics/tests/urdf/ur5_robot.urdf",
@@ -71,15 +71,18 @@ def ensure_mujoco():
     os.execv(str(py), [str(py), __file__, *sys.argv[1:]])
 
 
+def urdf_without_geometry(urdf: pathlib.Path) -> str:
+    """The URDF as examples/python/mujoco_ur5.py gives it to MuJoCo (its top level imports
+    numpy only, which mujoco brings)."""
+    path = REPO_ROOT / "examples" / "python" / "mujoco_ur5.py"
+    spec = importlib.util.spec_from_file_location("mujoco_ur5", path)
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    return example.urdf_without_geometry(urdf)
+
+
 def mujoco_model(mujoco, urdf: pathlib.Path):
-    root = ET.parse(urdf).getroot()
-    for link in root.iter("link"):
-        for tag in ("visual", "collision"):
-            for e in link.findall(tag):
-                link.remove(e)
-    ext = ET.SubElement(root, "mujoco")
-    ET.SubElement(ext, "compiler", discardvisual="true", balanceinertia="false")
-    m = mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
+    m = mujoco.MjModel.from_xml_string(urdf_without_geometry(urdf))
     m.opt.timestep = TIMESTEP
     off = mujoco.mjtDisableBit
     m.opt.disableflags |= off.mjDSBL_CONTACT | off.mjDSBL_LIMIT | off.mjDSBL_EQUALITY

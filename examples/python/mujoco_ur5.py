@@ -170,19 +170,25 @@ class UsageError(Exception):
 # The plant
 
 
-def mujoco_model(mujoco, urdf: pathlib.Path, robot):
-    """MuJoCo's model of the URDF: no geometry, contacts, limits or equalities, a torque
-    motor per joint clipped at the torque limit our controller keeps (the URDF's effort),
-    RK4 at PERIOD / PLANT_SUBSTEPS."""
+def urdf_without_geometry(urdf: pathlib.Path, **compiler: str) -> str:
+    """The URDF for MuJoCo's URDF compiler with every <visual> and <collision> removed, the
+    inertias kept as written (`balanceinertia="false"`) and the further `compiler` options.
+    bench/mujoco_step.py loads its URDFs with it too."""
     root = ET.parse(urdf).getroot()
     for link in root.iter("link"):
         for tag in ("visual", "collision"):
             for e in link.findall(tag):
                 link.remove(e)
     ext = ET.SubElement(root, "mujoco")
-    ET.SubElement(ext, "compiler", discardvisual="true", balanceinertia="false",
-                  inertiafromgeom="false")
-    spec = mujoco.MjSpec.from_string(ET.tostring(root, encoding="unicode"))
+    ET.SubElement(ext, "compiler", discardvisual="true", balanceinertia="false", **compiler)
+    return ET.tostring(root, encoding="unicode")
+
+
+def mujoco_model(mujoco, urdf: pathlib.Path, robot):
+    """MuJoCo's model of the URDF: no geometry, contacts, limits or equalities, a torque
+    motor per joint clipped at the torque limit our controller keeps (the URDF's effort),
+    RK4 at PERIOD / PLANT_SUBSTEPS."""
+    spec = mujoco.MjSpec.from_string(urdf_without_geometry(urdf, inertiafromgeom="false"))
     names = [j.name for j in spec.joints]
     if names != robot.joint_names:
         raise UsageError(f"MuJoCo's joints {names} are not oaca's {robot.joint_names}")
