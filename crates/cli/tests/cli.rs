@@ -25,7 +25,7 @@ fn assert_clean_failure(o: &Output, needle: &str) {
     assert!(err.contains(needle), "expected {needle:?} in: {err}");
 }
 
-const GOOD: &str = include_str!("small.toml");
+const GOOD: &str = oaca_testkit::SMALL_EXPERIMENT;
 
 fn write(dir: &Path, name: &str, text: &str) -> String {
     std::fs::write(dir.join(name), text).unwrap();
@@ -706,7 +706,7 @@ fn verify_arm_reports_both_starts_and_checks_its_arguments() {
 fn a_closed_stdout_is_not_a_panic() {
     use std::process::{Command, Stdio};
     let dir = tempfile::tempdir().unwrap();
-    let config = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/small.toml");
+    let config = oaca_testkit::SMALL_EXPERIMENT_PATH;
     let mut child = Command::new(env!("CARGO_BIN_EXE_oaca"))
         .args(["run", config, "--out"])
         .arg(dir.path())

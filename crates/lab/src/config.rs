@@ -14,8 +14,6 @@ use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer};
 use std::path::{Path, PathBuf};
 
-pub use oaca_controller::Kind as ControllerKind;
-
 /// One simulated experiment.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -539,7 +537,7 @@ fn fixed_length(field: &str, values: &[f64], n: usize) -> Result<(), ConfigError
 mod tests {
     use super::*;
 
-    const GOOD: &str = include_str!("../tests/small.toml");
+    const GOOD: &str = oaca_testkit::SMALL_EXPERIMENT;
 
     /// Parses and checks, as `oaca run` does.
     fn parse(text: &str) -> Result<Experiment, ConfigError> {

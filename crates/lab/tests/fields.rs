@@ -7,7 +7,7 @@ use oaca_lab::config::Experiment;
 use oaca_lab::setup::Setup;
 use std::path::Path;
 
-const GOOD: &str = include_str!("small.toml");
+const GOOD: &str = oaca_testkit::SMALL_EXPERIMENT;
 
 fn field(text: &str) -> Result<(), (String, String)> {
     let exp = Experiment::from_toml(text, Path::new("."))

@@ -1,5 +1,7 @@
 //! What oaca's tests share.
 //!
+//! [`SMALL_EXPERIMENT`] is the small experiment that the config and CLI tests vary.
+//!
 //! [`Counting`] is a global allocator that counts the allocations of each thread. A test
 //! binary installs it once,
 //!
@@ -10,6 +12,13 @@
 //!
 //! and asserts that [`allocations`] does not move across the code under test. Counting per
 //! thread keeps the test harness's own threads out of the count.
+
+/// The small experiment's TOML: OACA on the two-link arm, half a second of the article's
+/// circle, from inside the overshoot region.
+pub const SMALL_EXPERIMENT: &str = include_str!("../small.toml");
+
+/// The path of [`SMALL_EXPERIMENT`]'s file, for tests that hand the CLI a path.
+pub const SMALL_EXPERIMENT_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/small.toml");
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
