@@ -99,20 +99,22 @@ impl PyController {
         let space: Space = space.parse().map_err(|e| named("space", e))?;
         // One bound for every axis, or one per axis.
         let accel_bound = match accel_bound {
-            None => Vec::new(),
-            Some(b) => match b.extract::<f64>() {
+            None => None,
+            Some(b) => Some(match b.extract::<f64>() {
                 Ok(v) => vec![v],
                 Err(_) => b.extract::<Vec<f64>>().map_err(|_| {
                     value_error("controller.accel_bound: expected a number or a list of numbers")
                 })?,
-            },
+            }),
         };
-        let params = ControllerParams::new(kind, alpha, period)
-            .space(space)
-            .accel_bound(accel_bound)
-            .position_tolerance(position_tolerance)
-            .margin(margin)
-            .damping(damping);
+        let params = ControllerParams {
+            accel_bound,
+            ..ControllerParams::new(kind, alpha, period)
+                .space(space)
+                .position_tolerance(position_tolerance)
+                .margin(margin)
+                .damping(damping)
+        };
         params.validate().map_err(config_error)?;
         let limits = oaca_lab::controller::limits(&robot.arm, &limits_config(limits)?)
             .map_err(config_error)?;

@@ -57,7 +57,11 @@ impl<R: Robot> IndependentJoint<R> {
         let mut b = DMatrix::zeros(n, n);
         model.mass_matrix(nominal_q, &mut b);
         if let Some(joint) = (0..n).find(|&i| !(b[(i, i)].is_finite() && b[(i, i)] > 0.0)) {
-            return Err(ParamsError::at(Field::Posture, joint, Problem::NoInertia));
+            return Err(ParamsError::at(
+                Field::Posture,
+                joint,
+                Problem::NoInertia { joint },
+            ));
         }
         let pids: Vec<Pid> = (0..n)
             .map(|i| {
@@ -74,8 +78,13 @@ impl<R: Robot> IndependentJoint<R> {
             .enumerate()
             .find(|(_, g)| !(g.kp.is_finite() && g.kp > 0.0))
         {
-            let gain = Problem::Gain { alpha, kp: g.kp };
-            return Err(ParamsError::at(Field::Alpha, joint, gain));
+            // α is one value for every joint: the joint is in the message, not the key.
+            let gain = Problem::Gain {
+                joint,
+                alpha,
+                kp: g.kp,
+            };
+            return Err(ParamsError::new(Field::Alpha, gain));
         }
         Ok(Self {
             name: name.into(),

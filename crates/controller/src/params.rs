@@ -192,10 +192,10 @@ pub enum Problem {
         upper: f64,
         reserve: f64,
     },
-    #[error("the posture gives the joint no inertia, so no gain can be tuned from alpha")]
-    NoInertia,
-    #[error("alpha = {alpha:e} gives no usable gain (kp = {kp:e})")]
-    Gain { alpha: f64, kp: f64 },
+    #[error("the posture gives joint {joint} no inertia, so no gain can be tuned from alpha")]
+    NoInertia { joint: usize },
+    #[error("joint {joint}: alpha = {alpha:e} gives no usable gain (kp = {kp:e})")]
+    Gain { joint: usize, alpha: f64, kp: f64 },
 }
 
 /// A parameter a controller cannot be built with: nothing was built.
@@ -253,8 +253,8 @@ pub struct ControllerParams {
     pub alpha: f64,
     /// The control period `h` (s) each torque is held over.
     pub period: f64,
-    /// OACA only: the bound on `|ë|`, one for every axis or one per axis; empty for none.
-    pub accel_bound: Vec<f64>,
+    /// OACA only: the bound on `|ë|`, one for every axis or one per axis; `None` for none.
+    pub accel_bound: Option<Vec<f64>>,
     /// OACA's arrival box (axis units): within it, and with `|ė| ≤ α` times it, the axis
     /// counts as arrived and PD applies.
     pub position_tolerance: f64,
@@ -285,7 +285,7 @@ impl ControllerParams {
             space: Space::Joint,
             alpha,
             period,
-            accel_bound: Vec::new(),
+            accel_bound: None,
             position_tolerance: 1e-6,
             margin: 0.0,
             damping: None,
@@ -299,8 +299,9 @@ impl ControllerParams {
         self
     }
 
+    /// One bound for every axis, or one per axis.
     pub fn accel_bound(mut self, bound: Vec<f64>) -> Self {
-        self.accel_bound = bound;
+        self.accel_bound = Some(bound);
         self
     }
 
@@ -348,14 +349,14 @@ impl ControllerParams {
                 Problem::UnstablePd { alpha_period },
             ));
         }
-        if !self.accel_bound.is_empty() {
+        if let Some(bounds) = &self.accel_bound {
             if !oaca {
                 return Err(ParamsError::new(
                     Field::AccelBound,
                     Problem::AppliesTo("OACA"),
                 ));
             }
-            for (i, &v) in self.accel_bound.iter().enumerate() {
+            for (i, &v) in bounds.iter().enumerate() {
                 positive_or_infinite(v).map_err(|e| ParamsError::at(Field::AccelBound, i, e))?;
             }
         }
@@ -400,11 +401,11 @@ impl ControllerParams {
     /// The acceleration bound of each of `axes` axes: one value widened to all, none as
     /// infinite.
     pub(crate) fn accel_bounds(&self, axes: usize) -> Result<Vec<f64>, ParamsError> {
-        match self.accel_bound.as_slice() {
-            [] => Ok(vec![f64::INFINITY; axes]),
-            [b] => Ok(vec![*b; axes]),
-            b if b.len() == axes => Ok(b.to_vec()),
-            b => Err(ParamsError::new(
+        match self.accel_bound.as_deref() {
+            None => Ok(vec![f64::INFINITY; axes]),
+            Some([b]) => Ok(vec![*b; axes]),
+            Some(b) if b.len() == axes => Ok(b.to_vec()),
+            Some(b) => Err(ParamsError::new(
                 Field::AccelBound,
                 Problem::Length {
                     expected: Count::OneOr(axes),

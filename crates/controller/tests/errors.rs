@@ -191,8 +191,8 @@ fn gains_and_limits_a_controller_cannot_use_are_refused() {
         ij.err(),
         Some(ParamsError {
             field: Field::Alpha,
-            index: Some(0),
-            problem: Problem::Gain { .. },
+            index: None,
+            problem: Problem::Gain { joint: 0, .. },
         })
     ));
 }

@@ -227,12 +227,14 @@ impl ControllerConfig {
     /// The controller's parameters for control period `period`: the keys as they are,
     /// checked by the controller's own rules ([`ControllerParams::validate`]).
     pub fn params(&self, period: f64) -> ControllerParams {
-        ControllerParams::new(self.kind, self.alpha, period)
-            .space(self.space)
-            .accel_bound(self.accel_bound.clone().unwrap_or_default())
-            .position_tolerance(self.position_tolerance)
-            .margin(self.margin)
-            .damping(self.damping)
+        ControllerParams {
+            accel_bound: self.accel_bound.clone(),
+            ..ControllerParams::new(self.kind, self.alpha, period)
+                .space(self.space)
+                .position_tolerance(self.position_tolerance)
+                .margin(self.margin)
+                .damping(self.damping)
+        }
     }
 
     /// Checks the values for control period `period`.

@@ -84,12 +84,30 @@ impl fmt::Display for KeyPath {
         }
         for (i, key) in self.0.iter().enumerate() {
             match key {
-                Key::Name(name) if i == 0 => f.write_str(name)?,
-                Key::Name(name) => write!(f, ".{name}")?,
+                Key::Name(name) => {
+                    if i > 0 {
+                        f.write_str(".")?;
+                    }
+                    write_key(f, name)?;
+                }
                 Key::Index(index) => write!(f, "[{index}]")?,
             }
         }
         Ok(())
+    }
+}
+
+/// A key as TOML would write it: bare if it can be, quoted (and escaped) if not, so that
+/// `"a.b"` is not shown as the path `a.b`, and an empty or control-character key is seen.
+fn write_key(f: &mut fmt::Formatter<'_>, name: &str) -> fmt::Result {
+    let bare = !name.is_empty()
+        && name
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-');
+    if bare {
+        f.write_str(name)
+    } else {
+        write!(f, "{name:?}")
     }
 }
 

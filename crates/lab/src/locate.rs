@@ -1,15 +1,16 @@
 //! The key at a place in a TOML text, from the tokens of toml's own lexer: the table the
 //! last header before the place opens, and the key whose statement (its key, `=`, and value,
-//! over as many lines as the value takes) holds the place. It works on a text that does not
-//! parse, where no document tree exists: a syntax error's place still names its key.
+//! over as many lines as the value takes) holds the place, or the table alone if no
+//! statement does. It works on a text that does not parse, where no document tree exists:
+//! a syntax error's place still names its key.
 
 use crate::error::KeyPath;
 use std::collections::HashMap;
 use toml_parser::lexer::{Token, TokenKind};
 use toml_parser::Source;
 
-/// The key at byte `offset` of `text`; the config as a whole if the place is in no key's
-/// statement or header.
+/// The key at byte `offset` of `text`; between statements (a comment, a blank line), the
+/// table open there.
 pub(crate) fn key_at(text: &str, offset: usize) -> KeyPath {
     let source = Source::new(text);
     let tokens = source.lex().into_vec();
@@ -22,6 +23,9 @@ pub(crate) fn key_at(text: &str, offset: usize) -> KeyPath {
     // How many `[[array]]` headers of each path came before: the index of the next.
     let mut arrays: HashMap<Vec<String>, usize> = HashMap::new();
     while let Some(start) = walk.statement_start() {
+        if start > offset {
+            return table;
+        }
         if walk.kind() == TokenKind::LeftSquareBracket {
             let array = walk.peek(1) == Some(TokenKind::LeftSquareBracket);
             walk.at += 1 + usize::from(array);
@@ -47,7 +51,7 @@ pub(crate) fn key_at(text: &str, offset: usize) -> KeyPath {
             }
         }
     }
-    KeyPath::root()
+    table
 }
 
 /// A cursor over the tokens.

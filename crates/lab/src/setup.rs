@@ -8,7 +8,7 @@ use crate::error::{ConfigError, KeyPath};
 use crate::initial::initial_state;
 use crate::reference::reference;
 use crate::robot::RobotCache;
-use oaca_controller::{Controller, Count, Field, Limits, ParamsError, Space};
+use oaca_controller::{Controller, Count, Field, Limits, ParamsError, Problem, Space};
 use oaca_robot::{Elbow, Robot, TwoLinkArm};
 use oaca_sim::{Plant, Record, SimOptions, State, Trajectory};
 
@@ -94,10 +94,14 @@ impl Setup {
 
 /// A controller's error at its config key. The posture a run builds its controller around
 /// is not a key of its own: it is the reference at t = 0 for the independent-joint
-/// baselines, and the start for a redundant arm's task space.
+/// baselines, and the start for a redundant arm's task space. A joint without inertia there
+/// is the robot's, not the posture's: the controller cannot be tuned for it.
 fn controller_error(c: &ControllerConfig, e: ParamsError) -> ConfigError {
     if e.field != Field::Posture {
         return e.into();
+    }
+    if matches!(e.problem, Problem::NoInertia { .. }) {
+        return ConfigError::new("controller", e.problem);
     }
     let mut path = if c.kind.is_model_based() {
         KeyPath::from("initial.q")
