@@ -85,11 +85,12 @@ impl Plan {
                 path: base_path.clone(),
                 error,
             };
+            // The base must be a run config by itself, whatever the sweep sets; parsed as one
+            // first, so that a syntax error names its key.
+            Experiment::from_toml(&base_text, &parent(&base_path)).map_err(fail)?;
             let table = base_text
                 .parse::<toml::Table>()
                 .map_err(|e| fail(ConfigError::new("config", e.message())))?;
-            // The base must be a run config by itself, whatever the sweep sets.
-            Experiment::from_toml(&base_text, &parent(&base_path)).map_err(fail)?;
             bases.push(Base {
                 table,
                 dir: parent(&base_path),
