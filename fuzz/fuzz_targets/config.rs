@@ -13,7 +13,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use oaca_lab::config::{ConfigError, Experiment};
+use oaca_lab::config::Experiment;
+use oaca_lab::error::ConfigError;
 use oaca_lab::setup::Setup;
 use std::path::Path;
 
@@ -36,8 +37,5 @@ fuzz_target!(|data: &[u8]| {
 });
 
 fn says_something(e: &ConfigError, text: &str) {
-    assert!(
-        !e.field.is_empty() || !e.message.is_empty(),
-        "empty error for {text:?}"
-    );
+    assert!(!e.message().is_empty(), "empty error for {text:?}");
 }

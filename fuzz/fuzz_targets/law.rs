@@ -15,7 +15,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use oaca_control::{JointRange, Oaca, StatefulOaca, Reach, MAX_ALPHA_PERIOD, MAX_MARGIN};
+use oaca_control::{AccelRange, JointRange, Oaca, StatefulOaca, MAX_ALPHA_PERIOD, MAX_MARGIN};
 
 const MAX_STATES: usize = 16;
 
@@ -52,12 +52,12 @@ fuzz_target!(|data: &[u8]| {
     let Ok(law) = law else { return };
 
     let states: Vec<f64> = words.take(2 * MAX_STATES).collect();
-    let hedged = law.with_margin(margin);
-    assert_eq!(hedged.is_ok(), (0.0..=MAX_MARGIN).contains(&margin), "with_margin({margin:e})");
+    let with_margin = law.with_margin(margin);
+    assert_eq!(with_margin.is_ok(), (0.0..=MAX_MARGIN).contains(&margin), "with_margin({margin:e})");
     let reach = (lower.is_finite() && upper.is_finite() && lower <= upper)
-        .then_some(Reach { lower, upper });
-    if let (Ok(hedged), Some(reach)) = (hedged, reach) {
-        let mut within = StatefulOaca::new(hedged);
+        .then_some(AccelRange { lower, upper });
+    if let (Ok(with_margin), Some(reach)) = (with_margin, reach) {
+        let mut within = StatefulOaca::new(with_margin);
         for state in states.chunks_exact(2) {
             let (e, de) = (state[0], state[1]);
             if !(e.is_finite() && de.is_finite()) {
