@@ -135,7 +135,8 @@ def test_a_config_that_nests_for_ever_is_refused():
     for points in (loop, deep):
         with pytest.raises(ValueError, match="nest more than 32 levels deep"):
             oaca.run({"name": "x", "trajectory": {"kind": "waypoints", "points": points}})
-    with pytest.raises(ValueError, match="^accel_bound.*nest more than"):
+    # A bound is a number or a flat list: a nested one is refused before any depth matters.
+    with pytest.raises(ValueError, match="^controller.accel_bound: expected a number or a list"):
         oaca.Controller(oaca.Robot.two_link(), alpha=10.0, period=1e-3, accel_bound=loop)
     # numpy's booleans are booleans, as Python's are.
     config = {"name": "x", "duration": 0.1, "controller": {"kind": "oaca", "alpha": np.True_},
