@@ -35,6 +35,19 @@ fn config_error(e: impl Into<ConfigError>) -> PyErr {
     value_error(e.into())
 }
 
+/// A keyword that takes one number for every axis, or a list of one per axis.
+fn one_or_per_axis(key: &str, value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<f64>>> {
+    let Some(v) = value else { return Ok(None) };
+    match v.extract::<f64>() {
+        Ok(x) => Ok(Some(vec![x])),
+        Err(_) => v.extract::<Vec<f64>>().map(Some).map_err(|_| {
+            value_error(format!(
+                "controller.{key}: expected a number or a list of numbers"
+            ))
+        }),
+    }
+}
+
 struct Cycle {
     controller: Box<dyn Controller>,
     /// Allocated once, written every period.
@@ -76,7 +89,8 @@ impl PyController {
     #[new]
     #[pyo3(signature = (
         robot, kind="oaca", *, alpha, period, space="joint", accel_bound=None,
-        position_tolerance=1e-6, margin=0.0, damping=None, limits=None, posture=None
+        position_tolerance=1e-6, margin=0.0, disturbance=None, damping=None, limits=None,
+        posture=None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -88,6 +102,7 @@ impl PyController {
         accel_bound: Option<&Bound<'_, PyAny>>,
         position_tolerance: f64,
         margin: f64,
+        disturbance: Option<&Bound<'_, PyAny>>,
         damping: Option<f64>,
         limits: Option<&Bound<'_, PyDict>>,
         posture: Option<Vec<f64>>,
@@ -97,18 +112,9 @@ impl PyController {
         };
         let kind: Kind = kind.parse().map_err(|e| named("kind", e))?;
         let space: Space = space.parse().map_err(|e| named("space", e))?;
-        // One bound for every axis, or one per axis.
-        let accel_bound = match accel_bound {
-            None => None,
-            Some(b) => Some(match b.extract::<f64>() {
-                Ok(v) => vec![v],
-                Err(_) => b.extract::<Vec<f64>>().map_err(|_| {
-                    value_error("controller.accel_bound: expected a number or a list of numbers")
-                })?,
-            }),
-        };
         let params = ControllerParams {
-            accel_bound,
+            accel_bound: one_or_per_axis("accel_bound", accel_bound)?,
+            disturbance: one_or_per_axis("disturbance", disturbance)?,
             ..ControllerParams::new(kind, alpha, period)
                 .space(space)
                 .position_tolerance(position_tolerance)

@@ -22,6 +22,7 @@ pub fn law_name(py: Python<'_>, law: Law) -> &Bound<'_, PyString> {
         Law::Stop => pyo3::intern!(py, "stop"),
         Law::Saturated => pyo3::intern!(py, "saturated"),
         Law::Pid => pyo3::intern!(py, "pid"),
+        Law::Band => pyo3::intern!(py, "band"),
     }
 }
 
@@ -31,11 +32,13 @@ fn build(
     accel_bound: Option<f64>,
     position_tolerance: f64,
     margin: f64,
+    disturbance: f64,
 ) -> PyResult<Oaca> {
     OacaParams {
         accel_bound: accel_bound.unwrap_or(f64::INFINITY),
         position_tolerance,
         margin,
+        disturbance,
         ..OacaParams::new(alpha, period)
     }
     .build()
@@ -103,7 +106,8 @@ fn update_many<'py>(
 /// `alpha * period <= 1`. `accel_bound` bounds `|dde|` (None: no bound); within
 /// `position_tolerance` of zero, with `|de| <= alpha` times it, the axis counts as arrived
 /// and PD applies; `margin` (0 to 0.5) holds back a share of the braking bound for model
-/// error.
+/// error; `disturbance` bounds an acceleration error the stops are planned for (below
+/// `(1 - margin) * accel_bound`): they end in a band of `Oaca.band` around zero.
 #[pyclass(frozen, name = "Oaca", module = "oaca")]
 pub struct PyOaca {
     law: Oaca,
@@ -119,6 +123,11 @@ pub struct PyOaca {
     position_tolerance: f64,
     #[pyo3(get)]
     margin: f64,
+    #[pyo3(get)]
+    disturbance: f64,
+    /// The band a stop ends in under the disturbance, and the most it crosses zero by.
+    #[pyo3(get)]
+    band: f64,
 }
 
 impl From<Oaca> for PyOaca {
@@ -129,6 +138,8 @@ impl From<Oaca> for PyOaca {
             accel_bound: law.accel_bound(),
             position_tolerance: law.position_tolerance(),
             margin: law.margin(),
+            disturbance: law.disturbance(),
+            band: law.band(),
             law,
         }
     }
@@ -137,15 +148,26 @@ impl From<Oaca> for PyOaca {
 #[pymethods]
 impl PyOaca {
     #[new]
-    #[pyo3(signature = (alpha, period, accel_bound=None, position_tolerance=0.0, margin=0.0))]
+    #[pyo3(signature = (
+        alpha, period, accel_bound=None, position_tolerance=0.0, margin=0.0, disturbance=0.0
+    ))]
     fn new(
         alpha: f64,
         period: f64,
         accel_bound: Option<f64>,
         position_tolerance: f64,
         margin: f64,
+        disturbance: f64,
     ) -> PyResult<Self> {
-        build(alpha, period, accel_bound, position_tolerance, margin).map(Self::from)
+        build(
+            alpha,
+            period,
+            accel_bound,
+            position_tolerance,
+            margin,
+            disturbance,
+        )
+        .map(Self::from)
     }
 
     /// `(dde, law)` for the error `e` and its rate `de`; `law` is one of `oaca.LAWS`.
@@ -188,11 +210,13 @@ fn repr(class: &str, o: &Oaca) -> String {
         "None".to_string()
     };
     format!(
-        "oaca.{class}(alpha={}, period={}, accel_bound={bound}, position_tolerance={}, margin={})",
+        "oaca.{class}(alpha={}, period={}, accel_bound={bound}, position_tolerance={}, margin={}, \
+         disturbance={})",
         o.alpha(),
         o.period(),
         o.position_tolerance(),
-        o.margin()
+        o.margin(),
+        o.disturbance()
     )
 }
 
@@ -205,16 +229,26 @@ pub struct PyStatefulOaca(StatefulOaca);
 #[pymethods]
 impl PyStatefulOaca {
     #[new]
-    #[pyo3(signature = (alpha, period, accel_bound=None, position_tolerance=0.0, margin=0.0))]
+    #[pyo3(signature = (
+        alpha, period, accel_bound=None, position_tolerance=0.0, margin=0.0, disturbance=0.0
+    ))]
     fn new(
         alpha: f64,
         period: f64,
         accel_bound: Option<f64>,
         position_tolerance: f64,
         margin: f64,
+        disturbance: f64,
     ) -> PyResult<Self> {
-        build(alpha, period, accel_bound, position_tolerance, margin)
-            .map(|o| Self(StatefulOaca::new(o)))
+        build(
+            alpha,
+            period,
+            accel_bound,
+            position_tolerance,
+            margin,
+            disturbance,
+        )
+        .map(|o| Self(StatefulOaca::new(o)))
     }
 
     /// `(dde, law)` for this period's error `e` and rate `de`.

@@ -108,7 +108,7 @@ def test_a_stateful_axis_finishes_a_stop_and_reset_forgets_it():
     axis.reset()
     assert axis.update(0.0, 0.0) == (0.0, "pd")
     assert repr(axis.law) == ("oaca.Oaca(alpha=40, period=0.001, accel_bound=None, "
-                              "position_tolerance=0, margin=0)")
+                              "position_tolerance=0, margin=0, disturbance=0)")
 
 
 @pytest.mark.parametrize("args, message", [

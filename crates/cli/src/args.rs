@@ -211,6 +211,10 @@ pub struct AxisArgs {
     /// Share of the braking bound held back for model error (0 to 0.5).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub margin: f64,
+    /// Bound on an acceleration error the stops are planned for (below (1 − margin) times
+    /// the bound); the run itself has none.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub disturbance: f64,
     /// Initial error.
     #[arg(long, allow_hyphen_values = true)]
     pub e0: f64,

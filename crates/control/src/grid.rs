@@ -9,6 +9,10 @@
 //!
 //! and `D(v) = v h / 2` when `v ≤ A h` (in particular with no bound). `D` is the
 //! piecewise-linear interpolant of `v²/2A` through the speeds `n A h`.
+//!
+//! Under a bounded disturbance the stop ends in the terminal set instead ([`RobustGrid`]).
+
+use crate::terminal::Terminal;
 
 /// The grid limit for one axis: period `h` and braking bound `A` (possibly infinite).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -78,10 +82,123 @@ impl GridStop {
         // w = q (r / (m + 1) + m / 2), written so that a tiny room does not underflow.
         Some(room / h / (m + 1.0) + 0.5 * q * m)
     }
+}
 
+/// The grid limit under a bounded disturbance `|w| ≤ δ` (`docs/guarantee.md` §12): the
+/// least room `F(w) = w h + f(w)` from which a period may end at approach speed `w` and still
+/// be covered, for a plan with authority `a` ending in the terminal set `T`. The worst `w`
+/// pushes on, so a full command is sure of `A' = a − δ` of braking; each period of it costs
+/// `h w′` of room, down to the base, where `T` is entered:
+///
+/// - `f(w) = −ρ_T` for `w ≤ (A_p − δ) h` (`T` reached slowly);
+/// - `f(w) = (w − A_p h) h/(1 − λ)` up to `(A_p + δ) h` (`T`'s corner `u_T = A_p`);
+/// - `f(w) = ρ_T` up to `(a + δ) h` (when the margin leaves `a > A_p`);
+/// - beyond, `f(w) = h w′ + f(w′)` with `w′ = w − A'h`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct RobustGrid {
+    period: f64,
+    disturbance: f64,
+    terminal: Terminal,
+    /// `A' h`: the speed a full command surely removes.
+    quantum: f64,
+    /// `(a + δ) h`: the top of the base (infinite without a bound).
+    top: f64,
+}
+
+impl RobustGrid {
+    /// Authority `a ≥ A_p` (the terminal's) and `δ < A_p`.
+    pub(crate) fn new(period: f64, authority: f64, disturbance: f64, terminal: Terminal) -> Self {
+        Self {
+            period,
+            disturbance,
+            terminal,
+            quantum: (authority - disturbance) * period,
+            top: (authority + disturbance) * period,
+        }
+    }
+
+    /// `w₀` with `f(w₀) + (n + 1) h w₀ = room` on the base, where `f` is piecewise linear.
+    fn base_inverse(&self, room: f64, n: f64) -> f64 {
+        let (h, d, t) = (self.period, self.disturbance, &self.terminal);
+        let band = t.band();
+        let a_t = t.authority();
+        if a_t.is_infinite() {
+            return (room + band) / (h * (n + 1.0));
+        }
+        let f = |w: f64| self.base(w) + w * h + n * h * w;
+        if room <= f((a_t - d) * h) {
+            return (room + band) / (h * (n + 1.0));
+        }
+        if room <= f((a_t + d) * h) {
+            let share = 1.0 / (1.0 - t.keep());
+            return (room + a_t * h * h * share) / (h * (1.0 + n + share));
+        }
+        (room - band) / (h * (n + 1.0))
+    }
+
+    /// `f` on the base, `w ≤ (a + δ) h`.
+    fn base(&self, w: f64) -> f64 {
+        let (h, d, t) = (self.period, self.disturbance, &self.terminal);
+        let a_t = t.authority();
+        if a_t.is_infinite() || w <= (a_t - d) * h {
+            -t.band()
+        } else if w <= (a_t + d) * h {
+            (w - a_t * h) * h / (1.0 - t.keep())
+        } else {
+            t.band()
+        }
+    }
+
+    /// The fastest approach speed `w ≥ 0` at the next sample from which the stop is still
+    /// covered: the largest `w` with `F(w) ≤ room`. `None` below `T`: `room < −ρ_T`.
+    pub(crate) fn fastest_arrival(&self, room: f64) -> Option<f64> {
+        let band = self.terminal.band();
+        if room.is_nan() || room < -band {
+            return None;
+        }
+        let (h, q) = (self.period, self.quantum);
+        if self.top.is_infinite() {
+            return Some((room + band) / h);
+        }
+        let base_top = self.top * h + band;
+        if room <= base_top {
+            return Some(self.base_inverse(room, 0.0));
+        }
+        // `F` after n full periods from the top of the base:
+        // `F_n = F(top) + n top h + q h n (n + 1)/2`; the smallest n ≥ 1 with `F_n ≥ room`.
+        let full = |n: f64| base_top + n * self.top * h + 0.5 * q * h * n * (n + 1.0);
+        let (a2, b1) = (0.5 * q * h, self.top * h + 0.5 * q * h);
+        let c0 = base_top - room;
+        let mut n = ((-b1 + (b1 * b1 - 4.0 * a2 * c0).sqrt()) / (2.0 * a2))
+            .ceil()
+            .max(1.0);
+        if !n.is_finite() || n > 1.0 / f64::EPSILON {
+            // Beyond counting periods: the continuous stop `w²/2A' = room`, whose grid
+            // correction is far below rounding.
+            return Some((2.0 * (q / h)).sqrt() * room.sqrt());
+        }
+        // The square root may land one off.
+        if n > 1.0 && full(n - 1.0) >= room {
+            n -= 1.0;
+        } else if full(n) < room {
+            n += 1.0;
+        }
+        let w0 = self.base_inverse(room - 0.5 * q * h * n * (n + 1.0), n);
+        Some(w0 + n * q)
+    }
+}
+
+/// The grid limit a stop is planned with: exact, or under a bounded disturbance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Grid {
+    Exact(GridStop),
+    Robust(RobustGrid),
+}
+
+impl Grid {
     /// The least held acceleration (positive brakes) that leaves the state `(e ≥ 0, ė)`
-    /// room for a stop at the next sample: `−(w + ė)/h` with `w` the
-    /// [`fastest arrival`](Self::fastest_arrival), or `None` outside the covered set.
+    /// room for a stop at the next sample: `−(w + ė)/h` with `w` the fastest arrival, plus
+    /// `δ` (the worst push) under a disturbance, or `None` outside the covered set.
     ///
     /// Rounding (see [`rounding`]) is kept out of both answers:
     /// - the state counts as covered within that much of the set (`tolerant`);
@@ -89,14 +206,24 @@ impl GridStop {
     ///   the plant's rounding along a long stop at the bound never drifts the axis out
     ///   (`strict`). Where there is no room for it, it is arriving at rest, `−ė/h`.
     pub(crate) fn least_braking(&self, e: f64, de: f64) -> Option<LeastBraking> {
-        let h = self.period;
+        let (h, quantum) = match self {
+            Grid::Exact(g) => (g.period, g.quantum),
+            Grid::Robust(g) => (g.period, g.quantum),
+        };
+        let fastest_arrival = |room: f64| match self {
+            Grid::Exact(g) => g.fastest_arrival(room),
+            Grid::Robust(g) => g.fastest_arrival(room),
+        };
         // The next error is `room − w h/2` when the next rate is `−w`.
         let room = e + 0.5 * de * h;
         let slack = rounding(e, de, h);
-        let tolerant = self.fastest_arrival(room + slack)?;
-        let periods_left = 1.0 + de.abs() / self.quantum;
-        let strict = self.fastest_arrival(room - slack * periods_left);
-        let at = |w: f64| -(w + de) / h;
+        let tolerant = fastest_arrival(room + slack)?;
+        let periods_left = 1.0 + de.abs() / quantum;
+        let strict = fastest_arrival(room - slack * periods_left);
+        let at = |w: f64| match self {
+            Grid::Exact(_) => -(w + de) / h,
+            Grid::Robust(g) => g.disturbance - (w + de) / h,
+        };
         Some(LeastBraking {
             tolerant: at(tolerant),
             strict: at(strict.unwrap_or(0.0)),
@@ -104,7 +231,7 @@ impl GridStop {
     }
 }
 
-/// What [`GridStop::least_braking`] returns: the least braking with rounding forgiven and
+/// What [`Grid::least_braking`] returns: the least braking with rounding forgiven and
 /// with rounding kept in reserve (`tolerant ≤ strict`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct LeastBraking {

@@ -12,6 +12,7 @@ mod limits;
 mod oaca;
 mod pd;
 mod pid;
+mod terminal;
 
 pub use grid::ROUNDING_MARGIN;
 pub use limits::{AccelRange, JointRange};

@@ -6,7 +6,7 @@
 //! bound that a held-acceleration stop must not cross, at the samples or inside the
 //! periods. The grid limit `D` of module `grid` answers both.
 
-use crate::grid::GridStop;
+use crate::grid::{Grid, GridStop};
 use crate::oaca::{check_margin, check_period, Param, ParamError};
 
 /// The accelerations one period may command, `lower ≤ a ≤ upper`: from torque limits at
@@ -165,7 +165,7 @@ impl JointRange {
     /// For a limit at distance `d` approached at the rate `−ḋ`: the least braking that
     /// keeps room, planned with `1 − held` of `brake`, if `brake` allows it.
     fn least_braking(&self, d: f64, dd: f64, brake: f64, held: f64) -> Option<f64> {
-        let grid = GridStop::new(self.period, (1.0 - held) * brake.max(0.0));
+        let grid = Grid::Exact(GridStop::new(self.period, (1.0 - held) * brake.max(0.0)));
         let least = grid.least_braking(d, dd)?;
         (least.tolerant <= brake).then_some(least.strict)
     }

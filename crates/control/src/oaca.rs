@@ -5,9 +5,10 @@
 //! acceleration clamped into the held accelerations that keep a stop on the sample grid.
 //! [`StatefulOaca`] adds one period of memory to finish what the last command meant.
 
-use crate::grid::{GridStop, ROUNDING_MARGIN};
+use crate::grid::{Grid, GridStop, RobustGrid, ROUNDING_MARGIN};
 use crate::limits::AccelRange;
 use crate::pd::{in_overshoot_region, pd_error_acceleration};
+use crate::terminal::Terminal;
 
 /// The largest `α h` accepted: the guarantee is proven and tested up to here.
 pub const MAX_ALPHA_PERIOD: f64 = 1.0;
@@ -32,10 +33,21 @@ pub enum Law {
     Saturated = 3,
     /// PD with an integral term: the independent-joint baseline's PID, never OACA's.
     Pid = 4,
+    /// Under a bounded disturbance, the room law of the terminal set: the band around zero
+    /// a stop ends in, since no law both approaches for ever and never crosses
+    /// (`docs/guarantee.md` §12).
+    Band = 5,
 }
 
 impl Law {
-    pub const ALL: [Law; 5] = [Law::Pd, Law::Cea, Law::Stop, Law::Saturated, Law::Pid];
+    pub const ALL: [Law; 6] = [
+        Law::Pd,
+        Law::Cea,
+        Law::Stop,
+        Law::Saturated,
+        Law::Pid,
+        Law::Band,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -44,6 +56,7 @@ impl Law {
             Law::Stop => "stop",
             Law::Saturated => "saturated",
             Law::Pid => "pid",
+            Law::Band => "band",
         }
     }
 }
@@ -64,6 +77,7 @@ pub enum Param {
     AccelBound,
     PositionTolerance,
     Margin,
+    Disturbance,
     /// A joint's position range ([`JointRange`](crate::JointRange)).
     Position,
     /// A joint's speed limit.
@@ -79,6 +93,7 @@ impl Param {
             Param::AccelBound => "accel_bound",
             Param::PositionTolerance => "position_tolerance",
             Param::Margin => "margin",
+            Param::Disturbance => "disturbance",
             Param::Position => "position",
             Param::Velocity => "velocity",
         }
@@ -108,6 +123,7 @@ pub struct Oaca {
     accel_bound: f64,
     position_tolerance: f64,
     margin: f64,
+    disturbance: f64,
 }
 
 /// The error accelerations one period may command, seen from the side where `e ≥ 0`
@@ -118,7 +134,9 @@ struct Authority {
     brake: f64,
     /// `ë ≥ −push`.
     push: f64,
-    grid: GridStop,
+    grid: Grid,
+    /// The terminal set, under a disturbance the planned authority beats.
+    terminal: Option<Terminal>,
 }
 
 impl Authority {
@@ -141,6 +159,9 @@ pub struct OacaParams {
     pub position_tolerance: f64,
     /// The share of the braking bound held back ([`Oaca::with_margin`]).
     pub margin: f64,
+    /// The bound on the acceleration error the stops are planned for
+    /// ([`Oaca::with_disturbance`]).
+    pub disturbance: f64,
 }
 
 impl OacaParams {
@@ -152,6 +173,7 @@ impl OacaParams {
             accel_bound: f64::INFINITY,
             position_tolerance: 0.0,
             margin: 0.0,
+            disturbance: 0.0,
         }
     }
 
@@ -160,7 +182,8 @@ impl OacaParams {
         Oaca::new(self.alpha, self.period)?
             .with_accel_bound(self.accel_bound)?
             .with_position_tolerance(self.position_tolerance)?
-            .with_margin(self.margin)
+            .with_margin(self.margin)?
+            .with_disturbance(self.disturbance)
     }
 }
 
@@ -182,6 +205,7 @@ impl Oaca {
             accel_bound: f64::INFINITY,
             position_tolerance: 0.0,
             margin: 0.0,
+            disturbance: 0.0,
         })
     }
 
@@ -194,7 +218,7 @@ impl Oaca {
             });
         }
         self.accel_bound = bound;
-        Ok(self)
+        self.check_disturbance()
     }
 
     /// Within `|e| ≤ tol` and `|ė| ≤ α tol` the axis counts as arrived and PD is applied:
@@ -219,7 +243,36 @@ impl Oaca {
     pub fn with_margin(mut self, margin: f64) -> Result<Self, ParamError> {
         check_margin(margin)?;
         self.margin = margin;
-        Ok(self)
+        self.check_disturbance()
+    }
+
+    /// Plans every stop for an axis whose acceleration is the command plus any `w` with
+    /// `|w(t)| ≤ δ`, inside periods too (a model's error, the torque held over a period): a
+    /// full planned command is sure of `(1 − m) A − δ` of braking, and the stop ends in a
+    /// band of `|e| ≤ ρ_T`, `|ė| ≤ 2δh` around zero, crossing it by at most `ρ_T`
+    /// (`docs/guarantee.md` §12). Needs `δ < (1 − m) A`; `δ = 0` is the exact law.
+    pub fn with_disturbance(mut self, disturbance: f64) -> Result<Self, ParamError> {
+        if !(disturbance.is_finite() && disturbance >= 0.0) {
+            return Err(ParamError {
+                param: Param::Disturbance,
+                reason: "must be finite and non-negative",
+            });
+        }
+        self.disturbance = disturbance;
+        self.check_disturbance()
+    }
+
+    /// `δ < (1 − m) A`, whatever order the builder was called in: beyond it the worst
+    /// disturbance cancels the planned braking, and no state is covered.
+    fn check_disturbance(self) -> Result<Self, ParamError> {
+        if self.disturbance < (1.0 - self.margin) * self.accel_bound {
+            Ok(self)
+        } else {
+            Err(ParamError {
+                param: Param::Disturbance,
+                reason: "must be below (1 − margin) · accel_bound",
+            })
+        }
     }
 
     pub fn alpha(&self) -> f64 {
@@ -242,6 +295,18 @@ impl Oaca {
         self.margin
     }
 
+    pub fn disturbance(&self) -> f64 {
+        self.disturbance
+    }
+
+    /// `ρ_T`: the half-width of the band a stop ends in, and the most it crosses zero by,
+    /// under the disturbance (0 without one) and the bound.
+    pub fn band(&self) -> f64 {
+        self.authority(1.0, AccelRange::UNBOUNDED, self.margin)
+            .terminal
+            .map_or(0.0, |t| t.band())
+    }
+
     /// `D(v)`: the least distance in which a held-acceleration stop from speed `v ≥ 0`
     /// comes to rest at a sample, within the bound.
     pub fn stop_distance(&self, speed: f64) -> f64 {
@@ -258,7 +323,8 @@ impl Oaca {
     pub fn covers_within(&self, e: f64, de: f64, reach: AccelRange) -> bool {
         let (side, (e, de)) = on_positive_side(e, de);
         let authority = self.authority(side, reach, 0.0);
-        self.interval(e, de, &authority).is_some()
+        authority.terminal.is_some_and(|t| t.contains(e, de))
+            || self.interval(e, de, &authority).is_some()
     }
 
     /// The error acceleration for the coming period, from the error `e` and its rate `de`.
@@ -280,7 +346,8 @@ impl Oaca {
     }
 
     /// What one period may command, seen from `side`, with stops planned with `1 − held`
-    /// of the braking end.
+    /// of the braking end. The terminal set is always sized with the margin's share of the
+    /// smaller end: the room law brakes and pushes.
     fn authority(&self, side: f64, reach: AccelRange, held: f64) -> Authority {
         let (lower, upper) = if side > 0.0 {
             (reach.lower, reach.upper)
@@ -289,10 +356,23 @@ impl Oaca {
         };
         let brake = upper.min(self.accel_bound);
         let push = (-lower).min(self.accel_bound);
+        let h = self.period;
+        let planned = (1.0 - held) * brake.max(0.0);
+        let terminal = (self.disturbance > 0.0)
+            .then(|| {
+                let authority = (1.0 - self.margin) * brake.min(push);
+                Terminal::new(h, self.disturbance, authority)
+            })
+            .flatten();
+        let grid = match terminal {
+            Some(t) => Grid::Robust(RobustGrid::new(h, planned, self.disturbance, t)),
+            None => Grid::Exact(GridStop::new(h, planned)),
+        };
         Authority {
             brake,
             push,
-            grid: GridStop::new(self.period, (1.0 - held) * brake.max(0.0)),
+            grid,
+            terminal,
         }
     }
 
@@ -301,9 +381,19 @@ impl Oaca {
     /// grid interval still applies, so the box changes nothing the guarantee states. A
     /// state without room for a stop planned with the margin is planned without it.
     fn decide(&self, e: f64, de: f64, side: f64, reach: AccelRange) -> (f64, Law) {
+        let planned = self.authority(side, reach, self.margin);
+        if self.disturbance > 0.0 {
+            match planned.terminal {
+                Some(t) if t.contains(e, de) || t.catches(e, de) => {
+                    return (planned.clamp(t.command(e, de)), Law::Band);
+                }
+                // The reach cannot beat the disturbance: nothing is covered.
+                None => return (self.braking(de, &planned), Law::Saturated),
+                _ => {}
+            }
+        }
         let tol = self.position_tolerance;
         let arrived = e <= tol && de.abs() <= self.alpha * tol;
-        let planned = self.authority(side, reach, self.margin);
         let (article, law) = if !arrived && in_overshoot_region(self.alpha, e, de) {
             // ė²/2e (asked with the margin), ordered so that huge states overflow to ±∞
             // rather than ∞/∞.
@@ -349,16 +439,27 @@ impl Oaca {
     /// there is no room for the rounding reserve, the lower end is the hardest braking
     /// allowed.
     fn interval(&self, e: f64, de: f64, authority: &Authority) -> Option<(f64, f64)> {
-        let hi = if de <= 0.0 {
-            self.braking(de, authority)
+        // (A NaN rate is not an approach.)
+        let approach = de <= 0.0;
+        let (hi, aim) = if !approach {
+            (authority.brake, authority.brake)
+        } else if self.disturbance > 0.0 {
+            // The hardest braking no `w` turns back, `|ė|/h − δ`, aimed the rounding of a
+            // period short of rest: the worst `w` lands exactly at rest, and a rate of `+ε`
+            // there would read as a departure.
+            let d = self.disturbance;
+            let hi = -de / self.period - d;
+            let reserve = ROUNDING_MARGIN * f64::EPSILON * (de.abs() / self.period + d);
+            (authority.clamp(hi), authority.clamp(hi - reserve))
         } else {
-            authority.brake
+            let hi = self.braking(de, authority);
+            (hi, hi)
         };
         let least = authority.grid.least_braking(e, de)?;
         if least.tolerant.max(-authority.push) > hi {
             return None;
         }
-        Some((least.strict.max(-authority.push).min(hi), hi))
+        Some((least.strict.max(-authority.push).min(aim), aim))
     }
 
     /// The hardest braking against the rate `de` that does not reverse it within the
@@ -459,6 +560,21 @@ enum Pending {
         side: f64,
         rate: f64,
     },
+    /// Under a disturbance: in the terminal set, after an approach from this side.
+    Band(f64),
+}
+
+impl Pending {
+    /// The side the approach being finished came from.
+    fn side(self) -> Option<f64> {
+        match self {
+            Pending::None => None,
+            Pending::Approach(side)
+            | Pending::Saturated(side)
+            | Pending::LastPeriod { side, .. }
+            | Pending::Band(side) => Some(side),
+        }
+    }
 }
 
 /// A command that leaves at most this share of the rate is a stop's last period.
@@ -492,6 +608,11 @@ impl StatefulOaca {
 
     /// [`Oaca::update_within`], with the memory of the last period.
     pub fn update_within(&mut self, e: f64, de: f64, reach: AccelRange) -> OacaCommand {
+        if self.law.disturbance > 0.0 {
+            if let Some(command) = self.finish_in_band(e, de, reach) {
+                return command;
+            }
+        }
         let h = self.law.period;
         let unclamped = -de / h;
         let brake = self.law.braking_within(de, reach);
@@ -519,7 +640,7 @@ impl StatefulOaca {
                     crossed(side).then_some(Law::Saturated)
                 }
             }
-            Pending::None => None,
+            Pending::None | Pending::Band(_) => None,
         };
         let command = match finish {
             Some(law) => OacaCommand {
@@ -531,18 +652,16 @@ impl StatefulOaca {
         // The command removes the whole rate, to rounding (a stop that lands a hair short,
         // by the lower end's margin, plans a next rate of ~ε |ė|).
         let planned_rate = de + command.error_acceleration * h;
+        // Under a disturbance no covered command removes the whole rate (`|ė|/h − δ` at
+        // most) but where `δ h` is below rounding of it; removing a leftover then would let
+        // the disturbance turn the approach back. Arriving is the band's job.
         let last = de != 0.0
             && command.law != Law::Pd
             && planned_rate.abs() <= LAST_PERIOD * de.abs()
-            && removable;
-        let side = match self.pending {
-            Pending::Saturated(side)
-            | Pending::Approach(side)
-            | Pending::LastPeriod { side, .. }
-                if finish.is_some() =>
-            {
-                side
-            }
+            && removable
+            && (self.law.disturbance == 0.0 || command.law == Law::Saturated);
+        let side = match self.pending.side() {
+            Some(side) if finish.is_some() => side,
             _ => e.signum(),
         };
         self.pending = if last {
@@ -558,6 +677,50 @@ impl StatefulOaca {
             Pending::None
         };
         command
+    }
+
+    /// Under a disturbance, the terminal set comes first, and what an approach into it left:
+    /// - in `T` (or caught by it), the room law;
+    /// - past zero after an approach, or out of the band and moving away, within the room
+    ///   law's reach: the room law again. With `|w| ≤ δ` in exact arithmetic this does not
+    ///   happen; rounding, or a plant short of the command, does it, and the room law brings
+    ///   such a state back into `T`, crossing by about `|ρ|`;
+    /// - out of the band and moving away beyond that reach: finished as a crossing.
+    fn finish_in_band(&mut self, e: f64, de: f64, reach: AccelRange) -> Option<OacaCommand> {
+        let law = &self.law;
+        let (side, (pe, pde)) = on_positive_side(e, de);
+        let terminal = law.authority(side, reach, law.margin).terminal?;
+        let band = |error_acceleration: f64| OacaCommand {
+            error_acceleration,
+            law: Law::Band,
+        };
+        let previous = self.pending.side();
+        if terminal.contains(pe, pde) || terminal.catches(pe, pde) {
+            self.pending = Pending::Band(previous.unwrap_or(side));
+            return Some(law.update_within(e, de, reach));
+        }
+        let from = previous?;
+        let h = law.period;
+        let room = e + 0.5 * de * h;
+        // A period's travel, the band, and a last period's shortfall.
+        let reach_of = 4.0 * terminal.band() + law.margin * terminal.authority() * h * h;
+        let in_band = matches!(self.pending, Pending::Band(_));
+        let past = from * e <= 0.0 && e.abs() <= de.abs() * h + reach_of;
+        let away = in_band && e * de > 0.0 && room.abs() <= reach_of;
+        let u = terminal.command(e, de);
+        let bound = law.accel_bound;
+        if (past || away) && u.abs() <= bound && reach.lower <= u && u <= reach.upper {
+            self.pending = Pending::Band(from);
+            return Some(band(u));
+        }
+        if in_band && e * de > 0.0 {
+            self.pending = Pending::Saturated(-e.signum());
+            return Some(OacaCommand {
+                error_acceleration: finite(law.braking_within(de, reach)),
+                law: Law::Saturated,
+            });
+        }
+        None
     }
 }
 

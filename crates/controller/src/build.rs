@@ -21,7 +21,6 @@ impl ControllerParams {
             Space::Joint => dof,
             Space::Task => task_dim,
         };
-        let bounds = self.accel_bounds(axes)?;
         let posture = self.checked_posture(dof, axes)?;
         let none = Limits::none(dof);
         let limits = self.limits.as_ref().unwrap_or(&none);
@@ -30,9 +29,7 @@ impl ControllerParams {
         match self.kind {
             Kind::Oaca | Kind::Pd => {
                 let law = if self.kind == Kind::Oaca {
-                    let axes: Result<Vec<_>, _> =
-                        bounds.iter().map(|&b| self.axis_law(b).build()).collect();
-                    ErrorLaw::oaca(axes.map_err(ParamsError::law)?)
+                    ErrorLaw::oaca(self.axis_laws(axes)?)
                 } else {
                     ErrorLaw::Pd { alpha: self.alpha }
                 };

@@ -6,7 +6,7 @@
 use crate::cycle::Space;
 use crate::limits::Limits;
 use crate::value::{non_negative, positive, positive_or_infinite, ValueError};
-use oaca_control::{OacaParams, Param, ParamError, MAX_ALPHA_PERIOD};
+use oaca_control::{Oaca, OacaParams, Param, ParamError, MAX_ALPHA_PERIOD};
 
 /// Which controller.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -95,6 +95,7 @@ pub enum Field {
     AccelBound,
     PositionTolerance,
     Margin,
+    Disturbance,
     Damping,
     /// The joint posture the controller is built around.
     Posture,
@@ -114,6 +115,7 @@ impl Field {
             Field::AccelBound => "accel_bound",
             Field::PositionTolerance => "position_tolerance",
             Field::Margin => "margin",
+            Field::Disturbance => "disturbance",
             Field::Damping => "damping",
             Field::Posture => "posture",
             Field::TorqueLimit => "limits.torque",
@@ -130,6 +132,7 @@ impl Field {
             Param::AccelBound => Field::AccelBound,
             Param::PositionTolerance => Field::PositionTolerance,
             Param::Margin => Field::Margin,
+            Param::Disturbance => Field::Disturbance,
             Param::Position => Field::PositionLimit,
             Param::Velocity => Field::VelocityLimit,
         }
@@ -261,6 +264,10 @@ pub struct ControllerParams {
     /// OACA only: the share of the braking bound held back (0 to 0.5,
     /// `docs/guarantee.md` §11).
     pub margin: f64,
+    /// OACA only: the bound δ on the error acceleration that reaches an axis besides the
+    /// command (axis units/s², one for every axis or one per axis); stops are planned for it
+    /// and end in a band around the target (`docs/guarantee.md` §12). `None` for 0.
+    pub disturbance: Option<Vec<f64>>,
     /// Task space: damping λ of the pseudo-inverse `Jᵀ(J Jᵀ + λ² I)⁻¹`; `None` for 0 on a
     /// square Jacobian and [`REDUNDANT_DAMPING`] on a redundant arm.
     pub damping: Option<f64>,
@@ -271,6 +278,27 @@ pub struct ControllerParams {
     /// The joint posture the independent-joint baselines are tuned at, and that a redundant
     /// arm's task-space null space pulls towards. Needed by those two, ignored by the rest.
     pub posture: Option<Vec<f64>>,
+}
+
+/// A value of each of `axes` axes: one widened to all, none as `default`.
+fn per_axis(
+    field: Field,
+    values: &Option<Vec<f64>>,
+    default: f64,
+    axes: usize,
+) -> Result<Vec<f64>, ParamsError> {
+    match values.as_deref() {
+        None => Ok(vec![default; axes]),
+        Some([v]) => Ok(vec![*v; axes]),
+        Some(v) if v.len() == axes => Ok(v.to_vec()),
+        Some(v) => Err(ParamsError::new(
+            field,
+            Problem::Length {
+                expected: Count::OneOr(axes),
+                got: v.len(),
+            },
+        )),
+    }
 }
 
 /// Damping of the task-space pseudo-inverse for a redundant arm, unless set.
@@ -288,6 +316,7 @@ impl ControllerParams {
             accel_bound: None,
             position_tolerance: 1e-6,
             margin: 0.0,
+            disturbance: None,
             damping: None,
             limits: None,
             posture: None,
@@ -312,6 +341,12 @@ impl ControllerParams {
 
     pub fn margin(mut self, margin: f64) -> Self {
         self.margin = margin;
+        self
+    }
+
+    /// One disturbance bound for every axis, or one per axis.
+    pub fn disturbance(mut self, disturbance: Vec<f64>) -> Self {
+        self.disturbance = Some(disturbance);
         self
     }
 
@@ -366,9 +401,20 @@ impl ControllerParams {
             if !oaca {
                 return Err(ParamsError::new(Field::Margin, Problem::AppliesTo("OACA")));
             }
-            self.axis_law(f64::INFINITY)
+            self.axis_law(f64::INFINITY, 0.0)
                 .build()
                 .map_err(ParamsError::law)?;
+        }
+        if let Some(disturbances) = &self.disturbance {
+            if !oaca {
+                return Err(ParamsError::new(
+                    Field::Disturbance,
+                    Problem::AppliesTo("OACA"),
+                ));
+            }
+            for (i, &v) in disturbances.iter().enumerate() {
+                non_negative(v).map_err(|e| ParamsError::at(Field::Disturbance, i, e))?;
+            }
         }
         if let Some(d) = self.damping {
             non_negative(d).map_err(|e| ParamsError::new(Field::Damping, e))?;
@@ -388,31 +434,35 @@ impl ControllerParams {
         Ok(())
     }
 
-    /// The parameters of OACA on one axis whose bound is `accel_bound`.
-    pub fn axis_law(&self, accel_bound: f64) -> OacaParams {
+    /// The parameters of OACA on one axis whose bound is `accel_bound` and disturbance
+    /// bound `disturbance`.
+    pub fn axis_law(&self, accel_bound: f64, disturbance: f64) -> OacaParams {
         OacaParams {
             accel_bound,
             position_tolerance: self.position_tolerance,
             margin: self.margin,
+            disturbance,
             ..OacaParams::new(self.alpha, self.period)
         }
     }
 
-    /// The acceleration bound of each of `axes` axes: one value widened to all, none as
-    /// infinite.
-    pub(crate) fn accel_bounds(&self, axes: usize) -> Result<Vec<f64>, ParamsError> {
-        match self.accel_bound.as_deref() {
-            None => Ok(vec![f64::INFINITY; axes]),
-            Some([b]) => Ok(vec![*b; axes]),
-            Some(b) if b.len() == axes => Ok(b.to_vec()),
-            Some(b) => Err(ParamsError::new(
-                Field::AccelBound,
-                Problem::Length {
-                    expected: Count::OneOr(axes),
-                    got: b.len(),
-                },
-            )),
-        }
+    /// OACA's law on each of `axes` axes, from the bound and disturbance of each; a law's
+    /// error names the axis where the values are given per axis.
+    pub(crate) fn axis_laws(&self, axes: usize) -> Result<Vec<Oaca>, ParamsError> {
+        let bounds = per_axis(Field::AccelBound, &self.accel_bound, f64::INFINITY, axes)?;
+        let disturbances = per_axis(Field::Disturbance, &self.disturbance, 0.0, axes)?;
+        let listed = |list: &Option<Vec<f64>>| list.as_ref().is_some_and(|l| l.len() > 1);
+        let per_axis_error = listed(&self.accel_bound) || listed(&self.disturbance);
+        (0..axes)
+            .map(|i| {
+                self.axis_law(bounds[i], disturbances[i])
+                    .build()
+                    .map_err(|e| ParamsError {
+                        index: per_axis_error.then_some(i),
+                        ..ParamsError::law(e)
+                    })
+            })
+            .collect()
     }
 
     /// Whether the controller needs [`posture`](Self::posture) for a robot of `dof` joints

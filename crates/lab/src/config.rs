@@ -218,6 +218,10 @@ pub struct ControllerConfig {
     /// torque limits' change along a stop (0 to 0.5; docs/guarantee.md §11).
     #[serde(default)]
     pub margin: f64,
+    /// OACA only: the bound on an acceleration error (rad/s² in joint space) that stops are
+    /// planned for, one value for all axes or one per axis; they end in a band around the
+    /// target (docs/guarantee.md §12). Default 0.
+    pub disturbance: Option<PerAxis>,
     /// Task space: damping λ of the pseudo-inverse `Jᵀ(J Jᵀ + λ² I)⁻¹` (default 0 for a
     /// square Jacobian, 1e-3 for a redundant arm).
     pub damping: Option<f64>,
@@ -229,6 +233,7 @@ impl ControllerConfig {
     pub fn params(&self, period: f64) -> ControllerParams {
         ControllerParams {
             accel_bound: self.accel_bound.clone(),
+            disturbance: self.disturbance.as_ref().map(|d| d.0.clone()),
             ..ControllerParams::new(self.kind, self.alpha, period)
                 .space(self.space)
                 .position_tolerance(self.position_tolerance)

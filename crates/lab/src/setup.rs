@@ -130,6 +130,9 @@ fn check_sizes(exp: &Experiment, dof: usize, task_dim: usize) -> Result<(), Conf
     if let Some(b) = &exp.controller.accel_bound {
         per_axis("controller.accel_bound", b, axes, true)?;
     }
+    if let Some(d) = &exp.controller.disturbance {
+        per_axis("controller.disturbance", &d.0, axes, true)?;
+    }
     per_axis("initial.error", &exp.initial.error, axes, true)?;
     per_axis("initial.error_rate", &exp.initial.error_rate, axes, true)?;
     if let Some(q) = &exp.initial.q {

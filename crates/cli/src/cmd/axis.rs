@@ -24,6 +24,7 @@ pub fn run(args: &AxisArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         accel_bound: args.accel_bound.unwrap_or(f64::INFINITY),
         position_tolerance: args.position_tolerance,
         margin: args.margin,
+        disturbance: args.disturbance,
         ..OacaParams::new(args.alpha, args.period)
     }
     .build()
@@ -58,6 +59,7 @@ fn flag_error(e: ParamError) -> anyhow::Error {
         Param::AccelBound => "--accel-bound",
         Param::PositionTolerance => "--position-tolerance",
         Param::Margin => "--margin",
+        Param::Disturbance => "--disturbance",
         // No joint limits on one axis in error space.
         Param::Position | Param::Velocity => return e.into(),
     };

@@ -146,6 +146,7 @@ fn experiment(
             accel_bound: None,
             position_tolerance: 1e-6,
             margin: 0.0,
+            disturbance: None,
             damping: None,
         },
         trajectory: TrajectoryConfig::Waypoints {
