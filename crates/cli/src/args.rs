@@ -239,6 +239,10 @@ pub enum VerifyCommand {
         runs: u64,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// The law planned for a bounded disturbance, against adversaries that choose it
+        /// within its bound (docs/guarantee.md §12), instead of the exact plant.
+        #[arg(long)]
+        disturbance: bool,
     },
     /// The law on a full arm with the exact model: starts inside the region and target
     /// jumps ahead of the moving arm, checked per joint and stretch at every RK4 substep.

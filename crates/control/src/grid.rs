@@ -130,8 +130,8 @@ impl RobustGrid {
             return (room + band) / (h * (n + 1.0));
         }
         if room <= f((a_t + d) * h) {
-            let share = 1.0 / (1.0 - t.keep());
-            return (room + a_t * h * h * share) / (h * (1.0 + n + share));
+            let corner = a_t * h * h / (1.0 - t.keep());
+            return (room + corner) / (h * (1.0 + n + 1.0 / (1.0 - t.keep())));
         }
         (room - band) / (h * (n + 1.0))
     }
@@ -166,7 +166,7 @@ impl RobustGrid {
         }
         // `F` after n full periods from the top of the base:
         // `F_n = F(top) + n top h + q h n (n + 1)/2`; the smallest n ≥ 1 with `F_n ≥ room`.
-        let full = |n: f64| base_top + n * self.top * h + 0.5 * q * h * n * (n + 1.0);
+        let full = |n: f64| base_top + n * self.top * h + q * h * n * (n + 1.0) / 2.0;
         let (a2, b1) = (0.5 * q * h, self.top * h + 0.5 * q * h);
         let c0 = base_top - room;
         let mut n = ((-b1 + (b1 * b1 - 4.0 * a2 * c0).sqrt()) / (2.0 * a2))
@@ -183,7 +183,7 @@ impl RobustGrid {
         } else if full(n) < room {
             n += 1.0;
         }
-        let w0 = self.base_inverse(room - 0.5 * q * h * n * (n + 1.0), n);
+        let w0 = self.base_inverse(room - q * h * n * (n + 1.0) / 2.0, n);
         Some(w0 + n * q)
     }
 }

@@ -132,12 +132,39 @@ fn merge_all(mut a: Vec<Tally>, b: Vec<Tally>) -> Vec<Tally> {
     a
 }
 
-fn generator(seed: u64, stream: u64, chunk: u64) -> Xoshiro256PlusPlus {
+pub(crate) fn generator(seed: u64, stream: u64, chunk: u64) -> Xoshiro256PlusPlus {
     // Distinct, well-mixed seeds per (stream, chunk); SplitMix-style constants.
     let mixed = seed
         ^ stream.wrapping_mul(0x9E37_79B9_7F4A_7C15)
         ^ chunk.wrapping_mul(0xBF58_476D_1CE4_E5B9);
     Xoshiro256PlusPlus::seed_from_u64(mixed)
+}
+
+/// `count` items in chunks of `per_chunk` on all cores, each chunk with its own generator
+/// of `stream`, so the result does not depend on the number of threads: `item` adds the
+/// `index`-th item to a chunk's tally, and the tallies are merged in index order.
+pub(crate) fn in_parallel<T: Send>(
+    (seed, stream): (u64, u64),
+    (count, per_chunk): (u64, u64),
+    progress: &(dyn Fn(u64) + Sync),
+    empty: &(dyn Fn() -> T + Sync),
+    item: &(dyn Fn(u64, &mut Xoshiro256PlusPlus, &mut T) + Sync),
+    merge: &(dyn Fn(T, T) -> T + Sync),
+) -> T {
+    (0..count.div_ceil(per_chunk))
+        .into_par_iter()
+        .map(|chunk| {
+            let mut rng = generator(seed, stream, chunk);
+            let mut t = empty();
+            let start = chunk * per_chunk;
+            let end = (start + per_chunk).min(count);
+            for index in start..end {
+                item(index, &mut rng, &mut t);
+            }
+            progress(end - start);
+            t
+        })
+        .reduce(empty, merge)
 }
 
 /// The stratum of the `index`-th case or run: round robin, so every stratum gets its share.
@@ -160,22 +187,18 @@ fn tally_in_parallel(
     progress: &(dyn Fn(u64) + Sync),
     item: &(dyn Fn(u64, &mut Xoshiro256PlusPlus) -> Checked + Sync),
 ) -> Vec<Tally> {
-    (0..count.div_ceil(per_chunk))
-        .into_par_iter()
-        .map(|chunk| {
-            let mut rng = generator(seed, stream, chunk);
-            let mut t = tallies(labels);
-            let start = chunk * per_chunk;
-            let end = (start + per_chunk).min(count);
-            for index in start..end {
-                if let Some((slot, case, outcome, periods)) = item(index, &mut rng) {
-                    t[slot].add(&case, &outcome, periods);
-                }
+    in_parallel(
+        (seed, stream),
+        (count, per_chunk),
+        progress,
+        &|| tallies(labels),
+        &|index, rng, t: &mut Vec<Tally>| {
+            if let Some((slot, case, outcome, periods)) = item(index, rng) {
+                t[slot].add(&case, &outcome, periods);
             }
-            progress(end - start);
-            t
-        })
-        .reduce(|| tallies(labels), merge_all)
+        },
+        &merge_all,
+    )
 }
 
 /// Runs the campaign. `progress` is called with the number of cases and runs finished

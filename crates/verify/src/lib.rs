@@ -12,6 +12,7 @@
 pub mod arm;
 pub mod axis;
 pub mod campaign;
+pub mod disturbance;
 pub mod check;
 pub mod limits;
 pub mod margin;

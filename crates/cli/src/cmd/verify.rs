@@ -11,7 +11,19 @@ use std::io::Write;
 
 pub fn run(command: VerifyCommand, out: &mut dyn Write) -> anyhow::Result<()> {
     match command {
-        VerifyCommand::Axis { cases, runs, seed } => axis(Campaign { cases, runs, seed }, out),
+        VerifyCommand::Axis {
+            cases,
+            runs,
+            seed,
+            disturbance,
+        } => {
+            let campaign = Campaign { cases, runs, seed };
+            if disturbance {
+                axis_disturbance(campaign, out)
+            } else {
+                axis(campaign, out)
+            }
+        }
         VerifyCommand::Arm(args) => arm(&args, out),
         VerifyCommand::Margin { starts, seed } => margin(starts, seed, out),
     }
@@ -53,6 +65,41 @@ fn axis(campaign: Campaign, out: &mut dyn Write) -> anyhow::Result<()> {
     match violations {
         0 => verdict(Ok(()), printed),
         n => verdict(Err(anyhow!("{n} violations of the guarantee")), printed),
+    }
+}
+
+fn axis_disturbance(campaign: Campaign, out: &mut dyn Write) -> anyhow::Result<()> {
+    if campaign.cases == 0 && campaign.runs == 0 {
+        bail!("--cases and --runs are both 0: nothing to check");
+    }
+    let start = std::time::Instant::now();
+    let bar = progress::bar(
+        campaign.cases + campaign.runs,
+        "{bar:40} {pos}/{len} cases and runs, {eta} left",
+    );
+    let report = oaca_verify::disturbance::run(campaign, &|n| bar.inc(n));
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    let violations = report.violations();
+    let printed = writeln!(
+        out,
+        "oaca verify axis --disturbance: {} cases, {} runs, seed {}, {} threads, {seconds:.1} s",
+        campaign.cases,
+        campaign.runs,
+        campaign.seed,
+        rayon::current_num_threads(),
+    )
+    .and_then(|()| write!(out, "{report}"))
+    .and_then(|()| match violations {
+        0 => writeln!(out, "0 violations"),
+        _ => Ok(()),
+    });
+    match violations {
+        0 => verdict(Ok(()), printed),
+        n => verdict(
+            Err(anyhow!("{n} violations of the robust guarantee")),
+            printed,
+        ),
     }
 }
 
