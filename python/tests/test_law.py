@@ -119,12 +119,29 @@ def test_a_stateful_axis_finishes_a_stop_and_reset_forgets_it():
     ((10.0, 1e-3, -1.0), "accel_bound must be positive"),
     ((10.0, 1e-3, None, -1.0), "position_tolerance"),
     ((10.0, 1e-3, None, 0.0, 0.6), "margin"),
+    ((10.0, 1e-3, 10.0, 0.0, 0.5, 5.0), "disturbance must be below"),
+    ((10.0, 1e-3, None, 0.0, 0.0, -1.0), "disturbance"),
 ])
 def test_bad_parameters_are_named(args, message):
     with pytest.raises(ValueError, match=message):
         oaca.Oaca(*args)
     with pytest.raises(ValueError, match=message):
         oaca.StatefulOaca(*args)
+
+
+def test_a_disturbance_ends_the_stop_in_its_band():
+    # delta <= (1 - m) A / 3: the band is delta h^2, and the pure push-on w = -delta reaches it.
+    h, delta = 1e-3, 5.0
+    axis = oaca.StatefulOaca(40.0, h, accel_bound=100.0, disturbance=delta)
+    assert axis.law.band == delta * h * h and axis.law.disturbance == delta
+    e, de, lowest, name = 0.2, -3.0, 0.0, None
+    for _ in range(3000):
+        dde, name = axis.update(e, de)
+        a = dde - delta
+        e, de = e + de * h + 0.5 * a * h * h, de + a * h
+        lowest = min(lowest, e)
+    assert name == "band" and -delta * h * h * (1 + 1e-9) <= lowest < 0.0
+    assert "band" in oaca.LAWS
 
 
 def test_bad_states_are_refused():

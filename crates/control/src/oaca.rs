@@ -444,13 +444,8 @@ impl Oaca {
         let (hi, aim) = if !approach {
             (authority.brake, authority.brake)
         } else if self.disturbance > 0.0 {
-            // The hardest braking no `w` turns back, `|ė|/h − δ`, aimed the rounding of a
-            // period short of rest: the worst `w` lands exactly at rest, and a rate of `+ε`
-            // there would read as a departure.
-            let d = self.disturbance;
-            let hi = -de / self.period - d;
-            let reserve = ROUNDING_MARGIN * f64::EPSILON * (de.abs() / self.period + d);
-            (authority.clamp(hi), authority.clamp(hi - reserve))
+            let (hi, aim) = self.monotone_end(de);
+            (authority.clamp(hi), authority.clamp(aim))
         } else {
             let hi = self.braking(de, authority);
             (hi, hi)
@@ -462,16 +457,37 @@ impl Oaca {
         Some((least.strict.max(-authority.push).min(aim), aim))
     }
 
+    /// Under a disturbance, for an approach at the rate `de ≤ 0`: the hardest braking no
+    /// `w` turns back, `|ė|/h − δ`, and that aimed the rounding of a period short of rest
+    /// (the worst `w` lands exactly at rest, and a rate of `+ε` there reads as a departure).
+    fn monotone_end(&self, de: f64) -> (f64, f64) {
+        let d = self.disturbance;
+        let hi = -de / self.period - d;
+        let reserve = ROUNDING_MARGIN * f64::EPSILON * (de.abs() / self.period + d);
+        (hi, hi - reserve)
+    }
+
     /// The hardest braking against the rate `de` that does not reverse it within the
-    /// period, within the authority: `min(A, |ė|/h)` for a symmetric bound `A`.
+    /// period, within the authority: `min(A, |ė|/h)` for a symmetric bound `A`, and
+    /// `min(A, max(|ė|/h − δ, 0))` under a disturbance (never pushing on, which would cross
+    /// by more).
     fn braking(&self, de: f64, authority: &Authority) -> f64 {
-        authority.clamp(-de / self.period)
+        if self.disturbance > 0.0 && de <= 0.0 {
+            authority.clamp(self.monotone_end(de).1.max(0.0))
+        } else {
+            authority.clamp(-de / self.period)
+        }
     }
 
     /// [`braking`](Self::braking) on the unflipped axis, within `reach` and the bound.
     fn braking_within(&self, de: f64, reach: AccelRange) -> f64 {
         let bound = self.accel_bound;
-        (-de / self.period)
+        let braking = if self.disturbance > 0.0 {
+            -de.signum() * self.monotone_end(-de.abs()).1.max(0.0)
+        } else {
+            -de / self.period
+        };
+        braking
             .max(reach.lower.max(-bound))
             .min(reach.upper.min(bound))
     }

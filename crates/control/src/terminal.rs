@@ -13,9 +13,11 @@
 
 use crate::grid::rounding;
 
-/// How much wider than `T` the law treats as `T`, relative: the worst disturbance lands on
-/// `T`'s edge exactly, and the plant's rounding must not carry the state out. A widened `T`
-/// is invariant too (the band grows by this share).
+/// How much wider than `T` the law treats as `T`, relative to `ρ_T` and, for the command,
+/// to `δ`: the worst disturbance lands on `T`'s edge exactly, and the plant's rounding must
+/// not carry the state out. A widened `T` is invariant too (the band grows by this share).
+/// (Relative to `A_p`, the widened corner `u_T` would be clipped by a bound `A = A_p`, and
+/// leave the band by this share of `A_p/2δ`.)
 const WIDENING: f64 = 1e-9;
 
 /// `T` and its room law for period `h`, disturbance bound `δ > 0` and planned authority
@@ -23,6 +25,7 @@ const WIDENING: f64 = 1e-9;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Terminal {
     period: f64,
+    disturbance: f64,
     /// `A_p`: the bound on `|u_T|` in `T`.
     authority: f64,
     /// `λ`: the share of the room the room law leaves.
@@ -44,6 +47,7 @@ impl Terminal {
         };
         Some(Self {
             period,
+            disturbance,
             authority,
             keep,
             band: disturbance * period * period / (1.0 - keep),
@@ -74,24 +78,28 @@ impl Terminal {
 
     /// Whether `(e, ė)` is in `T` (widened by [`WIDENING`] and the state's rounding).
     pub(crate) fn contains(&self, e: f64, de: f64) -> bool {
-        self.within(e, de, None)
+        self.within(e, de, None, self.authority + WIDENING * self.disturbance)
     }
 
     /// Whether `(e ≥ 0, ė ≤ 0)`, an approach, lies within `T` with its far edge widened to
-    /// `ρ ≥ −2ρ_T`. Such states are outside the covered set, so this changes nothing the
-    /// guarantee states; it turns a rounding-sized exit at `T`'s corner into a
-    /// rounding-sized excess of the crossing, not a hand-over to PD past zero.
+    /// `ρ ≥ −2ρ_T` and its command's edge by [`WIDENING`] of `A_p`. Such states are outside
+    /// the covered set, so this changes nothing the guarantee states; it turns a
+    /// rounding-sized exit at `T`'s corner into a rounding-sized excess of the crossing, not
+    /// a hand-over to PD past zero. (A long stop at the bound ends at that corner, with the
+    /// rounding of its whole length: `1e-8 ρ_T` at `δ/A = 3e-6`.)
     pub(crate) fn catches(&self, e: f64, de: f64) -> bool {
-        de <= 0.0 && self.within(e, de, Some(-2.0 * self.band))
+        let far = Some(-2.0 * self.band);
+        de <= 0.0 && self.within(e, de, far, self.authority * (1.0 + WIDENING))
     }
 
-    /// `ρ` within `T`'s widened edges (or down to `far`) and `|u_T| ≤ A_p`, widened.
-    fn within(&self, e: f64, de: f64, far: Option<f64>) -> bool {
+    /// `ρ` within `T`'s widened edges (or down to `far`), and `|u_T| ≤ command`, both
+    /// widened by the rounding too.
+    fn within(&self, e: f64, de: f64, far: Option<f64>, command: f64) -> bool {
         let h = self.period;
         let room = e + 0.5 * de * h;
         let slack = 2.0 * rounding(e, de, h);
         let edge = self.band * (1.0 + WIDENING) + slack;
         let inside = room <= edge && room >= far.unwrap_or(-edge);
-        inside && self.command(e, de).abs() <= self.authority * (1.0 + WIDENING) + slack / (h * h)
+        inside && self.command(e, de).abs() <= command + slack / (h * h)
     }
 }

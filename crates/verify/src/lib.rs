@@ -12,8 +12,8 @@
 pub mod arm;
 pub mod axis;
 pub mod campaign;
-pub mod disturbance;
 pub mod check;
+pub mod disturbance;
 pub mod limits;
 pub mod margin;
 pub mod spec;

@@ -129,7 +129,11 @@ pub fn one_period(case: &Case, s: &Spec, in_band_stratum: bool) -> Option<Outcom
     let u = command.error_acceleration;
     let mut out = Outcome {
         covered,
-        command: if s.bound.is_finite() { u.abs() / s.bound } else { 0.0 },
+        command: if s.bound.is_finite() {
+            u.abs() / s.bound
+        } else {
+            0.0
+        },
         ..Outcome::default()
     };
     out.flag(out.command > 1.0 + 1e-12, Violation::Command);
@@ -247,18 +251,20 @@ impl Adversary {
             Adversary::PushOn => push(true),
             Adversary::PushBack => push(false),
             Adversary::Switch(at) => push(k < at),
-            Adversary::Alternate(every) => push((k / every) % 2 == 0),
-            _ => menu(de, u, h, d)
-                .into_iter()
-                .map(|p| (score(&integrate(e, de, u, &p)), p))
-                .fold((f64::NEG_INFINITY, push(true)), |best, next| {
-                    if next.0 > best.0 {
-                        next
-                    } else {
-                        best
-                    }
-                })
-                .1,
+            Adversary::Alternate(every) => push((k / every).is_multiple_of(2)),
+            _ => {
+                menu(de, u, h, d)
+                    .into_iter()
+                    .map(|p| (score(&integrate(e, de, u, &p)), p))
+                    .fold((f64::NEG_INFINITY, push(true)), |best, next| {
+                        if next.0 > best.0 {
+                            next
+                        } else {
+                            best
+                        }
+                    })
+                    .1
+            }
         }
     }
 

@@ -22,7 +22,10 @@ pub struct Profile {
 impl Profile {
     /// `w` switching sign at the fractions `at` of the period `h`, starting at `w0`.
     pub fn bang_bang(h: f64, w0: f64, at: &[f64]) -> Self {
-        let mut pieces = [Piece { duration: 0.0, w: 0.0 }; 4];
+        let mut pieces = [Piece {
+            duration: 0.0,
+            w: 0.0,
+        }; 4];
         let (mut from, mut w) = (0.0, w0);
         for (i, &s) in at.iter().chain(&[1.0]).enumerate() {
             pieces[i] = Piece {

@@ -117,7 +117,11 @@ pub struct Report {
 
 impl Report {
     pub fn violations(&self) -> u64 {
-        self.cases.iter().chain(&self.runs).map(|t| t.violations).sum()
+        self.cases
+            .iter()
+            .chain(&self.runs)
+            .map(|t| t.violations)
+            .sum()
     }
 }
 
@@ -240,7 +244,12 @@ impl fmt::Display for Report {
             }
             for t in rows {
                 if let Some((v, case)) = t.first_violation {
-                    writeln!(f, "  first violation ({}) in {}: {case:?}", v.name(), t.label)?;
+                    writeln!(
+                        f,
+                        "  first violation ({}) in {}: {case:?}",
+                        v.name(),
+                        t.label
+                    )?;
                 }
             }
             Ok(())
@@ -255,7 +264,11 @@ impl fmt::Display for Report {
             &self.cases,
         )?;
         if self.campaign.runs > 0 {
-            table(f, &format!("full runs, by adversary: {runs:.1} s"), &self.runs)?;
+            table(
+                f,
+                &format!("full runs, by adversary: {runs:.1} s"),
+                &self.runs,
+            )?;
         }
         writeln!(
             f,

@@ -97,7 +97,15 @@ pub fn draw_parameters(stratum: Stratum, bounded: bool, u: &mut impl Unit) -> (C
         let third = 1.0 / 3.0;
         pick(
             u,
-            &[0.9, 0.99, 0.999, 0.9999, third, third * (1.0 + 1e-9), third * (1.0 - 1e-9)],
+            &[
+                0.9,
+                0.99,
+                0.999,
+                0.9999,
+                third,
+                third * (1.0 + 1e-9),
+                third * (1.0 - 1e-9),
+            ],
         )
     } else {
         match (u.unit() * 3.0) as u32 {
@@ -132,7 +140,12 @@ pub fn draw_parameters(stratum: Stratum, bounded: bool, u: &mut impl Unit) -> (C
 
 /// A state of `stratum`, seen from `e ≥ 0` (the caller flips it), or `None` where the
 /// stratum's state is too long to compute.
-pub fn draw_state(stratum: Stratum, case: &Case, s: &Spec, u: &mut impl Unit) -> Option<(f64, f64)> {
+pub fn draw_state(
+    stratum: Stratum,
+    case: &Case,
+    s: &Spec,
+    u: &mut impl Unit,
+) -> Option<(f64, f64)> {
     let (h, d, ap, a) = (s.period, s.disturbance, s.planned, s.bound);
     let band = s.band;
     let quantum = (a - d) * h;
@@ -190,7 +203,11 @@ pub fn draw_state(stratum: Stratum, case: &Case, s: &Spec, u: &mut impl Unit) ->
             let side = if unit() < 0.5 { 1.0 } else { -1.0 };
             let room = side * band * nudge(&mut unit);
             let v = if unit() < 0.5 || ap.is_infinite() {
-                let top = if ap.is_infinite() { 3.0 * d * h } else { (ap + d) * h };
+                let top = if ap.is_infinite() {
+                    3.0 * d * h
+                } else {
+                    (ap + d) * h
+                };
                 top * unit()
             } else {
                 // On u_T = A_p.

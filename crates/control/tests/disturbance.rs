@@ -1,0 +1,124 @@
+//! OACA planned for a bounded disturbance (`docs/guarantee.md` §12): the closed forms the
+//! statement rests on, exactly. `oaca verify axis --disturbance` checks the rest at scale.
+
+use oaca_control::{Law, Oaca, Param, StatefulOaca};
+
+fn law(alpha: f64, h: f64, bound: f64, margin: f64, delta: f64) -> Oaca {
+    Oaca::new(alpha, h)
+        .and_then(|l| l.with_accel_bound(bound))
+        .and_then(|l| l.with_margin(margin))
+        .and_then(|l| l.with_disturbance(delta))
+        .unwrap()
+}
+
+/// One period of `ë = u + w`, `w` constant.
+fn step(e: f64, de: f64, u: f64, w: f64, h: f64) -> (f64, f64) {
+    (e + de * h + 0.5 * (u + w) * h * h, de + (u + w) * h)
+}
+
+#[test]
+fn a_disturbance_the_planned_braking_cannot_beat_is_refused_in_any_order() {
+    let (a, m) = (16.0, 0.5);
+    // (1 − m) A = 8: 8 is refused, just below is accepted.
+    assert!(law(20.0, 1e-3, a, m, 7.999).disturbance() == 7.999);
+    let refused = |r: Result<Oaca, oaca_control::ParamError>| r.unwrap_err().param;
+    let base = Oaca::new(20.0, 1e-3).unwrap();
+    let d = Param::Disturbance;
+    let built = base.with_accel_bound(a).and_then(|l| l.with_margin(m));
+    assert_eq!(refused(built.and_then(|l| l.with_disturbance(8.0))), d);
+    // Set first, then the bound or the margin that makes it too large.
+    let first = base.with_disturbance(16.0).unwrap();
+    assert_eq!(refused(first.with_accel_bound(a)), d);
+    let bounded = base
+        .with_disturbance(10.0)
+        .and_then(|l| l.with_accel_bound(a));
+    assert_eq!(refused(bounded.and_then(|l| l.with_margin(m))), d);
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        assert_eq!(refused(base.with_disturbance(bad)), d, "{bad}");
+    }
+    // No bound: any finite δ.
+    assert!(base.with_disturbance(1e300).is_ok());
+}
+
+#[test]
+fn the_band_is_delta_h_squared_up_to_a_third_of_the_planned_braking_and_then_grows() {
+    let h = 1e-2;
+    // δ ≤ A_p/3: λ = 0, ρ_T = δh².
+    assert_eq!(law(10.0, h, 30.0, 0.0, 10.0).band(), 10.0 * h * h);
+    // Above: λ = (3 − A_p/δ)/2 and ρ_T = δh²/(1 − λ) = 2δ²h²/(A_p − δ).
+    let band = law(10.0, h, 20.0, 0.5, 9.0).band();
+    assert!((band - 2.0 * 81.0 * h * h / 1.0).abs() <= 1e-15, "{band}");
+    assert_eq!(law(10.0, h, 20.0, 0.0, 0.0).band(), 0.0);
+}
+
+#[test]
+fn the_room_law_is_the_two_period_deadbeat_and_the_pure_push_on_reaches_the_band_exactly() {
+    let (h, delta) = (1e-2, 2.0);
+    let law = law(10.0, h, 100.0, 0.0, delta);
+    let band = delta * h * h;
+    // Without w, from inside T: at rest on zero after two periods.
+    let (mut e, mut de) = (0.3 * band, 0.1 * delta * h);
+    for _ in 0..2 {
+        let c = law.update(e, de);
+        assert_eq!(c.law, Law::Band);
+        (e, de) = step(e, de, c.error_acceleration, 0.0, h);
+    }
+    assert!(
+        e.abs() <= 1e-15 * band && de.abs() <= 1e-15 * delta * h,
+        "{e} {de}"
+    );
+    // From rest on zero, w ≡ −δ: two periods reach −δh², and the band holds it there.
+    let (mut e, mut de) = (0.0, 0.0);
+    let mut lowest = 0.0_f64;
+    for _ in 0..50 {
+        let c = law.update(e, de);
+        assert_eq!(c.law, Law::Band);
+        assert!(c.error_acceleration.abs() <= 3.0 * delta * (1.0 + 1e-12));
+        (e, de) = step(e, de, c.error_acceleration, -delta, h);
+        lowest = lowest.min(e);
+        assert!(de.abs() <= 2.0 * delta * h * (1.0 + 1e-12));
+    }
+    assert!((lowest + band).abs() <= 1e-12 * band, "{lowest}");
+}
+
+#[test]
+fn an_approach_brakes_no_harder_than_a_push_back_can_turn() {
+    // Outside T, an approach's command leaves v/h − δ: the worst w cannot turn it back.
+    let (h, delta) = (1e-3, 5.0);
+    let law = law(40.0, h, 100.0, 0.0, delta);
+    for k in 1..200 {
+        let v = 0.013 * k as f64;
+        for e in [0.5 * v * h + 1e-3, v * v / 150.0 + v * h, 1.0] {
+            let c = law.update(e, -v);
+            if c.law != Law::Band {
+                assert!(c.error_acceleration <= v / h - delta, "e={e} v={v} {c:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn against_the_pure_push_on_a_stop_from_the_bound_crosses_by_at_most_the_band() {
+    // A long stop at the bound with the margin, w ≡ −δ throughout: it ends in the band.
+    let (h, bound, delta) = (1e-3, 50.0, 12.0);
+    for margin in [0.0, 0.2, 0.5] {
+        let law = law(40.0, h, bound, margin, delta);
+        let band = law.band();
+        let mut axis = StatefulOaca::new(law);
+        let (mut e, mut de) = (0.5, -3.0);
+        let mut lowest = f64::INFINITY;
+        let mut last = Law::Pd;
+        for _ in 0..4000 {
+            let c = axis.update(e, de);
+            assert!(c.error_acceleration.abs() <= bound);
+            (e, de) = step(e, de, c.error_acceleration, -delta, h);
+            lowest = lowest.min(e);
+            last = c.law;
+        }
+        assert_eq!(last, Law::Band, "m = {margin}");
+        assert!(
+            lowest >= -band * (1.0 + 1e-9),
+            "m = {margin}: {lowest} vs {band}"
+        );
+    }
+}
