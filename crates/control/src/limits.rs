@@ -46,6 +46,7 @@ pub struct JointRange {
     velocity: f64,
     period: f64,
     margin: f64,
+    disturbance: f64,
 }
 
 impl JointRange {
@@ -78,7 +79,26 @@ impl JointRange {
             velocity,
             period,
             margin,
+            disturbance: 0.0,
         })
+    }
+
+    /// Keeps the range and the speed limit for a joint whose acceleration is the command
+    /// plus any `w` with `|w(t)| ≤ δ`, inside periods too, as
+    /// [`Oaca::with_disturbance`](crate::Oaca::with_disturbance) does for the target. A limit
+    /// needs no band: a joint may be pushed back from it. The worst `w` pushes towards the
+    /// limit the whole period (it gives the farthest position at every instant at once), so
+    /// a stop is planned with the braking a full command is sure of, `(1 − m) brake − δ`, and
+    /// asks `δ` more; the speed limit is kept `δ h` inside.
+    pub fn with_disturbance(mut self, disturbance: f64) -> Result<Self, ParamError> {
+        if !(disturbance.is_finite() && disturbance >= 0.0) {
+            return Err(ParamError {
+                param: Param::Disturbance,
+                reason: "must be finite and non-negative",
+            });
+        }
+        self.disturbance = disturbance;
+        Ok(self)
     }
 
     pub fn lower(&self) -> f64 {
@@ -110,14 +130,26 @@ impl JointRange {
     pub fn viable(&self, q: f64, dq: f64, reach: AccelRange) -> AccelRange {
         let h = self.period;
         // The speed limit at the next sample (the speed is linear inside the period).
-        let (slowest, fastest) = ((-self.velocity - dq) / h, (self.velocity - dq) / h);
+        let (slowest, fastest) = if self.disturbance > 0.0 {
+            let d = self.disturbance;
+            ((-self.velocity - dq) / h + d, (self.velocity - dq) / h - d)
+        } else {
+            ((-self.velocity - dq) / h, (self.velocity - dq) / h)
+        };
         let upper = self.margin_first(|held| self.toward_upper(q, dq, reach, held));
         let lower = self.margin_first(|held| self.toward_lower(q, dq, reach, held));
         // Past the point of no return on a side: brake as hard as the reach allows
         // without turning back, which crosses by the least amount.
+        // (Against the worst push, which rounding along a long stop can leave no room for.)
         let stop = -dq / h;
-        let hi = upper.unwrap_or(reach.lower.max(stop)).min(fastest);
-        let lo = lower.unwrap_or(reach.upper.min(stop)).max(slowest);
+        let d = self.disturbance;
+        let (stop_up, stop_down) = if d > 0.0 {
+            (stop - d, stop + d)
+        } else {
+            (stop, stop)
+        };
+        let hi = upper.unwrap_or(reach.lower.max(stop_up)).min(fastest);
+        let lo = lower.unwrap_or(reach.upper.min(stop_down)).max(slowest);
         // Both sides at risk at once (a state no viable past leads to): the upper's.
         let lo = lo.min(hi);
         if hi < reach.lower {
@@ -165,8 +197,17 @@ impl JointRange {
     /// For a limit at distance `d` approached at the rate `−ḋ`: the least braking that
     /// keeps room, planned with `1 − held` of `brake`, if `brake` allows it.
     fn least_braking(&self, d: f64, dd: f64, brake: f64, held: f64) -> Option<f64> {
-        let grid = Grid::Exact(GridStop::new(self.period, (1.0 - held) * brake.max(0.0)));
-        let least = grid.least_braking(d, dd)?;
+        let planned = (1.0 - held) * brake.max(0.0);
+        if self.disturbance > 0.0 {
+            // Planned with what a full command is sure of against the worst push.
+            let (w, sure) = (self.disturbance, planned - self.disturbance);
+            if sure <= 0.0 {
+                return None;
+            }
+            let least = Grid::Exact(GridStop::new(self.period, sure)).least_braking(d, dd)?;
+            return (least.tolerant + w <= brake).then_some(least.strict + w);
+        }
+        let least = Grid::Exact(GridStop::new(self.period, planned)).least_braking(d, dd)?;
         (least.tolerant <= brake).then_some(least.strict)
     }
 }

@@ -122,3 +122,44 @@ fn against_the_pure_push_on_a_stop_from_the_bound_crosses_by_at_most_the_band() 
         );
     }
 }
+
+#[test]
+fn a_joint_pushed_towards_its_limit_keeps_its_range_and_speed() {
+    use oaca_control::{AccelRange, JointRange};
+    // A law that always asks for full acceleration towards the upper limit, clamped into
+    // the viable accelerations; the disturbance pushes towards the limit, or switches.
+    let (h, a, delta, v) = (1e-3, 40.0, 8.0, 1.5);
+    let reach = AccelRange {
+        lower: -a,
+        upper: a,
+    };
+    for margin in [0.0, 0.3] {
+        let range = JointRange::new(-1.0, 1.0, v, h, margin)
+            .and_then(|r| r.with_disturbance(delta))
+            .unwrap();
+        for switch_every in [0, 1, 3, 50] {
+            let (mut q, mut dq) = (-0.5, 0.0);
+            let (mut highest, mut fastest) = (f64::NEG_INFINITY, 0.0_f64);
+            for k in 0..3000 {
+                let allowed = range.viable(q, dq, reach);
+                let u = allowed.clamp(a);
+                let towards = switch_every == 0 || (k / switch_every) % 2 == 0;
+                let w = if towards { delta } else { -delta };
+                // Exact over the period: the extreme of q is at an end or the turning point.
+                let acc = u + w;
+                let t = -dq / acc;
+                if acc != 0.0 && t > 0.0 && t < h {
+                    highest = highest.max(q + dq * t + 0.5 * acc * t * t);
+                }
+                q += dq * h + 0.5 * acc * h * h;
+                dq += acc * h;
+                highest = highest.max(q);
+                fastest = fastest.max(dq.abs());
+            }
+            assert!(highest <= 1.0 + 1e-12, "m={margin} every={switch_every}: {highest}");
+            assert!(fastest <= v * (1.0 + 1e-12), "m={margin} every={switch_every}: {fastest}");
+            // It used the range: it got within a few periods' travel of the limit.
+            assert!(highest > 1.0 - 1e-2, "{highest}");
+        }
+    }
+}
