@@ -11,7 +11,9 @@
 //!   with `|a| <= bound`, and never panic. Non-finite states are skipped;
 //! - with a margin and a finite reach `lower <= upper` (from torque limits, say),
 //!   `update_within` stays within both the reach and the bound, and a joint range around
-//!   the state gives `JointRange::viable` intervals that are ordered and inside the reach.
+//!   the state gives `JointRange::viable` intervals that are ordered and inside the reach;
+//! - planned for a disturbance (a share of `(1 − m)` of the bound, from the tolerance's
+//!   fraction), the same holds for the law and the joint range.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -20,9 +22,7 @@ use oaca_control::{AccelRange, JointRange, Oaca, StatefulOaca, MAX_ALPHA_PERIOD,
 const MAX_STATES: usize = 16;
 
 fuzz_target!(|data: &[u8]| {
-    let mut words = data
-        .chunks_exact(8)
-        .map(|b| value(b.try_into().unwrap()));
+    let mut words = data.chunks_exact(8).map(|b| value(b.try_into().unwrap()));
     let (Some(alpha), Some(period), Some(bound), Some(tol)) =
         (words.next(), words.next(), words.next(), words.next())
     else {
@@ -53,33 +53,21 @@ fuzz_target!(|data: &[u8]| {
 
     let states: Vec<f64> = words.take(2 * MAX_STATES).collect();
     let with_margin = law.with_margin(margin);
-    assert_eq!(with_margin.is_ok(), (0.0..=MAX_MARGIN).contains(&margin), "with_margin({margin:e})");
+    assert_eq!(
+        with_margin.is_ok(),
+        (0.0..=MAX_MARGIN).contains(&margin),
+        "with_margin({margin:e})"
+    );
     let reach = (lower.is_finite() && upper.is_finite() && lower <= upper)
         .then_some(AccelRange { lower, upper });
     if let (Ok(with_margin), Some(reach)) = (with_margin, reach) {
-        let mut within = StatefulOaca::new(with_margin);
-        for state in states.chunks_exact(2) {
-            let (e, de) = (state[0], state[1]);
-            if !(e.is_finite() && de.is_finite()) {
-                continue;
-            }
-            let a = within.update_within(e, de, reach).error_acceleration;
-            let (lo, hi) = (reach.lower.max(-bound), reach.upper.min(bound));
-            assert!(
-                a.is_finite() && (lo > hi || (lo..=hi).contains(&a)),
-                "update_within -> {a:?} at ({e:?}, {de:?}), reach {reach:?}, bound {bound:?}"
-            );
-            // A joint at q = −e inside a range around it and the target.
-            let (q, dq) = (-e, -de);
-            let span = q.abs() + 1.0;
-            if let Ok(range) = JointRange::new(-span, span, dq.abs() + 1.0, period, margin) {
-                let v = range.viable(q, dq, reach);
-                assert!(
-                    v.lower <= v.upper && v.lower >= reach.lower && v.upper <= reach.upper,
-                    "viable -> {v:?} at ({q:?}, {dq:?}), reach {reach:?}"
-                );
-            }
+        let share = tol.fract().abs();
+        let disturbance = share * (1.0 - margin) * if bound.is_finite() { bound } else { 1e3 };
+        // Refused only where rounding puts the share's product on the bound.
+        if let Ok(robust) = with_margin.with_disturbance(disturbance) {
+            check_within(robust, &states, reach, disturbance);
         }
+        check_within(with_margin, &states, reach, 0.0);
     }
     let mut axis = StatefulOaca::new(law);
     for (i, state) in states.chunks_exact(2).enumerate() {
@@ -108,4 +96,35 @@ fn value(bytes: [u8; 8]) -> f64 {
     let k = i32::from(u16::from_le_bytes([bytes[1], bytes[2]]) % 631) - 320;
     let m = f64::from(u32::from_le_bytes([bytes[3], bytes[4], bytes[5], bytes[6]])) / 4294967296.0;
     sign * (1.0 + m) * 10f64.powi(k)
+}
+
+/// `update_within` stays within the reach and the bound, and a joint range around the state
+/// gives ordered intervals inside the reach, for a law planned for `disturbance`.
+fn check_within(law: Oaca, states: &[f64], reach: AccelRange, disturbance: f64) {
+    let (bound, period, margin) = (law.accel_bound(), law.period(), law.margin());
+    let mut within = StatefulOaca::new(law);
+    for state in states.chunks_exact(2) {
+        let (e, de) = (state[0], state[1]);
+        if !(e.is_finite() && de.is_finite()) {
+            continue;
+        }
+        let a = within.update_within(e, de, reach).error_acceleration;
+        let (lo, hi) = (reach.lower.max(-bound), reach.upper.min(bound));
+        assert!(
+            a.is_finite() && (lo > hi || (lo..=hi).contains(&a)),
+            "update_within -> {a:?} at ({e:?}, {de:?}), reach {reach:?}, bound {bound:?}, disturbance {disturbance:?}"
+        );
+        // A joint at q = −e inside a range around it and the target.
+        let (q, dq) = (-e, -de);
+        let span = q.abs() + 1.0;
+        let range = JointRange::new(-span, span, dq.abs() + 1.0, period, margin)
+            .and_then(|r| r.with_disturbance(disturbance));
+        if let Ok(range) = range {
+            let v = range.viable(q, dq, reach);
+            assert!(
+                v.lower <= v.upper && v.lower >= reach.lower && v.upper <= reach.upper,
+                "viable -> {v:?} at ({q:?}, {dq:?}), reach {reach:?}, disturbance {disturbance:?}"
+            );
+        }
+    }
 }
