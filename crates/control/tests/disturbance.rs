@@ -156,8 +156,14 @@ fn a_joint_pushed_towards_its_limit_keeps_its_range_and_speed() {
                 highest = highest.max(q);
                 fastest = fastest.max(dq.abs());
             }
-            assert!(highest <= 1.0 + 1e-12, "m={margin} every={switch_every}: {highest}");
-            assert!(fastest <= v * (1.0 + 1e-12), "m={margin} every={switch_every}: {fastest}");
+            assert!(
+                highest <= 1.0 + 1e-12,
+                "m={margin} every={switch_every}: {highest}"
+            );
+            assert!(
+                fastest <= v * (1.0 + 1e-12),
+                "m={margin} every={switch_every}: {fastest}"
+            );
             // It used the range: it got within a few periods' travel of the limit.
             assert!(highest > 1.0 - 1e-2, "{highest}");
         }
