@@ -7,7 +7,7 @@
 //! periods. The grid limit `D` of module `grid` answers both.
 
 use crate::grid::{Grid, GridStop};
-use crate::oaca::{check_margin, check_period, Param, ParamError};
+use crate::oaca::{check_disturbance, check_margin, check_period, Param, ParamError};
 
 /// The accelerations one period may command, `lower ≤ a ≤ upper`: from torque limits at
 /// the current state, say. Not necessarily around zero.
@@ -91,12 +91,7 @@ impl JointRange {
     /// a stop is planned with the braking a full command is sure of, `(1 − m) brake − δ`, and
     /// asks `δ` more; the speed limit is kept `δ h` inside.
     pub fn with_disturbance(mut self, disturbance: f64) -> Result<Self, ParamError> {
-        if !(disturbance.is_finite() && disturbance >= 0.0) {
-            return Err(ParamError {
-                param: Param::Disturbance,
-                reason: "must be finite and non-negative",
-            });
-        }
+        check_disturbance(disturbance)?;
         self.disturbance = disturbance;
         Ok(self)
     }

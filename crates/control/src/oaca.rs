@@ -218,7 +218,7 @@ impl Oaca {
             });
         }
         self.accel_bound = bound;
-        self.check_disturbance()
+        self.beats_disturbance()
     }
 
     /// Within `|e| ≤ tol` and `|ė| ≤ α tol` the axis counts as arrived and PD is applied:
@@ -243,7 +243,7 @@ impl Oaca {
     pub fn with_margin(mut self, margin: f64) -> Result<Self, ParamError> {
         check_margin(margin)?;
         self.margin = margin;
-        self.check_disturbance()
+        self.beats_disturbance()
     }
 
     /// Plans every stop for an axis whose acceleration is the command plus any `w` with
@@ -252,19 +252,14 @@ impl Oaca {
     /// band of `|e| ≤ ρ_T`, `|ė| ≤ 2δh` around zero, crossing it by at most `ρ_T`
     /// (`docs/guarantee.md` §12). Needs `δ < (1 − m) A`; `δ = 0` is the exact law.
     pub fn with_disturbance(mut self, disturbance: f64) -> Result<Self, ParamError> {
-        if !(disturbance.is_finite() && disturbance >= 0.0) {
-            return Err(ParamError {
-                param: Param::Disturbance,
-                reason: "must be finite and non-negative",
-            });
-        }
+        check_disturbance(disturbance)?;
         self.disturbance = disturbance;
-        self.check_disturbance()
+        self.beats_disturbance()
     }
 
     /// `δ < (1 − m) A`, whatever order the builder was called in: beyond it the worst
     /// disturbance cancels the planned braking, and no state is covered.
-    fn check_disturbance(self) -> Result<Self, ParamError> {
+    fn beats_disturbance(self) -> Result<Self, ParamError> {
         if self.disturbance < (1.0 - self.margin) * self.accel_bound {
             Ok(self)
         } else {
@@ -514,6 +509,18 @@ pub fn check_period(period: f64) -> Result<(), ParamError> {
         Err(ParamError {
             param: Param::Period,
             reason: "must be finite and positive",
+        })
+    }
+}
+
+/// A disturbance bound is finite and non-negative.
+pub(crate) fn check_disturbance(disturbance: f64) -> Result<(), ParamError> {
+    if disturbance.is_finite() && disturbance >= 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError {
+            param: Param::Disturbance,
+            reason: "must be finite and non-negative",
         })
     }
 }

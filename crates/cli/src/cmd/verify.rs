@@ -34,26 +34,26 @@ fn verdict(verdict: anyhow::Result<()>, printed: std::io::Result<()>) -> anyhow:
     verdict.and_then(|()| Ok(printed?))
 }
 
-fn axis(campaign: Campaign, out: &mut dyn Write) -> anyhow::Result<()> {
+/// One axis campaign: `run` with a progress bar over `items` cases and runs, its report
+/// after a headline of `what` (the counts), and the verdict.
+fn axis_campaign<R: std::fmt::Display>(
+    campaign: Campaign,
+    (name, what, guarantee): (&str, String, &str),
+    items: u64,
+    run: impl FnOnce(&(dyn Fn(u64) + Sync)) -> (R, u64),
+    out: &mut dyn Write,
+) -> anyhow::Result<()> {
     if campaign.cases == 0 && campaign.runs == 0 {
         bail!("--cases and --runs are both 0: nothing to check");
     }
     let start = std::time::Instant::now();
-    // The runs come twice: alone, and with a joint range and a speed limit.
-    let bar = progress::bar(
-        campaign.cases + 2 * campaign.runs,
-        "{bar:40} {pos}/{len} cases and runs, {eta} left",
-    );
-    let report = oaca_verify::campaign::run(campaign, &|n| bar.inc(n));
+    let bar = progress::bar(items, "{bar:40} {pos}/{len} cases and runs, {eta} left");
+    let (report, violations) = run(&|n| bar.inc(n));
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
-    let violations = report.violations();
     let printed = writeln!(
         out,
-        "oaca verify axis: {} cases, {} runs and {} runs with joint limits, seed {}, {} threads, {seconds:.1} s",
-        campaign.cases,
-        campaign.runs,
-        campaign.runs,
+        "oaca verify {name}: {what}, seed {}, {} threads, {seconds:.1} s",
         campaign.seed,
         rayon::current_num_threads(),
     )
@@ -64,43 +64,44 @@ fn axis(campaign: Campaign, out: &mut dyn Write) -> anyhow::Result<()> {
     });
     match violations {
         0 => verdict(Ok(()), printed),
-        n => verdict(Err(anyhow!("{n} violations of the guarantee")), printed),
+        n => verdict(Err(anyhow!("{n} violations of {guarantee}")), printed),
     }
 }
 
-fn axis_disturbance(campaign: Campaign, out: &mut dyn Write) -> anyhow::Result<()> {
-    if campaign.cases == 0 && campaign.runs == 0 {
-        bail!("--cases and --runs are both 0: nothing to check");
-    }
-    let start = std::time::Instant::now();
-    let bar = progress::bar(
-        campaign.cases + campaign.runs,
-        "{bar:40} {pos}/{len} cases and runs, {eta} left",
-    );
-    let report = oaca_verify::disturbance::run(campaign, &|n| bar.inc(n));
-    bar.finish_and_clear();
-    let seconds = start.elapsed().as_secs_f64();
-    let violations = report.violations();
-    let printed = writeln!(
+fn axis(campaign: Campaign, out: &mut dyn Write) -> anyhow::Result<()> {
+    let (cases, runs) = (campaign.cases, campaign.runs);
+    let what = format!("{cases} cases, {runs} runs and {runs} runs with joint limits");
+    // The runs come twice: alone, and with a joint range and a speed limit.
+    axis_campaign(
+        campaign,
+        ("axis", what, "the guarantee"),
+        cases + 2 * runs,
+        |progress| {
+            let report = oaca_verify::campaign::run(campaign, progress);
+            let violations = report.violations();
+            (report, violations)
+        },
         out,
-        "oaca verify axis --disturbance: {} cases, {} runs, seed {}, {} threads, {seconds:.1} s",
-        campaign.cases,
-        campaign.runs,
-        campaign.seed,
-        rayon::current_num_threads(),
     )
-    .and_then(|()| write!(out, "{report}"))
-    .and_then(|()| match violations {
-        0 => writeln!(out, "0 violations"),
-        _ => Ok(()),
-    });
-    match violations {
-        0 => verdict(Ok(()), printed),
-        n => verdict(
-            Err(anyhow!("{n} violations of the robust guarantee")),
-            printed,
+}
+
+fn axis_disturbance(campaign: Campaign, out: &mut dyn Write) -> anyhow::Result<()> {
+    let (cases, runs) = (campaign.cases, campaign.runs);
+    axis_campaign(
+        campaign,
+        (
+            "axis --disturbance",
+            format!("{cases} cases, {runs} runs"),
+            "the robust guarantee",
         ),
-    }
+        cases + runs,
+        |progress| {
+            let report = oaca_verify::disturbance::run(campaign, progress);
+            let violations = report.violations();
+            (report, violations)
+        },
+        out,
+    )
 }
 
 fn arm(args: &VerifyArmArgs, out: &mut dyn Write) -> anyhow::Result<()> {
