@@ -260,13 +260,20 @@ impl Oaca {
     /// `δ < (1 − m) A`, whatever order the builder was called in: beyond it the worst
     /// disturbance cancels the planned braking, and no state is covered.
     fn beats_disturbance(self) -> Result<Self, ParamError> {
-        if self.disturbance < (1.0 - self.margin) * self.accel_bound {
-            Ok(self)
-        } else {
+        let band = self.disturbance * self.period * self.period;
+        let beaten = self.disturbance < (1.0 - self.margin) * self.accel_bound;
+        if !beaten {
             Err(ParamError {
                 param: Param::Disturbance,
                 reason: "must be below (1 − margin) · accel_bound",
             })
+        } else if self.disturbance > 0.0 && !band.is_normal() {
+            Err(ParamError {
+                param: Param::Disturbance,
+                reason: "times the period squared (the band) must be a normal f64",
+            })
+        } else {
+            Ok(self)
         }
     }
 
@@ -356,7 +363,7 @@ impl Oaca {
         let terminal = (self.disturbance > 0.0)
             .then(|| {
                 let authority = (1.0 - self.margin) * brake.min(push);
-                Terminal::new(h, self.disturbance, authority)
+                Terminal::new(h, self.disturbance, authority, brake.max(push))
             })
             .flatten();
         let grid = match terminal {
@@ -725,8 +732,14 @@ impl StatefulOaca {
         let from = previous?;
         let h = law.period;
         let room = e + 0.5 * de * h;
-        // A period's travel, the band, and a last period's shortfall.
-        let reach_of = 4.0 * terminal.band() + law.margin * terminal.authority() * h * h;
+        // A period's travel, the band, and a last period's shortfall (none without a margin,
+        // and 0 · ∞ is not 0).
+        let shortfall = if law.margin > 0.0 {
+            law.margin * terminal.authority() * h * h
+        } else {
+            0.0
+        };
+        let reach_of = 4.0 * terminal.band() + shortfall;
         let in_band = matches!(self.pending, Pending::Band(_));
         let past = from * e <= 0.0 && e.abs() <= de.abs() * h + reach_of;
         let away = in_band && e * de > 0.0 && room.abs() <= reach_of;

@@ -11,7 +11,7 @@
 //! `ρ_T = δh²/(1 − λ)`, is invariant, and after one period in it `|e| ≤ ρ_T`, `|ė| ≤ 2δh`,
 //! inside periods too. At `λ = 0` (`δ ≤ A_p/3`) it is the two-period deadbeat.
 
-use crate::grid::rounding;
+use crate::grid::{rounding, ROUNDING_MARGIN};
 
 /// How much wider than `T` the law treats as `T`, relative to `ρ_T` and, for the command,
 /// to `δ`: the worst disturbance lands on `T`'s edge exactly, and the plant's rounding must
@@ -32,11 +32,17 @@ pub(crate) struct Terminal {
     keep: f64,
     /// `ρ_T`: the half-width of `T` in room, and of the band in error.
     band: f64,
+    /// The rounding the last period's command may have left in the state, `4ε A h²` for the
+    /// largest command `A`: a state just inside `T` after a large command is read as inside.
+    /// Zero without a bound (`docs/guarantee.md` §12.9: the stateless law is then not
+    /// covered in floating point).
+    carried: f64,
 }
 
 impl Terminal {
     /// `None` when the authority cannot beat the disturbance (`A_p ≤ δ`): then `T` is empty.
-    pub(crate) fn new(period: f64, disturbance: f64, authority: f64) -> Option<Self> {
+    /// `largest` bounds the commands, `A`.
+    pub(crate) fn new(period: f64, disturbance: f64, authority: f64, largest: f64) -> Option<Self> {
         if authority.is_nan() || authority <= disturbance {
             return None;
         }
@@ -51,6 +57,11 @@ impl Terminal {
             authority,
             keep,
             band: disturbance * period * period / (1.0 - keep),
+            carried: if largest.is_finite() {
+                ROUNDING_MARGIN * f64::EPSILON * largest * period * period
+            } else {
+                0.0
+            },
         })
     }
 
@@ -97,7 +108,7 @@ impl Terminal {
     fn within(&self, e: f64, de: f64, far: Option<f64>, command: f64) -> bool {
         let h = self.period;
         let room = e + 0.5 * de * h;
-        let slack = 2.0 * rounding(e, de, h);
+        let slack = 2.0 * rounding(e, de, h) + self.carried;
         let edge = self.band * (1.0 + WIDENING) + slack;
         let inside = room <= edge && room >= far.unwrap_or(-edge);
         inside && self.command(e, de).abs() <= command + slack / (h * h)

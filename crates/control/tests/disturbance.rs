@@ -169,3 +169,74 @@ fn a_joint_pushed_towards_its_limit_keeps_its_range_and_speed() {
         }
     }
 }
+
+/// The worst crossing of `periods` periods of `w ≡ w0` from `(e, ė)`, at the samples and
+/// at the turning points inside the periods, on the side of `e`.
+fn pushed(
+    axis: &mut dyn FnMut(f64, f64) -> f64,
+    (e0, de0): (f64, f64),
+    w: f64,
+    h: f64,
+    periods: u32,
+) -> f64 {
+    let side = e0.signum();
+    let (mut e, mut de) = (e0, de0);
+    let mut crossing = 0.0_f64;
+    for _ in 0..periods {
+        let acc = axis(e, de) + w;
+        let t = -de / acc;
+        if acc != 0.0 && t > 0.0 && t < h {
+            crossing = crossing.max(-side * (e + de * t + 0.5 * acc * t * t));
+        }
+        (e, de) = step(e, de, acc, 0.0, h);
+        crossing = crossing.max(-side * e);
+    }
+    crossing
+}
+
+#[test]
+fn without_a_bound_a_push_on_after_a_large_command_does_not_drift_past_zero() {
+    // An adversarial review: entering T with u_T ~ 4.5e6 δ, the command's rounding left the
+    // state just outside T, and a margin-free reach of 0 · ∞ = NaN let the push-on hold
+    // 2δh past zero for ever (4e4 ρ_T in 20,000 periods).
+    let (h, delta) = (1e-3, 1e-3);
+    let law = law(100.0, h, f64::INFINITY, 0.0, delta);
+    let band = law.band();
+    for j in 0..200 {
+        let start = (1.0, -137.0 * (1.0 + j as f64 * 1e-3));
+        let mut axis = StatefulOaca::new(law);
+        let mut update = |e, de| axis.update(e, de).error_acceleration;
+        let crossing = pushed(&mut update, start, -delta, h, 20_000);
+        let tolerance = 1e-9 * band + 1e-12 * 137.0 * h;
+        assert!(
+            crossing <= band + tolerance,
+            "j={j}: {} ρ_T",
+            crossing / band
+        );
+    }
+}
+
+#[test]
+fn with_a_bound_the_previous_command_rounding_is_inside_t() {
+    // An adversarial review: at δ/A = 1e-9 the stateless law read a state its last command's
+    // rounding had left just outside T as moving away, and PD let the push-on carry it to
+    // its own floor, 4e6 ρ_T past zero. T is widened by that rounding, 4ε A h².
+    let (h, bound, delta) = (1e-3, 1e9, 1.0);
+    let law = law(1.0, h, bound, 0.0, delta);
+    let band = law.band();
+    let start = (-47.266679805988026, 94533.3583263131);
+    let mut update = |e, de| law.update(e, de).error_acceleration;
+    let crossing = pushed(&mut update, start, delta, h, 100_000);
+    let widened = 4.0 * f64::EPSILON * bound * h * h;
+    let tolerance = 1e-9 * band + widened + 1e-12 * 94533.4 * h;
+    assert!(crossing <= band + tolerance, "{} ρ_T", crossing / band);
+}
+
+#[test]
+fn a_band_below_or_beyond_f64_is_refused() {
+    // δ h² underflows or overflows: no band to end in.
+    let tiny = Oaca::new(10.0, 1e-3).and_then(|l| l.with_disturbance(1e-320));
+    assert_eq!(tiny.unwrap_err().param, Param::Disturbance);
+    let huge = Oaca::new(1e-171, 1e170).and_then(|l| l.with_disturbance(1.0));
+    assert_eq!(huge.unwrap_err().param, Param::Disturbance);
+}

@@ -6,10 +6,22 @@ use super::spec::Spec;
 use super::strata::Case;
 use oaca_control::{Law, Oaca, OacaParams, StatefulOaca};
 
-/// What may be off by rounding: `1e-9` of the band (the law widens `T` by that much) and
-/// `1e-12` of the state's scale `s` (the largest of `|e|`, `|ė| h` and `ρ_T` at the start).
+/// What may be off by rounding: `1e-9` of the band and `4ε A h²` (the law widens `T` by
+/// that much: the rounding a command up to `A` leaves), and `1e-12` of the state's scale `s`
+/// (the largest of `|e|`, `|ė| h` and `ρ_T` at the start).
 pub const BAND_TOLERANCE: f64 = 1e-9;
 pub const SCALE_TOLERANCE: f64 = 1e-12;
+
+/// The tolerance of a case or run from `(e, ė)`, as a length.
+fn tolerance(s: &Spec, e: f64, de: f64) -> f64 {
+    let scale = e.abs().max(de.abs() * s.period).max(s.band);
+    let carried = if s.bound.is_finite() {
+        4.0 * f64::EPSILON * s.bound * s.period * s.period
+    } else {
+        0.0
+    };
+    BAND_TOLERANCE * s.band + carried + SCALE_TOLERANCE * scale
+}
 
 /// A bound the statement gives, broken.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -122,8 +134,7 @@ fn band_exit(path: &Path, s: &Spec) -> f64 {
 pub fn one_period(case: &Case, s: &Spec, in_band_stratum: bool) -> Option<Outcome> {
     let (e, de, h) = (case.e, case.de, case.period);
     let side = side_of(e, de);
-    let scale = e.abs().max(de.abs() * h).max(s.band);
-    let tol = BAND_TOLERANCE * s.band + SCALE_TOLERANCE * scale;
+    let tol = tolerance(s, e, de);
     let covered = s.covered(e, de, side, 0.0)?;
     let command = law(case).update(e, de);
     let u = command.error_acceleration;
@@ -282,8 +293,7 @@ pub fn full_run(case: &Case, s: &Spec, adversary: Adversary, periods: u32) -> Ou
     let (h, d) = (s.period, s.disturbance);
     let (mut e, mut de) = (case.e, case.de);
     let side = side_of(e, de);
-    let scale = e.abs().max(de.abs() * h).max(s.band);
-    let tol = BAND_TOLERANCE * s.band + SCALE_TOLERANCE * scale;
+    let tol = tolerance(s, e, de);
     let mut axis = StatefulOaca::new(law(case));
     let mut least = (side * de < 0.0).then_some(e.abs());
     let mut entered: Option<u32> = None;

@@ -129,7 +129,7 @@ impl Report {
 fn run_start(index: u64, u: &mut impl Unit) -> Option<(Case, spec::Spec)> {
     let stratum = RUN_STRATA[(index % RUN_STRATA.len() as u64) as usize];
     for _ in 0..20 {
-        let Some((case, s)) = draw(stratum, true, u) else {
+        let Some((case, s)) = draw(stratum, false, u) else {
             continue;
         };
         let quantum = (s.bound - s.disturbance) * s.period;
@@ -273,7 +273,7 @@ impl fmt::Display for Report {
         writeln!(
             f,
             "bounds: crossing ≤ ρ_T, no growth beyond max(|e| before, ρ_T), band |e| ≤ ρ_T and |ė| ≤ 2δh, \
-             band |u| ≤ (3 − 2λ)δ, |u| ≤ A; each to {:e} ρ_T + {:e} of the start's scale",
+             band |u| ≤ (3 − 2λ)δ, |u| ≤ A; each to {:e} ρ_T + 4ε A h² + {:e} of the start's scale",
             check::BAND_TOLERANCE,
             check::SCALE_TOLERANCE
         )

@@ -109,7 +109,7 @@ pub fn draw_parameters(stratum: Stratum, bounded: bool, u: &mut impl Unit) -> (C
         )
     } else {
         match (u.unit() * 3.0) as u32 {
-            0 => decades(u, -6.0, 0.0) * 0.9999,
+            0 => decades(u, -9.0, 0.0) * 0.9999,
             1 => uniform(u, 0.01, 0.34),
             _ => uniform(u, 0.3, 0.999),
         }
