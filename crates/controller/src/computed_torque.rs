@@ -10,6 +10,7 @@ use crate::kept_limits::{KeptLimits, LimitsWork};
 use crate::limits::Limits;
 use crate::params::{Count, Field, ParamsError, Problem};
 use crate::task_space::{Posture, TaskWork};
+use crate::torque_box::Need;
 use oaca_control::StatefulOaca;
 use oaca_control::{check_gain, check_period, pd_error_acceleration, AccelRange, Law, Oaca};
 use oaca_robot::Robot;
@@ -232,8 +233,8 @@ impl<R: Robot> ComputedTorque<R> {
 
     /// The joint accelerations this period may command: the torque box, and within it
     /// what keeps each joint viable. The box is shaped by what the law asks for: in joint
-    /// space the stateless law's command on each axis, in task space the last joint
-    /// accelerations.
+    /// space the stateless law's command on each axis (a stop where the law is one), in
+    /// task space the last joint accelerations.
     fn reach(&mut self, q: &[f64], dq: &[f64], acc: &[f64]) {
         let (Some(kept), Some(k)) = (&self.settings.limits, &mut self.work.limits) else {
             return;
@@ -242,10 +243,20 @@ impl<R: Robot> ComputedTorque<R> {
             (ErrorLaw::Oaca(axes), Space::Joint) => {
                 for (i, axis) in axes.iter().enumerate() {
                     let c = axis.law().update(self.work.e[i], self.work.de[i]);
-                    k.need[i] = acc[i] - c.error_acceleration;
+                    k.need[i] = Need {
+                        acceleration: acc[i] - c.error_acceleration,
+                        stop: matches!(c.law, Law::Cea | Law::Stop | Law::Saturated),
+                    };
                 }
             }
-            _ => k.need.copy_from_slice(&self.work.qdd),
+            _ => {
+                for (need, &qdd) in k.need.iter_mut().zip(&self.work.qdd) {
+                    *need = Need {
+                        acceleration: qdd,
+                        stop: false,
+                    };
+                }
+            }
         }
         kept.reach(&mut self.model, self.settings.period, q, dq, k);
     }

@@ -5,7 +5,7 @@
 
 use crate::limits::Limits;
 use crate::params::{Field, ParamsError, Problem};
-use crate::torque_box::{box_centre, centre_shrink, Dynamics, TorqueBox};
+use crate::torque_box::{box_centre, centre_shrink, Dynamics, Need, TorqueBox};
 use nalgebra::DMatrix;
 use oaca_control::{AccelRange, JointRange};
 use oaca_robot::Robot;
@@ -34,7 +34,7 @@ pub(crate) struct LimitsWork {
     centre: Vec<f64>,
     q_ahead: Vec<f64>,
     /// What each joint's law asks for this period (the box's shape).
-    pub(crate) need: Vec<f64>,
+    pub(crate) need: Vec<Need>,
     torque_box: TorqueBox,
     /// Per joint, the accelerations the torque box allows this period (what OACA plans
     /// its stops with), and those of them that keep the joint viable (what is commanded).
@@ -93,7 +93,7 @@ impl KeptLimits {
             zero: vec![0.0; dof],
             centre: vec![0.0; dof],
             q_ahead: vec![0.0; dof],
-            need: vec![0.0; dof],
+            need: vec![Need::default(); dof],
             torque_box: TorqueBox::new(dof, period),
             reach: vec![AccelRange::UNBOUNDED; dof],
             viable: vec![AccelRange::UNBOUNDED; dof],

@@ -36,5 +36,7 @@ pub use params::{
     ControllerParams, Count, Field, Kind, ParamsError, Problem, UnknownName, REDUNDANT_DAMPING,
 };
 pub use task_space::Posture;
-pub use torque_box::{box_centre, centre_shrink, Dynamics, TorqueBox, CENTRE_SHARE, FLOOR_SHARE};
+pub use torque_box::{
+    box_centre, centre_shrink, Dynamics, Need, TorqueBox, CENTRE_SHARE, FLOOR_SHARE,
+};
 pub use value::{LengthError, ValueError};

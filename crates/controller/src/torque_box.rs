@@ -44,6 +44,16 @@ pub struct Dynamics<'a> {
     pub velocity: &'a [f64],
 }
 
+/// What a joint's law asks of the box this period.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Need {
+    /// The joint acceleration asked for.
+    pub acceleration: f64,
+    /// Whether it is a stop's (the law avoids a crossing with it), not a tracking wish's:
+    /// a stop short of it crosses, a wish short of it is only slower.
+    pub stop: bool,
+}
+
 /// A box of joint accelerations whose torque `τ = B q̈ + n` stays within `±τ_max`, shaped
 /// by what each joint needs this period, with its scratch space:
 ///
@@ -55,11 +65,16 @@ pub struct Dynamics<'a> {
 ///    could move by `w_j = min_i σ_i / |b_ij|`, and every joint keeps [`FLOOR_SHARE`] of
 ///    the largest common share of it that fits every row. A joint's stop can always count
 ///    on this much.
-/// 3. **Need.** What the rows have left above and below goes to the joints whose `need`
-///    (the acceleration their law asks for) lies beyond the floor, on the side it lies,
-///    all scaled by one factor `≤ 1` so that every row fits. A joint may go beyond the floor
-///    only to brake, or from rest: it never speeds up with more than it can count on to
-///    stop.
+/// 3. **Need.** What the rows have left above and below goes, joint by joint, to the joints
+///    whose need (the acceleration their law asks for) lies beyond the floor, on the side
+///    it lies: first the stops ([`Need::stop`]), then the other joints that brake, then
+///    those at rest; in each class the smallest share of its own torque limit first, so
+///    that a small need is not starved by a large one. Each gets all it asks for that fits
+///    the rows it loads after those before it. A joint may go beyond the floor only to
+///    brake, or from rest: it never speeds up with more than it can count on to stop. (One
+///    factor for every joint let one row's overflow throttle every joint: in run 122 of
+///    `studies/ruckig.toml` the UR5's last wrist got 0.55 of its stop and crossed by 6e-4
+///    rad, `docs/guarantee.md` §11.)
 ///
 /// For any `q̈` in it, each row's torque is `τ_m,i` plus its worst corner, and steps 2-3
 /// keep that within `±τ_i`. The box depends on the state and on the need, and is not
@@ -71,15 +86,25 @@ pub struct Dynamics<'a> {
 pub struct TorqueBox {
     /// The control period: a joint slower than one period of its floor is at rest.
     period: f64,
-    /// Per row: the centre's torque, the slack, and what is left above and below after the
-    /// floor. Per joint: the floor's half-width, and the need beyond it above and below.
+    /// Per row: the centre's torque, the slack, and the room left above and below.
+    /// Per joint: the floor's half-width, what it asks beyond the floor (signed: raising
+    /// is positive), the order it is served in, and its key in that order.
     centre_torque: Vec<f64>,
     slack: Vec<f64>,
     up: Vec<f64>,
     down: Vec<f64>,
     floor: Vec<f64>,
-    beyond_up: Vec<f64>,
-    beyond_down: Vec<f64>,
+    ask: Vec<f64>,
+    order: Vec<usize>,
+    key: Vec<(Class, f64)>,
+}
+
+/// The order joints are served in beyond the floor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Class {
+    Stop,
+    Brake,
+    Rest,
 }
 
 impl TorqueBox {
@@ -92,15 +117,16 @@ impl TorqueBox {
             up: z(),
             down: z(),
             floor: z(),
-            beyond_up: z(),
-            beyond_down: z(),
+            ask: z(),
+            order: (0..dof).collect(),
+            key: vec![(Class::Rest, 0.0); dof],
         }
     }
 
     pub fn compute(
         &mut self,
         arm: &Dynamics,
-        need: &[f64],
+        need: &[Need],
         torque: &[f64],
         out: &mut [AccelRange],
     ) {
@@ -134,53 +160,77 @@ impl TorqueBox {
         for j in 0..n {
             self.floor[j] *= FLOOR_SHARE * share;
             let rest = self.floor[j] * self.period;
-            let (may_rise, may_fall) = (arm.velocity[j] <= rest, arm.velocity[j] >= -rest);
-            let asked = need[j].clamp(-f64::MAX, f64::MAX) - arm.centre[j];
-            self.beyond_up[j] = if may_rise {
-                (asked - self.floor[j]).clamp(0.0, f64::MAX)
+            let v = arm.velocity[j];
+            let asked = need[j].acceleration.clamp(-f64::MAX, f64::MAX) - arm.centre[j];
+            let beyond = asked.abs() - self.floor[j];
+            // Beyond the floor only to brake (against the velocity) or from rest.
+            let at_rest = v.abs() <= rest;
+            let brakes = asked * v < 0.0;
+            self.ask[j] = if beyond > 0.0 && (at_rest || brakes) {
+                beyond.min(f64::MAX).copysign(asked)
             } else {
                 0.0
             };
-            self.beyond_down[j] = if may_fall {
-                (-asked - self.floor[j]).clamp(0.0, f64::MAX)
-            } else {
-                0.0
+            let class = match (need[j].stop, at_rest) {
+                (true, _) => Class::Stop,
+                (false, false) => Class::Brake,
+                (false, true) => Class::Rest,
             };
+            let order = beyond.max(0.0) * b(j, j).abs() / torque[j];
+            self.key[j] = (class, order);
         }
-        // Raising joint j loads row i upwards when b_ij > 0, downwards when b_ij < 0.
-        let mut scale = 1.0_f64;
         for i in 0..n {
             let used: f64 = entries(i).map(|j| b(i, j).abs() * self.floor[j]).sum();
-            let (mut load_up, mut load_down) = (0.0, 0.0);
-            for j in entries(i) {
-                let bij = b(i, j);
-                let (raise, lower) = (self.beyond_up[j], self.beyond_down[j]);
-                let (u, d) = if bij > 0.0 {
-                    (raise, lower)
-                } else {
-                    (lower, raise)
-                };
-                load_up += bij.abs() * u;
-                load_down += bij.abs() * d;
-            }
-            if load_up > 0.0 {
-                scale = scale.min((self.up[i] - used).max(0.0) / load_up);
-            }
-            if load_down > 0.0 {
-                scale = scale.min((self.down[i] - used).max(0.0) / load_down);
+            self.up[i] = (self.up[i] - used).max(0.0);
+            self.down[i] = (self.down[i] - used).max(0.0);
+        }
+        self.serve(&b, out, arm.centre);
+    }
+
+    /// Step 3: each joint in turn gets what it asks beyond the floor, up to what the rows
+    /// it loads have left (`up`, `down`), which it then takes from them.
+    fn serve(&mut self, b: &impl Fn(usize, usize) -> f64, out: &mut [AccelRange], centre: &[f64]) {
+        let n = self.ask.len();
+        // By class, then the smallest share first: an insertion sort, for n is a handful
+        // and it allocates nothing.
+        let later =
+            |a: (Class, f64), c: (Class, f64)| a.0.cmp(&c.0).then(a.1.total_cmp(&c.1)).is_gt();
+        for k in 1..n {
+            let mut m = k;
+            while m > 0 && later(self.key[self.order[m - 1]], self.key[self.order[m]]) {
+                self.order.swap(m - 1, m);
+                m -= 1;
             }
         }
-        for j in 0..n {
-            let mid = arm.centre[j];
-            // `scale` is 0 where a load overflowed: then nothing beyond the floor is given.
-            let (up, down) = if scale > 0.0 {
-                (scale * self.beyond_up[j], scale * self.beyond_down[j])
+        for k in 0..n {
+            let j = self.order[k];
+            let ask = self.ask[j];
+            let mut given = ask.abs();
+            // Raising joint j loads row i upwards when b_ij > 0, downwards when b_ij < 0.
+            for i in (0..n).filter(|&i| b(i, j) != 0.0) {
+                let room = if (b(i, j) > 0.0) == (ask > 0.0) {
+                    self.up[i]
+                } else {
+                    self.down[i]
+                };
+                given = given.min(room / b(i, j).abs());
+            }
+            for i in (0..n).filter(|&i| b(i, j) != 0.0) {
+                let room = if (b(i, j) > 0.0) == (ask > 0.0) {
+                    &mut self.up[i]
+                } else {
+                    &mut self.down[i]
+                };
+                *room = (*room - b(i, j).abs() * given).max(0.0);
+            }
+            let (up, down) = if ask > 0.0 {
+                (given, 0.0)
             } else {
-                (0.0, 0.0)
+                (0.0, given)
             };
             out[j] = AccelRange {
-                lower: mid - self.floor[j] - down,
-                upper: mid + self.floor[j] + up,
+                lower: centre[j] - self.floor[j] - down,
+                upper: centre[j] + self.floor[j] + up,
             };
         }
     }
