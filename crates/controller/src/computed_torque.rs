@@ -233,8 +233,8 @@ impl<R: Robot> ComputedTorque<R> {
 
     /// The joint accelerations this period may command: the torque box, and within it
     /// what keeps each joint viable. The box is shaped by what the law asks for: in joint
-    /// space the stateless law's command on each axis (a stop where the law is one), in
-    /// task space the last joint accelerations.
+    /// space the law's unbounded command on each axis, with its memory (a stop where the
+    /// law is one), in task space the last joint accelerations.
     fn reach(&mut self, q: &[f64], dq: &[f64], acc: &[f64]) {
         let (Some(kept), Some(k)) = (&self.settings.limits, &mut self.work.limits) else {
             return;
@@ -242,7 +242,9 @@ impl<R: Robot> ComputedTorque<R> {
         match (&self.law, self.settings.space) {
             (ErrorLaw::Oaca(axes), Space::Joint) => {
                 for (i, axis) in axes.iter().enumerate() {
-                    let c = axis.law().update(self.work.e[i], self.work.de[i]);
+                    // The law with its memory, on a copy: finishing a crossing it brakes
+                    // as hard as allowed, which the stateless law (PD there) does not ask.
+                    let c = { *axis }.update(self.work.e[i], self.work.de[i]);
                     k.need[i] = Need {
                         acceleration: acc[i] - c.error_acceleration,
                         stop: matches!(c.law, Law::Cea | Law::Stop | Law::Saturated),
