@@ -3,6 +3,7 @@
 //! within them those that keep each joint able to stop before its position limits within
 //! its velocity limit ([`JointRange::viable`]).
 
+use crate::cholesky::Cholesky;
 use crate::limits::Limits;
 use crate::params::{Field, ParamsError, Problem};
 use crate::torque_box::{box_centre, centre_shrink, Dynamics, Need, TorqueBox};
@@ -29,8 +30,8 @@ pub(crate) struct KeptLimits {
 pub(crate) struct LimitsWork {
     b: DMatrix<f64>,
     bias: Vec<f64>,
+    factor: Cholesky,
     free: Vec<f64>,
-    zero: Vec<f64>,
     centre: Vec<f64>,
     q_ahead: Vec<f64>,
     /// What each joint's law asks for this period (the box's shape).
@@ -89,8 +90,8 @@ impl KeptLimits {
         let work = LimitsWork {
             b: DMatrix::zeros(dof, dof),
             bias: vec![0.0; dof],
+            factor: Cholesky::new(dof),
             free: vec![0.0; dof],
-            zero: vec![0.0; dof],
             centre: vec![0.0; dof],
             q_ahead: vec![0.0; dof],
             need: vec![Need::default(); dof],
@@ -127,12 +128,13 @@ impl KeptLimits {
                 }
                 model.mass_matrix(&k.q_ahead, &mut k.b);
                 model.bias(&k.q_ahead, dq, &mut k.bias);
-                if centre_shrink(&k.bias, torque) < 1.0 {
-                    model.forward_dynamics(&k.q_ahead, dq, &k.zero, &mut k.free);
+                // The free acceleration B c = −n from B's factor, needed only where some bias
+                // passes CENTRE_SHARE of its limit (else m = 0). A B that is not numerically
+                // positive definite (no physical model's) holds still, m = 0, as well.
+                if centre_shrink(&k.bias, torque) < 1.0 && k.factor.factor(&k.b) {
+                    k.factor.solve_negated(&k.bias, &mut k.free);
                     box_centre(&k.bias, &k.free, torque, &mut k.centre);
                 } else {
-                    // Every bias is within CENTRE_SHARE of its limit: the centre is m = 0,
-                    // and the free acceleration (a forward dynamics) is not needed.
                     k.centre.fill(0.0);
                 }
                 let arm = Dynamics {

@@ -17,6 +17,7 @@
 //! I/O, no configs, no simulator.
 
 mod build;
+mod cholesky;
 mod computed_torque;
 mod cycle;
 mod independent;

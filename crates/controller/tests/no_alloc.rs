@@ -38,20 +38,40 @@ const POS: [f64; 6] = [0.35, -1.15, 1.38, -1.58, -1.52, 0.25];
 fn oaca_with_its_limits_does_not_allocate() {
     let h = 1e-3;
     let law = Oaca::new(30.0, h).unwrap().with_margin(0.2).unwrap();
-    let limits = ur5_limits();
+    // Limits the UR5's gravity passes: the box's centre moves, from B's factor.
+    let weak = Limits {
+        torque: vec![10.0, 10.0, 10.0, 1.0, 1.0, 1.0],
+        ..ur5_limits()
+    };
     let dq = [0.5, -0.4, 0.8, 0.3, -0.6, 1.0];
     let pos = POS;
     let zero = [0.0; 6];
     let (x, v3, a3) = ([0.4, 0.1, 0.5], [0.0; 3], [0.0; 3]);
-    for (space, axes, (ref_pos, ref_vel, ref_acc), with_limits) in [
-        (Space::Joint, 6, (&pos[..], &zero[..], &zero[..]), false),
-        (Space::Joint, 6, (&pos[..], &zero[..], &zero[..]), true),
-        (Space::Task, 3, (&x[..], &v3[..], &a3[..]), true),
+    for (space, axes, (ref_pos, ref_vel, ref_acc), limits) in [
+        (Space::Joint, 6, (&pos[..], &zero[..], &zero[..]), None),
+        (
+            Space::Joint,
+            6,
+            (&pos[..], &zero[..], &zero[..]),
+            Some(ur5_limits()),
+        ),
+        (
+            Space::Joint,
+            6,
+            (&pos[..], &zero[..], &zero[..]),
+            Some(weak.clone()),
+        ),
+        (
+            Space::Task,
+            3,
+            (&x[..], &v3[..], &a3[..]),
+            Some(ur5_limits()),
+        ),
     ] {
         let mut ctl =
             ComputedTorque::new("oaca", ur5(), space, ErrorLaw::oaca(vec![law; axes]), h).unwrap();
-        if with_limits {
-            ctl = ctl.with_limits(&limits, 0.2).unwrap();
+        if let Some(limits) = &limits {
+            ctl = ctl.with_limits(limits, 0.2).unwrap();
         }
         let mut out = Output::for_controller(&ctl);
         let mut q = Q;
@@ -69,7 +89,7 @@ fn oaca_with_its_limits_does_not_allocate() {
                 *q += v * h;
             }
         }
-        assert_eq!(allocations() - before, 0, "{space:?}, limits {with_limits}");
+        assert_eq!(allocations() - before, 0, "{space:?}, limits {limits:?}");
     }
 }
 
