@@ -86,11 +86,13 @@ pub struct Need {
 pub struct TorqueBox {
     /// The control period: a joint slower than one period of its floor is at rest.
     period: f64,
-    /// Per row: the centre's torque, the slack, and the room left above and below.
+    /// Per row: the centre's torque, the slack, the load of the unscaled floors, and the
+    /// room left above and below.
     /// Per joint: the floor's half-width, what it asks beyond the floor (signed: raising
     /// is positive), the order it is served in, and its key in that order.
     centre_torque: Vec<f64>,
     slack: Vec<f64>,
+    load: Vec<f64>,
     up: Vec<f64>,
     down: Vec<f64>,
     floor: Vec<f64>,
@@ -114,6 +116,7 @@ impl TorqueBox {
             period,
             centre_torque: z(),
             slack: z(),
+            load: z(),
             up: z(),
             down: z(),
             floor: z(),
@@ -156,6 +159,7 @@ impl TorqueBox {
             if load > 0.0 {
                 share = share.min(self.slack[i] / load);
             }
+            self.load[i] = load;
         }
         for j in 0..n {
             self.floor[j] *= FLOOR_SHARE * share;
@@ -180,7 +184,8 @@ impl TorqueBox {
             self.key[j] = (class, order);
         }
         for i in 0..n {
-            let used: f64 = entries(i).map(|j| b(i, j).abs() * self.floor[j]).sum();
+            // The floor's load on the row, as the floors were scaled.
+            let used = self.load[i] * (FLOOR_SHARE * share);
             self.up[i] = (self.up[i] - used).max(0.0);
             self.down[i] = (self.down[i] - used).max(0.0);
         }
@@ -206,16 +211,21 @@ impl TorqueBox {
             let j = self.order[k];
             let ask = self.ask[j];
             let mut given = ask.abs();
-            // Raising joint j loads row i upwards when b_ij > 0, downwards when b_ij < 0.
-            for i in (0..n).filter(|&i| b(i, j) != 0.0) {
+            // Raising joint j loads row i upwards when b_ij > 0, downwards when b_ij < 0. A
+            // joint that asks nothing loads nothing: most, most periods.
+            let asks = given > 0.0;
+            let rows = (0..n).filter(|&i| asks && b(i, j) != 0.0);
+            for i in rows.clone() {
                 let room = if (b(i, j) > 0.0) == (ask > 0.0) {
                     self.up[i]
                 } else {
                     self.down[i]
                 };
-                given = given.min(room / b(i, j).abs());
+                if b(i, j).abs() * given > room {
+                    given = room / b(i, j).abs();
+                }
             }
-            for i in (0..n).filter(|&i| b(i, j) != 0.0) {
+            for i in rows {
                 let room = if (b(i, j) > 0.0) == (ask > 0.0) {
                     &mut self.up[i]
                 } else {
