@@ -3,9 +3,10 @@
 //! within them those that keep each joint able to stop before its position limits within
 //! its velocity limit ([`JointRange::viable`]).
 
+use crate::cholesky::Cholesky;
 use crate::limits::Limits;
 use crate::params::{Field, ParamsError, Problem};
-use crate::torque_box::{box_centre, centre_shrink, Dynamics, TorqueBox};
+use crate::torque_box::{box_centre, centre_shrink, Dynamics, Need, TorqueBox};
 use nalgebra::DMatrix;
 use oaca_control::{AccelRange, JointRange};
 use oaca_robot::Robot;
@@ -29,12 +30,12 @@ pub(crate) struct KeptLimits {
 pub(crate) struct LimitsWork {
     b: DMatrix<f64>,
     bias: Vec<f64>,
+    factor: Cholesky,
     free: Vec<f64>,
-    zero: Vec<f64>,
     centre: Vec<f64>,
     q_ahead: Vec<f64>,
     /// What each joint's law asks for this period (the box's shape).
-    pub(crate) need: Vec<f64>,
+    pub(crate) need: Vec<Need>,
     torque_box: TorqueBox,
     /// Per joint, the accelerations the torque box allows this period (what OACA plans
     /// its stops with), and those of them that keep the joint viable (what is commanded).
@@ -89,11 +90,11 @@ impl KeptLimits {
         let work = LimitsWork {
             b: DMatrix::zeros(dof, dof),
             bias: vec![0.0; dof],
+            factor: Cholesky::new(dof),
             free: vec![0.0; dof],
-            zero: vec![0.0; dof],
             centre: vec![0.0; dof],
             q_ahead: vec![0.0; dof],
-            need: vec![0.0; dof],
+            need: vec![Need::default(); dof],
             torque_box: TorqueBox::new(dof, period),
             reach: vec![AccelRange::UNBOUNDED; dof],
             viable: vec![AccelRange::UNBOUNDED; dof],
@@ -127,12 +128,13 @@ impl KeptLimits {
                 }
                 model.mass_matrix(&k.q_ahead, &mut k.b);
                 model.bias(&k.q_ahead, dq, &mut k.bias);
-                if centre_shrink(&k.bias, torque) < 1.0 {
-                    model.forward_dynamics(&k.q_ahead, dq, &k.zero, &mut k.free);
+                // The free acceleration B c = −n from B's factor, needed only where some bias
+                // passes CENTRE_SHARE of its limit (else m = 0). A B that is not numerically
+                // positive definite (no physical model's) holds still, m = 0, as well.
+                if centre_shrink(&k.bias, torque) < 1.0 && k.factor.factor(&k.b) {
+                    k.factor.solve_negated(&k.bias, &mut k.free);
                     box_centre(&k.bias, &k.free, torque, &mut k.centre);
                 } else {
-                    // Every bias is within CENTRE_SHARE of its limit: the centre is m = 0,
-                    // and the free acceleration (a forward dynamics) is not needed.
                     k.centre.fill(0.0);
                 }
                 let arm = Dynamics {

@@ -17,6 +17,7 @@
 //! I/O, no configs, no simulator.
 
 mod build;
+mod cholesky;
 mod computed_torque;
 mod cycle;
 mod independent;
@@ -36,5 +37,7 @@ pub use params::{
     ControllerParams, Count, Field, Kind, ParamsError, Problem, UnknownName, REDUNDANT_DAMPING,
 };
 pub use task_space::Posture;
-pub use torque_box::{box_centre, centre_shrink, Dynamics, TorqueBox, CENTRE_SHARE, FLOOR_SHARE};
+pub use torque_box::{
+    box_centre, centre_shrink, Dynamics, Need, TorqueBox, CENTRE_SHARE, FLOOR_SHARE,
+};
 pub use value::{LengthError, ValueError};
