@@ -182,7 +182,15 @@ impl<R: Robot> ComputedTorque<R> {
     /// Torque limits must be all finite or all infinite.
     pub fn with_limits(mut self, limits: &Limits, margin: f64) -> Result<Self, ParamsError> {
         let dof = self.work.qdd.len();
-        let (kept, work) = KeptLimits::new(limits, dof, self.settings.period, margin)?;
+        // In joint space a joint's range is kept against its law's disturbance too.
+        let disturbance: Vec<f64> = match (&self.law, self.settings.space) {
+            (ErrorLaw::Oaca(axes), Space::Joint) => {
+                axes.iter().map(|a| a.law().disturbance()).collect()
+            }
+            _ => vec![0.0; dof],
+        };
+        let period = self.settings.period;
+        let (kept, work) = KeptLimits::new(limits, dof, period, (margin, &disturbance))?;
         self.settings.limits = Some(kept);
         self.work.limits = Some(work);
         Ok(self)
@@ -247,7 +255,7 @@ impl<R: Robot> ComputedTorque<R> {
                     let c = { *axis }.update(self.work.e[i], self.work.de[i]);
                     k.need[i] = Need {
                         acceleration: acc[i] - c.error_acceleration,
-                        stop: matches!(c.law, Law::Cea | Law::Stop | Law::Saturated),
+                        stop: matches!(c.law, Law::Cea | Law::Stop | Law::Saturated | Law::Band),
                     };
                 }
             }

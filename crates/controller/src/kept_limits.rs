@@ -45,12 +45,13 @@ pub(crate) struct LimitsWork {
 
 impl KeptLimits {
     /// The limits of `dof` joints for control period `period`, with `margin` of the
-    /// braking held back as OACA's. Torque limits must be all finite or all infinite.
+    /// braking held back as OACA's, and each joint's range kept against its `disturbance`
+    /// bound. Torque limits must be all finite or all infinite.
     pub(crate) fn new(
         limits: &Limits,
         dof: usize,
         period: f64,
-        margin: f64,
+        (margin, disturbance): (f64, &[f64]),
     ) -> Result<(Self, LimitsWork), ParamsError> {
         limits.check(dof)?;
         let torque = match limits.torque.iter().filter(|t| t.is_finite()).count() {
@@ -81,6 +82,7 @@ impl KeptLimits {
                     period,
                     margin,
                 )
+                .and_then(|range| range.with_disturbance(disturbance[i]))
                 .map_err(|e| ParamsError {
                     index: Some(i),
                     ..ParamsError::law(e)
