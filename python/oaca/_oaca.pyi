@@ -25,7 +25,9 @@ class Oaca:
     with ``alpha * period <= 1``. ``accel_bound`` bounds ``|dde|`` (None: no bound). Within
     ``position_tolerance`` of zero, with ``|de| <= alpha`` times it, the axis counts as
     arrived and PD applies. ``margin`` (0 to 0.5) holds back that share of the braking bound
-    for model error.
+    for model error. ``disturbance`` (below ``(1 - margin) * accel_bound``) bounds an
+    acceleration error the stops are planned for: they end in a band of ``band`` around
+    zero (law ``"band"``).
     """
 
     def __new__(
@@ -35,6 +37,7 @@ class Oaca:
         accel_bound: Optional[float] = None,
         position_tolerance: float = 0.0,
         margin: float = 0.0,
+        disturbance: float = 0.0,
     ) -> "Oaca": ...
     def update(self, e: float, de: float) -> Tuple[float, str]:
         """``(dde, law)`` for the error ``e`` and its rate ``de``."""
@@ -54,6 +57,11 @@ class Oaca:
     def position_tolerance(self) -> float: ...
     @property
     def margin(self) -> float: ...
+    @property
+    def disturbance(self) -> float: ...
+    @property
+    def band(self) -> float:
+        """The band a stop ends in under the disturbance, and the most it crosses zero by."""
 
 @final
 class StatefulOaca:
@@ -68,6 +76,7 @@ class StatefulOaca:
         accel_bound: Optional[float] = None,
         position_tolerance: float = 0.0,
         margin: float = 0.0,
+        disturbance: float = 0.0,
     ) -> "StatefulOaca": ...
     def update(self, e: float, de: float) -> Tuple[float, str]:
         """``(dde, law)`` for this period's error ``e`` and rate ``de``."""
@@ -144,6 +153,7 @@ class Controller:
         accel_bound: Union[None, float, Sequence[float]] = None,
         position_tolerance: float = 1e-6,
         margin: float = 0.0,
+        disturbance: Union[None, float, Sequence[float]] = None,
         damping: Optional[float] = None,
         limits: Optional[Dict[str, object]] = None,
         posture: Optional[Sequence[float]] = None,
