@@ -266,6 +266,9 @@ pub struct VerifyArmArgs {
     pub runs: u64,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Plan every joint's stop for this acceleration error (rad/s²; docs/guarantee.md §12).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub disturbance: f64,
 }
 
 #[derive(Subcommand)]

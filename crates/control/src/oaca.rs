@@ -384,14 +384,11 @@ impl Oaca {
     /// state without room for a stop planned with the margin is planned without it.
     fn decide(&self, e: f64, de: f64, side: f64, reach: AccelRange) -> (f64, Law) {
         let planned = self.authority(side, reach, self.margin);
-        if self.disturbance > 0.0 {
-            match planned.terminal {
-                Some(t) if t.contains(e, de) || t.catches(e, de) => {
-                    return (planned.clamp(t.command(e, de)), Law::Band);
-                }
-                // The reach cannot beat the disturbance: nothing is covered.
-                None => return (self.braking(de, &planned), Law::Saturated),
-                _ => {}
+        // (Where this period's reach cannot beat the disturbance there is no terminal set,
+        // nothing is covered, and the period is planned as the exact law's.)
+        if let Some(t) = planned.terminal {
+            if t.contains(e, de) || t.catches(e, de) {
+                return (planned.clamp(t.command(e, de)), Law::Band);
             }
         }
         let tol = self.position_tolerance;
@@ -445,7 +442,7 @@ impl Oaca {
         let approach = de <= 0.0;
         let (hi, aim) = if !approach {
             (authority.brake, authority.brake)
-        } else if self.disturbance > 0.0 {
+        } else if authority.terminal.is_some() {
             let (hi, aim) = self.monotone_end(de);
             (authority.clamp(hi), authority.clamp(aim))
         } else {
@@ -474,7 +471,7 @@ impl Oaca {
     /// `min(A, max(|ė|/h − δ, 0))` under a disturbance (never pushing on, which would cross
     /// by more).
     fn braking(&self, de: f64, authority: &Authority) -> f64 {
-        if self.disturbance > 0.0 && de <= 0.0 {
+        if authority.terminal.is_some() && de <= 0.0 {
             authority.clamp(self.monotone_end(de).1.max(0.0))
         } else {
             authority.clamp(-de / self.period)
@@ -650,8 +647,15 @@ impl StatefulOaca {
         let removable = brake == unclamped;
         let brake = finite(brake);
         // At or past zero and still moving on, by more than rounding can tell from rest.
-        let moving_on =
-            |side: f64| side * e <= 0.0 && side * de < 0.0 && de.abs() * h > f64::EPSILON * e.abs();
+        // (Under a disturbance, a rate it alone can give, `δ h`, is at rest: braking no `w`
+        // turns back is zero there, and would never end.)
+        let d = self.law.disturbance;
+        let moving_on = |side: f64| {
+            side * e <= 0.0
+                && side * de < 0.0
+                && de.abs() * h > f64::EPSILON * e.abs()
+                && (d == 0.0 || de.abs() > d * h)
+        };
         // Carried past zero by less than a period's travel.
         let crossed = |side: f64| moving_on(side) && e.abs() <= de.abs() * h;
         let finish = match self.pending {
@@ -749,7 +753,9 @@ impl StatefulOaca {
             self.pending = Pending::Band(from);
             return Some(band(u));
         }
-        if in_band && e * de > 0.0 {
+        // Beyond a period's travel from the band it is a jump of the reference: the law's.
+        let near = e.abs() <= de.abs() * h + reach_of;
+        if in_band && e * de > 0.0 && near {
             self.pending = Pending::Saturated(-e.signum());
             return Some(OacaCommand {
                 error_acceleration: finite(law.braking_within(de, reach)),

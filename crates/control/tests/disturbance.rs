@@ -240,3 +240,24 @@ fn a_band_below_or_beyond_f64_is_refused() {
     let huge = Oaca::new(1e-171, 1e170).and_then(|l| l.with_disturbance(1.0));
     assert_eq!(huge.unwrap_err().param, Param::Disturbance);
 }
+
+#[test]
+fn a_reference_jump_from_the_band_is_tracked_not_finished_as_a_crossing() {
+    // In the band, the target jumps to the other side and a residual rate of 1e-12 reads as
+    // moving away: the axis once finished that as a crossing, with a braking of
+    // max(|ė|/h − δ, 0) = 0 that never ended, and froze (a UR5 joint-step run).
+    let (h, delta) = (1e-3, 0.5);
+    let mut axis = StatefulOaca::new(law(30.0, h, f64::INFINITY, 0.0, delta));
+    let (mut e, mut de) = (0.01, 0.0);
+    for _ in 0..2000 {
+        let u = axis.update(e, de).error_acceleration;
+        (e, de) = step(e, de, u, 0.0, h);
+    }
+    assert_eq!(axis.update(e, de).law, Law::Band);
+    let (mut e, mut de) = (-0.66, -1e-12);
+    for _ in 0..3000 {
+        let u = axis.update(e, de).error_acceleration;
+        (e, de) = step(e, de, u, 0.0, h);
+    }
+    assert!(e.abs() < 1e-3, "{e}");
+}

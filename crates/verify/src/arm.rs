@@ -101,6 +101,8 @@ pub struct ArmCase {
     /// The jump, if any: its time and the new target.
     pub jump: Option<(f64, Vec<f64>)>,
     pub duration: f64,
+    /// The disturbance every joint's stop is planned for (`Oaca::with_disturbance`).
+    pub disturbance: f64,
 }
 
 /// A run's worst joint and stretch.
@@ -171,6 +173,7 @@ pub fn draw(robot: &ArmRobot, u: &mut impl Unit) -> ArmCase {
             target,
             jump: None,
             duration: e_max / 0.05 + 60.0 / alpha + 0.05,
+            disturbance: 0.0,
         }
     } else {
         // From rest, PD reaches at most 0.184 α |E|: keep that below MAX_RATE.
@@ -201,6 +204,7 @@ pub fn draw(robot: &ArmRobot, u: &mut impl Unit) -> ArmCase {
             target,
             jump: Some((steps as f64 * PERIOD, jump_target)),
             duration: steps as f64 * PERIOD + 0.5 + 60.0 / alpha,
+            disturbance: 0.0,
         }
     }
 }
@@ -208,7 +212,9 @@ pub fn draw(robot: &ArmRobot, u: &mut impl Unit) -> ArmCase {
 /// Runs one case and checks every stretch against the bounds.
 pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
     let n = case.q0.len();
-    let law = Oaca::new(case.alpha, PERIOD).expect("α h ≤ 1");
+    let law = Oaca::new(case.alpha, PERIOD)
+        .and_then(|l| l.with_disturbance(case.disturbance))
+        .expect("α h ≤ 1, and a disturbance the caller checked");
     let mut controller = ComputedTorque::new(
         "oaca",
         robot.build(),
@@ -325,11 +331,12 @@ pub struct ArmReport {
     pub seconds: f64,
 }
 
-/// `runs` runs on all cores, reproducible from `seed`.
+/// `runs` runs on all cores, reproducible from `seed`, every joint's stop planned for
+/// `disturbance` (finite, non-negative).
 pub fn campaign(
     robot: &ArmRobot,
-    runs: u64,
-    seed: u64,
+    (runs, seed): (u64, u64),
+    disturbance: f64,
     progress: &(dyn Fn(u64) + Sync),
 ) -> ArmReport {
     let started = std::time::Instant::now();
@@ -338,7 +345,10 @@ pub fn campaign(
         .map(|index| {
             let mut rng =
                 Xoshiro256PlusPlus::seed_from_u64(seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15));
-            let case = draw(robot, &mut rng);
+            let case = ArmCase {
+                disturbance,
+                ..draw(robot, &mut rng)
+            };
             let outcome = run(robot, &case);
             progress(1);
             (case, outcome)

@@ -25,7 +25,7 @@ fn the_runs_start_where_they_say_they_do() {
 
 #[test]
 fn the_two_link_arm_stays_within_the_bounds() {
-    let report = campaign(&ArmRobot::TwoLink, 60, 3, &|_| {});
+    let report = campaign(&ArmRobot::TwoLink, (60, 3), 0.0, &|_| {});
     assert!(report.first_over.is_none(), "{:?}", report.first_over);
     assert_eq!(report.rows.iter().map(|r| r.runs).sum::<u64>(), 60);
     // The two-link arm meets the goal too (measured: 1.7e-7 rad at most in 3,400 runs).

@@ -108,12 +108,19 @@ fn arm(args: &VerifyArmArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     if args.runs == 0 {
         bail!("--runs must be positive");
     }
+    if let Err(e) = oaca_control::Oaca::new(1.0, oaca_verify::arm::PERIOD)
+        .and_then(|l| l.with_disturbance(args.disturbance))
+    {
+        bail!("--disturbance {}", e.reason);
+    }
     let robot = match args.robot.load(None)? {
         LoadedRobot::TwoLink(_) => ArmRobot::TwoLink,
         LoadedRobot::Urdf(r) => ArmRobot::Urdf(Box::new(r.model().clone())),
     };
     let bar = progress::bar(args.runs, "{bar:40} {pos}/{len} runs, {eta} left");
-    let report = campaign(&robot, args.runs, args.seed, &|n| bar.inc(n));
+    let report = campaign(&robot, (args.runs, args.seed), args.disturbance, &|n| {
+        bar.inc(n)
+    });
     bar.finish_and_clear();
     let bounds = |b: Bounds| {
         format!(
@@ -124,10 +131,11 @@ fn arm(args: &VerifyArmArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let mut print = || -> std::io::Result<()> {
         writeln!(
             out,
-            "oaca verify arm {}: {} runs, seed {}, {:.1} s\n  stated: {}\n  goal:   {}",
+            "oaca verify arm {}: {} runs, seed {}, disturbance {}, {:.1} s\n  stated: {}\n  goal:   {}",
             args.robot.name(),
             report.runs,
             args.seed,
+            args.disturbance,
             report.seconds,
             bounds(Bounds::STATED),
             bounds(Bounds::GOAL)
