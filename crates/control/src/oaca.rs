@@ -478,11 +478,14 @@ impl Oaca {
         }
     }
 
-    /// [`braking`](Self::braking) on the unflipped axis, within `reach` and the bound.
+    /// The braking that finishes a crossing (past zero, moving on), on the unflipped axis,
+    /// within `reach` and the bound: the rate removed in one period, `−ė/h`, and under a
+    /// disturbance `δ` more, so that no `w` keeps it moving on (past zero, turning back
+    /// towards the target is what is wanted).
     fn braking_within(&self, de: f64, reach: AccelRange) -> f64 {
         let bound = self.accel_bound;
         let braking = if self.disturbance > 0.0 {
-            -de.signum() * self.monotone_end(-de.abs()).1.max(0.0)
+            -de / self.period - de.signum() * self.disturbance
         } else {
             -de / self.period
         };
@@ -647,15 +650,8 @@ impl StatefulOaca {
         let removable = brake == unclamped;
         let brake = finite(brake);
         // At or past zero and still moving on, by more than rounding can tell from rest.
-        // (Under a disturbance, a rate it alone can give, `δ h`, is at rest: braking no `w`
-        // turns back is zero there, and would never end.)
-        let d = self.law.disturbance;
-        let moving_on = |side: f64| {
-            side * e <= 0.0
-                && side * de < 0.0
-                && de.abs() * h > f64::EPSILON * e.abs()
-                && (d == 0.0 || de.abs() > d * h)
-        };
+        let moving_on =
+            |side: f64| side * e <= 0.0 && side * de < 0.0 && de.abs() * h > f64::EPSILON * e.abs();
         // Carried past zero by less than a period's travel.
         let crossed = |side: f64| moving_on(side) && e.abs() <= de.abs() * h;
         let finish = match self.pending {
@@ -745,7 +741,8 @@ impl StatefulOaca {
         };
         let reach_of = 4.0 * terminal.band() + shortfall;
         let in_band = matches!(self.pending, Pending::Band(_));
-        let past = from * e <= 0.0 && e.abs() <= de.abs() * h + reach_of;
+        // Carried past zero: still moving on (a jump at rest is a new approach, the law's).
+        let past = from * e <= 0.0 && from * de < 0.0 && e.abs() <= de.abs() * h + reach_of;
         let away = in_band && e * de > 0.0 && room.abs() <= reach_of;
         let u = terminal.command(e, de);
         let bound = law.accel_bound;

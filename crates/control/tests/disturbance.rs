@@ -261,3 +261,66 @@ fn a_reference_jump_from_the_band_is_tracked_not_finished_as_a_crossing() {
     }
     assert!(e.abs() < 1e-3, "{e}");
 }
+
+#[test]
+fn a_crossing_finished_under_a_disturbance_comes_to_rest_whatever_the_push() {
+    // An adversarial review: finishing a crossing with the approach's braking, |ė|/h − δ,
+    // left ė = δh with w = 0 (rounding kept it "moving on") and 2δh with w = +δ, for ever:
+    // the axis ran away at a constant rate. Finishing asks δ more than the rate.
+    for (alpha, h, bound, margin, delta, before, jump) in [
+        (10.0, 0.1, 1.0, 0.0, 0.01, 4, -1e-3),
+        (10.0, 1e-3, 1.0, 0.5, 0.15, 300, -1e-6),
+        (1e4, 1e-4, 100.0, 0.0, 1e-4, 3, -1e-6),
+    ] {
+        for w in [0.0, delta, -delta] {
+            let law = law(alpha, h, bound, margin, delta);
+            let mut axis = StatefulOaca::new(law);
+            let (mut e, mut de) = (1.0, 0.0);
+            for _ in 0..before {
+                let u = axis.update(e, de).error_acceleration;
+                (e, de) = step(e, de, u, 0.0, h);
+            }
+            // The target jumps past the axis; the rate is kept: moving on, past zero.
+            e = jump;
+            let periods = (50.0 / (alpha * h)) as usize + 2000;
+            for _ in 0..periods {
+                let u = axis.update(e, de).error_acceleration;
+                (e, de) = step(e, de, u, w, h);
+            }
+            // At rest within PD's own floor against a push of δ, 4δ/α², or the band.
+            let floor = (4.0 * delta / (alpha * alpha)).max(law.band()) * 2.0;
+            assert!(
+                e.abs() <= floor + 1e-9,
+                "α={alpha} h={h} w={w}: e = {e}, floor {floor}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_settled_axis_whose_target_jumps_behind_it_crosses_by_at_most_the_band() {
+    // An adversarial review: settled in the band, the target jumps 1.7 bands to the other
+    // side, and w = +δ pushes on: the finishing then cancelled by w ran away 4,000 bands.
+    let (alpha, h, bound, delta) = (10.0, 0.01, 10.0, 3.0);
+    let law = law(alpha, h, bound, 0.0, delta);
+    let band = law.band();
+    let mut axis = StatefulOaca::new(law);
+    let (mut e, mut de) = (1e-3, 0.0);
+    for _ in 0..500 {
+        let u = axis.update(e, de).error_acceleration;
+        (e, de) = step(e, de, u, 0.0, h);
+    }
+    let (mut e, mut de) = (-5e-4, 0.0);
+    let mut highest = f64::NEG_INFINITY;
+    for _ in 0..2000 {
+        let u = axis.update(e, de).error_acceleration;
+        let acc = u + delta;
+        let t = -de / acc;
+        if acc != 0.0 && t > 0.0 && t < h {
+            highest = highest.max(e + de * t + 0.5 * acc * t * t);
+        }
+        (e, de) = step(e, de, u, delta, h);
+        highest = highest.max(e);
+    }
+    assert!(highest <= band * (1.0 + 1e-6), "{} bands", highest / band);
+}
