@@ -74,6 +74,18 @@ pub struct Outcome {
 }
 
 impl Outcome {
+    /// The worst of each share of `self` and `other` (coverage and violation are not kept).
+    pub(crate) fn worst_with(self, other: &Outcome) -> Outcome {
+        Outcome {
+            crossing: self.crossing.max(other.crossing),
+            growth: self.growth.max(other.growth),
+            band_exit: self.band_exit.max(other.band_exit),
+            band_command: self.band_command.max(other.band_command),
+            command: self.command.max(other.command),
+            ..self
+        }
+    }
+
     fn flag(&mut self, broken: bool, v: Violation) {
         if broken && self.violation.is_none() {
             self.violation = Some(v);

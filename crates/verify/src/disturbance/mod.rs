@@ -69,12 +69,7 @@ impl Tally {
         };
         self.count += 1;
         self.covered += u64::from(o.covered);
-        let w = &mut self.worst;
-        w.crossing = w.crossing.max(o.crossing);
-        w.growth = w.growth.max(o.growth);
-        w.band_exit = w.band_exit.max(o.band_exit);
-        w.band_command = w.band_command.max(o.band_command);
-        w.command = w.command.max(o.command);
+        self.worst = self.worst.worst_with(&o);
         if let Some(v) = o.violation {
             self.violations += 1;
             self.first_violation = self.first_violation.or(Some((v, *case)));
@@ -85,12 +80,7 @@ impl Tally {
         self.count += other.count;
         self.covered += other.covered;
         self.skipped += other.skipped;
-        let (w, o) = (&mut self.worst, other.worst);
-        w.crossing = w.crossing.max(o.crossing);
-        w.growth = w.growth.max(o.growth);
-        w.band_exit = w.band_exit.max(o.band_exit);
-        w.band_command = w.band_command.max(o.band_command);
-        w.command = w.command.max(o.command);
+        self.worst = self.worst.worst_with(&other.worst);
         self.violations += other.violations;
         self.first_violation = self.first_violation.or(other.first_violation);
         self
