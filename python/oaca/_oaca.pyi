@@ -154,6 +154,7 @@ class Controller:
         position_tolerance: float = 1e-6,
         margin: float = 0.0,
         disturbance: Union[None, float, Sequence[float]] = None,
+        plan_floor: bool = False,
         damping: Optional[float] = None,
         limits: Optional[Dict[str, object]] = None,
         posture: Optional[Sequence[float]] = None,

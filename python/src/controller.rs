@@ -89,8 +89,8 @@ impl PyController {
     #[new]
     #[pyo3(signature = (
         robot, kind="oaca", *, alpha, period, space="joint", accel_bound=None,
-        position_tolerance=1e-6, margin=0.0, disturbance=None, damping=None, limits=None,
-        posture=None
+        position_tolerance=1e-6, margin=0.0, disturbance=None, plan_floor=false, damping=None,
+        limits=None, posture=None
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -103,6 +103,7 @@ impl PyController {
         position_tolerance: f64,
         margin: f64,
         disturbance: Option<&Bound<'_, PyAny>>,
+        plan_floor: bool,
         damping: Option<f64>,
         limits: Option<&Bound<'_, PyDict>>,
         posture: Option<Vec<f64>>,
@@ -119,6 +120,7 @@ impl PyController {
                 .space(space)
                 .position_tolerance(position_tolerance)
                 .margin(margin)
+                .plan_floor(plan_floor)
                 .damping(damping)
         };
         params.validate().map_err(config_error)?;

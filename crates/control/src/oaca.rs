@@ -627,6 +627,13 @@ impl StatefulOaca {
         &self.law
     }
 
+    /// Plans from now on for a disturbance of `disturbance` ([`Oaca::with_disturbance`]),
+    /// keeping the memory of the last period.
+    pub fn set_disturbance(&mut self, disturbance: f64) -> Result<(), ParamError> {
+        self.law = self.law.with_disturbance(disturbance)?;
+        Ok(())
+    }
+
     /// Forgets the last period: the axis is as new.
     pub fn reset(&mut self) {
         self.pending = Pending::None;

@@ -38,6 +38,9 @@ impl ControllerParams {
                 if self.kind == Kind::Oaca && (limits.has_torque() || limits.has_motion()) {
                     ct = ct.with_limits(limits, self.margin)?;
                 }
+                if self.plan_floor {
+                    ct = ct.with_floor_planning()?;
+                }
                 if self.space == Space::Task {
                     let redundant = dof > task_dim;
                     let default = if redundant { REDUNDANT_DAMPING } else { 0.0 };

@@ -6,6 +6,7 @@
 //! ([`Settings`]) apart from its scratch space ([`Workspace`]), which every period rewrites.
 
 use crate::cycle::{ControlError, Controller, Input, Output, Signal, Space};
+use crate::floor::Floor;
 use crate::kept_limits::{KeptLimits, LimitsWork};
 use crate::limits::Limits;
 use crate::params::{Count, Field, ParamsError, Problem};
@@ -79,6 +80,8 @@ struct Workspace {
     dq_mid: Vec<f64>,
     task: TaskWork,
     limits: Option<LimitsWork>,
+    /// The arm's floor, where it is planned for.
+    floor: Option<Floor>,
 }
 
 /// Computed torque on the controller's own model of the robot (which may differ from
@@ -161,8 +164,25 @@ impl<R: Robot> ComputedTorque<R> {
                 dq_mid: vec![0.0; dof],
                 task: TaskWork::new(task, dof),
                 limits: None,
+                floor: None,
             },
         })
+    }
+
+    /// Plan each joint's stop for the arm's floor (`docs/guarantee.md` §10.1): the drift of
+    /// its acceleration within a period, measured with one forward dynamics per period, on
+    /// top of the axis's own disturbance. Joint-space OACA only.
+    pub fn with_floor_planning(mut self) -> Result<Self, ParamsError> {
+        match (&self.law, self.settings.space) {
+            (ErrorLaw::Oaca(axes), Space::Joint) => {
+                self.work.floor = Some(Floor::new(axes));
+                Ok(self)
+            }
+            _ => Err(ParamsError::new(
+                Field::PlanFloor,
+                Problem::AppliesTo("joint-space OACA"),
+            )),
+        }
     }
 
     /// Keep the robot's limits in the controller (OACA's way, `docs/guarantee.md` §11):
@@ -334,6 +354,10 @@ impl<R: Robot> ComputedTorque<R> {
                 *tau = tau.clamp(-limit, *limit);
             }
         }
+        if let Some(floor) = &mut w.floor {
+            let period = self.settings.period;
+            floor.measure(&mut self.model, period, (q, dq), &w.qdd, tau);
+        }
     }
 }
 
@@ -362,6 +386,9 @@ impl<R: Robot> Controller for ComputedTorque<R> {
         self.validate(input, out)?;
         let (q, dq) = (input.q, input.dq);
         self.errors(q, dq, input.ref_pos, input.ref_vel);
+        if let (Some(floor), ErrorLaw::Oaca(axes)) = (&self.work.floor, &mut self.law) {
+            floor.plan(axes);
+        }
         self.reach(q, dq, input.ref_acc);
         self.accelerations(q, dq, input.ref_acc, &mut out.laws)?;
         self.held_torque(q, dq, &mut out.tau);
@@ -370,5 +397,8 @@ impl<R: Robot> Controller for ComputedTorque<R> {
 
     fn reset(&mut self) {
         self.law.reset();
+        if let Some(floor) = &mut self.work.floor {
+            floor.reset();
+        }
     }
 }

@@ -20,6 +20,7 @@ mod build;
 mod cholesky;
 mod computed_torque;
 mod cycle;
+mod floor;
 mod independent;
 mod kept_limits;
 mod limits;

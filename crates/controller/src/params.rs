@@ -96,6 +96,7 @@ pub enum Field {
     PositionTolerance,
     Margin,
     Disturbance,
+    PlanFloor,
     Damping,
     /// The joint posture the controller is built around.
     Posture,
@@ -116,6 +117,7 @@ impl Field {
             Field::PositionTolerance => "position_tolerance",
             Field::Margin => "margin",
             Field::Disturbance => "disturbance",
+            Field::PlanFloor => "plan_floor",
             Field::Damping => "damping",
             Field::Posture => "posture",
             Field::TorqueLimit => "limits.torque",
@@ -268,6 +270,10 @@ pub struct ControllerParams {
     /// command (axis units/s², one for every axis or one per axis); stops are planned for it
     /// and end in a band around the target (`docs/guarantee.md` §12). `None` for 0.
     pub disturbance: Option<Vec<f64>>,
+    /// Joint-space OACA only: plan each joint's stop for the arm's floor too, the drift of
+    /// its acceleration within a period (`docs/guarantee.md` §10.1). One forward dynamics
+    /// more per period.
+    pub plan_floor: bool,
     /// Task space: damping λ of the pseudo-inverse `Jᵀ(J Jᵀ + λ² I)⁻¹`; `None` for 0 on a
     /// square Jacobian and [`REDUNDANT_DAMPING`] on a redundant arm.
     pub damping: Option<f64>,
@@ -317,6 +323,7 @@ impl ControllerParams {
             position_tolerance: 1e-6,
             margin: 0.0,
             disturbance: None,
+            plan_floor: false,
             damping: None,
             limits: None,
             posture: None,
@@ -347,6 +354,11 @@ impl ControllerParams {
     /// One disturbance bound for every axis, or one per axis.
     pub fn disturbance(mut self, disturbance: Vec<f64>) -> Self {
         self.disturbance = Some(disturbance);
+        self
+    }
+
+    pub fn plan_floor(mut self, plan: bool) -> Self {
+        self.plan_floor = plan;
         self
     }
 
@@ -415,6 +427,12 @@ impl ControllerParams {
             for (i, &v) in disturbances.iter().enumerate() {
                 non_negative(v).map_err(|e| ParamsError::at(Field::Disturbance, i, e))?;
             }
+        }
+        if self.plan_floor && !(oaca && self.space == Space::Joint) {
+            return Err(ParamsError::new(
+                Field::PlanFloor,
+                Problem::AppliesTo("joint-space OACA"),
+            ));
         }
         if let Some(d) = self.damping {
             non_negative(d).map_err(|e| ParamsError::new(Field::Damping, e))?;

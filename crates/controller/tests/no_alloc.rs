@@ -1,5 +1,5 @@
 //! The control cycle does not allocate: OACA's update on the UR5, without and with its
-//! limits, in joint and task space, and every kind a [`ControllerParams`] builds, under a
+//! limits, in joint and task space, with the floor planned, and every kind a [`ControllerParams`] builds, under a
 //! counting global allocator (per thread).
 
 use oaca_control::Oaca;
@@ -68,28 +68,38 @@ fn oaca_with_its_limits_does_not_allocate() {
             Some(ur5_limits()),
         ),
     ] {
-        let mut ctl =
-            ComputedTorque::new("oaca", ur5(), space, ErrorLaw::oaca(vec![law; axes]), h).unwrap();
-        if let Some(limits) = &limits {
-            ctl = ctl.with_limits(limits, 0.2).unwrap();
-        }
-        let mut out = Output::for_controller(&ctl);
-        let mut q = Q;
-        let before = allocations();
-        for _ in 0..3 {
-            let input = Input {
-                q: &q,
-                dq: &dq,
-                ref_pos,
-                ref_vel,
-                ref_acc,
-            };
-            ctl.update(&input, &mut out).unwrap();
-            for (q, v) in q.iter_mut().zip(&dq) {
-                *q += v * h;
+        for floor in [false, true] {
+            let mut ctl =
+                ComputedTorque::new("oaca", ur5(), space, ErrorLaw::oaca(vec![law; axes]), h)
+                    .unwrap();
+            if let Some(limits) = &limits {
+                ctl = ctl.with_limits(limits, 0.2).unwrap();
             }
+            if floor && space == Space::Joint {
+                ctl = ctl.with_floor_planning().unwrap();
+            }
+            let mut out = Output::for_controller(&ctl);
+            let mut q = Q;
+            let before = allocations();
+            for _ in 0..3 {
+                let input = Input {
+                    q: &q,
+                    dq: &dq,
+                    ref_pos,
+                    ref_vel,
+                    ref_acc,
+                };
+                ctl.update(&input, &mut out).unwrap();
+                for (q, v) in q.iter_mut().zip(&dq) {
+                    *q += v * h;
+                }
+            }
+            assert_eq!(
+                allocations() - before,
+                0,
+                "{space:?}, limits {limits:?}, floor {floor}"
+            );
         }
-        assert_eq!(allocations() - before, 0, "{space:?}, limits {limits:?}");
     }
 }
 
@@ -100,7 +110,8 @@ fn every_kind_params_build_updates_and_resets_without_allocating() {
     for kind in Kind::ALL {
         let params = ControllerParams::new(kind, 30.0, h)
             .limits(Some(ur5_limits()))
-            .posture(Some(Q.to_vec()));
+            .posture(Some(Q.to_vec()))
+            .plan_floor(kind == Kind::Oaca);
         let mut ctl = params.build(ur5()).unwrap();
         let mut out = Output::for_controller(ctl.as_ref());
         let before = allocations();

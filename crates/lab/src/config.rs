@@ -222,6 +222,10 @@ pub struct ControllerConfig {
     /// planned for, one value for all axes or one per axis; they end in a band around the
     /// target (docs/guarantee.md §12). Default 0.
     pub disturbance: Option<PerAxis>,
+    /// Joint-space OACA only: plan each joint's stop for the arm's floor too, the drift of
+    /// its acceleration within a period (docs/guarantee.md §10.1). Default false.
+    #[serde(default)]
+    pub plan_floor: bool,
     /// Task space: damping λ of the pseudo-inverse `Jᵀ(J Jᵀ + λ² I)⁻¹` (default 0 for a
     /// square Jacobian, 1e-3 for a redundant arm).
     pub damping: Option<f64>,
@@ -238,6 +242,7 @@ impl ControllerConfig {
                 .space(self.space)
                 .position_tolerance(self.position_tolerance)
                 .margin(self.margin)
+                .plan_floor(self.plan_floor)
                 .damping(self.damping)
         }
     }

@@ -59,6 +59,12 @@ pub fn run(args: &BenchControlArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     )?;
     writeln!(
         out,
+        "update, floor planned      {:>8.3} us ({:.2}x the update; plan_floor: two forward dynamics more)",
+        r.floor_us,
+        r.floor_us / r.controller_us
+    )?;
+    writeln!(
+        out,
         "plant, {} RK4 substep{}      {:>8.3} us (the default)",
         r.substeps,
         if r.substeps == 1 { " " } else { "s" },
@@ -76,6 +82,7 @@ pub fn run(args: &BenchControlArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         "{}",
         serde_json::json!({
             "controller_us": r.controller_us,
+            "floor_us": r.floor_us,
             "plant_us": r.plant_us,
             "period_us": r.period_us,
             "substeps": r.substeps,
@@ -88,6 +95,8 @@ pub fn run(args: &BenchControlArgs, out: &mut dyn Write) -> anyhow::Result<()> {
 struct Times {
     /// OACA's joint-space computed-torque update.
     controller_us: f64,
+    /// The same with the arm's floor planned for (`plan_floor`).
+    floor_us: f64,
     /// The plant over one period: `substeps` RK4 steps.
     plant_us: f64,
     /// Both, as one period of the closed loop.
@@ -147,6 +156,7 @@ fn experiment(
             position_tolerance: 1e-6,
             margin: 0.0,
             disturbance: None,
+            plan_floor: false,
             damping: None,
         },
         trajectory: TrajectoryConfig::Waypoints {
@@ -192,18 +202,27 @@ fn time(exp: &Experiment, calls: usize, runs: usize, count: usize) -> anyhow::Re
         ref_vel: &zero,
         ref_acc: &zero,
     };
+    let mut floored = {
+        let mut exp = exp.clone();
+        exp.controller.plan_floor = true;
+        Setup::try_from(&exp).map_err(robot_flag_error)?.controller
+    };
     let mut out = Output::for_controller(controller.as_ref());
     // Checked once: the loops below cannot fail.
     controller.update(&input, &mut out).context("experiment")?;
+    floored.update(&input, &mut out).context("experiment")?;
     let tau = out.tau.clone();
     let mut state = start.clone();
     plant.step(&mut state, &tau).context("experiment")?;
     let periods = (RUN_DURATION / PERIOD).round();
-    let [controller_us, plant_us, period_us, run_period_us] =
+    let [controller_us, floor_us, plant_us, period_us, run_period_us] =
         rounds(count, true, Pick::Median, |round| {
             let calls = round.share(calls);
             let c = per_call(calls, 1, |_| {
                 let _ = controller.update(black_box(&input), &mut out);
+            });
+            let f = per_call(calls, 1, |_| {
+                let _ = floored.update(black_box(&input), &mut out);
             });
             let p = per_call(calls, 1, |_| {
                 state.clone_from(&start);
@@ -230,10 +249,11 @@ fn time(exp: &Experiment, calls: usize, runs: usize, count: usize) -> anyhow::Re
                     bail!("experiment: {stop}");
                 }
             }
-            Ok([c, p, b, seconds * 1e6 / (runs as f64 * periods)])
+            Ok([c, f, p, b, seconds * 1e6 / (runs as f64 * periods)])
         })?;
     Ok(Times {
         controller_us,
+        floor_us,
         plant_us,
         period_us,
         substeps,
