@@ -269,6 +269,10 @@ pub struct VerifyArmArgs {
     /// Plan every joint's stop for this acceleration error (rad/s²; docs/guarantee.md §12).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub disturbance: f64,
+    /// Plan every joint's stop for the arm's floor too, from the state
+    /// (`[controller] plan_floor`; docs/guarantee.md §10.1).
+    #[arg(long)]
+    pub plan_floor: bool,
 }
 
 #[derive(Subcommand)]

@@ -5,7 +5,7 @@ use crate::args::{VerifyArmArgs, VerifyCommand};
 use crate::progress;
 use anyhow::{anyhow, bail};
 use oaca_lab::robot::LoadedRobot;
-use oaca_verify::arm::{campaign, ArmRobot, Bounds, Start};
+use oaca_verify::arm::{campaign, ArmRobot, Bounds, Plan};
 use oaca_verify::campaign::Campaign;
 use std::io::Write;
 
@@ -118,9 +118,11 @@ fn arm(args: &VerifyArmArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         LoadedRobot::Urdf(r) => ArmRobot::Urdf(Box::new(r.model().clone())),
     };
     let bar = progress::bar(args.runs, "{bar:40} {pos}/{len} runs, {eta} left");
-    let report = campaign(&robot, (args.runs, args.seed), args.disturbance, &|n| {
-        bar.inc(n)
-    });
+    let plan = Plan {
+        disturbance: args.disturbance,
+        floor: args.plan_floor,
+    };
+    let report = campaign(&robot, (args.runs, args.seed), plan, &|n| bar.inc(n));
     bar.finish_and_clear();
     let bounds = |b: Bounds| {
         format!(
@@ -131,13 +133,14 @@ fn arm(args: &VerifyArmArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let mut print = || -> std::io::Result<()> {
         writeln!(
             out,
-            "oaca verify arm {}: {} runs, seed {}, disturbance {}, {:.1} s\n  stated: {}\n  goal:   {}",
+            "oaca verify arm {}: {} runs, seed {}, disturbance {}{}, {:.1} s\n  stated: {}\n  goal:   {}",
             args.robot.name(),
             report.runs,
             args.seed,
             args.disturbance,
+            if args.plan_floor { ", the floor planned" } else { "" },
             report.seconds,
-            bounds(Bounds::STATED),
+            bounds(Bounds::stated(plan)),
             bounds(Bounds::GOAL)
         )?;
         writeln!(
@@ -146,10 +149,7 @@ fn arm(args: &VerifyArmArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             "start", "alpha", "runs", "worst crossing", "worst growth", "over goal", "stated"
         )?;
         for row in &report.rows {
-            let kind = match row.start {
-                Start::InRegion => "in-region",
-                Start::StepAhead => "step-ahead",
-            };
+            let kind = row.start.name();
             writeln!(
                 out,
                 "  {kind:<11} {:>4}-{:<4} {:>6} {:>9.2e} rad {:>9.2e} e_s {:>9.2e} rad {:>9.2e} e_s {:>9} {:>7}  {}",
