@@ -101,6 +101,7 @@ HOLD_STEPS = [
     ("ur5_joint_steps.toml", "ij-pid", {}),
     ("fig10_discontinuous.toml", "oaca", {}),
     ("fig10_discontinuous.toml", "oaca", {"accel_bound": 50.0, "margin": 0.2}),
+    ("ur5_joint_steps.toml", "oaca", {"plan_floor": True, "disturbance": 0.2}),
 ]
 
 
@@ -158,6 +159,8 @@ def test_controller_errors_name_the_problem():
         ({"kind": "ij-pd"}, "posture: an independent-joint controller needs the joint posture"),
         ({"posture": [0.0] * 5, "kind": "ij-pd"}, "posture: needs 6 values, got 5"),
         ({"damping": 0.1}, "controller.damping: applies to task space only"),
+        ({"kind": "pd", "plan_floor": True}, "controller.plan_floor: applies to joint-space OACA only"),
+        ({"space": "task", "plan_floor": True}, "controller.plan_floor: applies to joint-space OACA only"),
     ]:
         args = {"alpha": 30.0, "period": 1e-3, **kwargs}
         with pytest.raises(ValueError, match=message.replace("(", r"\(")):
