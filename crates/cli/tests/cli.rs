@@ -484,8 +484,8 @@ fn bench_control_ends_with_one_json_line() {
             .keys()
             .map(|k| k.as_str())
             .collect();
-        assert_eq!(keys.len(), 4, "{robot:?}: {keys:?}");
-        for key in ["controller_us", "plant_us", "period_us"] {
+        assert_eq!(keys.len(), 5, "{robot:?}: {keys:?}");
+        for key in ["controller_us", "floor_us", "plant_us", "period_us"] {
             assert!(last[key].as_f64().unwrap() > 0.0, "{robot:?}: {key}");
         }
         assert_eq!(last["substeps"].as_u64(), Some(1), "{robot:?}: the default");

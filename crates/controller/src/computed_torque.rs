@@ -185,6 +185,12 @@ impl<R: Robot> ComputedTorque<R> {
         }
     }
 
+    /// The drift of each joint's acceleration over the last period, which the next stop is
+    /// planned for ([`with_floor_planning`](Self::with_floor_planning)); `None` without it.
+    pub fn floor_drift(&self) -> Option<&[f64]> {
+        self.work.floor.as_ref().map(Floor::drift)
+    }
+
     /// Keep the robot's limits in the controller (OACA's way, `docs/guarantee.md` §11):
     /// - the torque command never exceeds the torque limits: each period the joint
     ///   accelerations are kept in a box whose torques are within them

@@ -85,6 +85,10 @@ impl Floor {
         }
     }
 
+    pub(crate) fn drift(&self) -> &[f64] {
+        &self.drift
+    }
+
     /// Forgets the last drift.
     pub(crate) fn reset(&mut self) {
         self.drift.iter_mut().for_each(|d| *d = 0.0);

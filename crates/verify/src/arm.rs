@@ -39,21 +39,20 @@ impl Bounds {
         crossing: (1e-5, 1e-6),
         growth: (1e-4, 1e-6),
     };
-    /// What every run must meet, with the margin of two over the worst measured (the Panda's
-    /// jump-ahead runs, 1.6e-5 rad crossing and growth in 1,000 runs): the campaign fails
-    /// past it.
+    /// What every run must meet, with the margin of two over the worst measured (a Panda
+    /// start at the region's edge, α = 200, every joint at 2 rad/s: 2.8e-5 rad, found by an
+    /// adversary; the draws' worst is 1.3e-5): the campaign fails past it.
     pub const STATED: Bounds = Bounds {
-        crossing: (1e-5, 3.2e-5),
-        growth: (1e-4, 3.2e-5),
+        crossing: (1e-5, 6e-5),
+        growth: (1e-4, 6e-5),
     };
-    /// What every run must meet with the floor planned for ([`Plan::floor`]), with the same
-    /// margin of two over the worst measured (the Panda, 2.3e-6 rad in 300 runs of seed 5).
-    pub const PLANNED: Bounds = Bounds {
-        crossing: (1e-5, 5e-6),
-        growth: (1e-4, 5e-6),
-    };
+    /// With the floor planned for ([`Plan::floor`]), a run must meet the goal, or stay
+    /// within one band `ρ_T = δh²` of the largest `δ` its joint's stretch was planned for:
+    /// §12's bound for a disturbance within `δ` (the drift is measured one period late and
+    /// varies, so this is measured, not proven; the worst measured is 0.28 band).
+    pub const PLANNED: Bounds = Bounds::GOAL;
 
-    /// The bounds a run planned as `plan` must meet.
+    /// The bounds a run planned as `plan` must meet (with the floor planned, or one band).
     pub fn stated(plan: Plan) -> Bounds {
         if plan.floor {
             Bounds::PLANNED
@@ -62,9 +61,10 @@ impl Bounds {
         }
     }
 
-    fn exceeded(&self, crossing: f64, growth: f64, scale: f64) -> bool {
-        crossing > (self.crossing.0 * scale).max(self.crossing.1)
-            || growth > (self.growth.0 * scale).max(self.growth.1)
+    /// Past the bounds, with `band` allowed besides (0 for none).
+    fn exceeded(&self, (crossing, growth): (f64, f64), scale: f64, band: f64) -> bool {
+        crossing > (self.crossing.0 * scale).max(self.crossing.1).max(band)
+            || growth > (self.growth.0 * scale).max(self.growth.1).max(band)
     }
 }
 
@@ -108,16 +108,25 @@ pub enum Start {
     /// ahead with room to stop (outside the region, by 1 to 50 times its boundary, a quarter
     /// on its knife edge), drawn per joint: the arm brakes and coasts at once.
     JumpAhead,
+    /// As `InRegion`, at its edge: α from 100 to 300, every joint at 2 rad/s (a quarter at
+    /// 1), within 10% of the deepest error `S` allows. Every joint stops hardest at once.
+    Edge,
 }
 
 impl Start {
-    pub const ALL: [Start; 3] = [Start::InRegion, Start::StepAhead, Start::JumpAhead];
+    pub const ALL: [Start; 4] = [
+        Start::InRegion,
+        Start::StepAhead,
+        Start::JumpAhead,
+        Start::Edge,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             Start::InRegion => "in-region",
             Start::StepAhead => "step-ahead",
             Start::JumpAhead => "jump-ahead",
+            Start::Edge => "edge",
         }
     }
 }
@@ -154,6 +163,9 @@ pub struct ArmOutcome {
     pub growth: (f64, f64),
     /// The joint with the largest crossing or growth in rad.
     pub joint: usize,
+    /// With the floor planned: the largest crossing or growth in bands `ρ_T = δh²` of the
+    /// largest `δ` its joint's stretch was planned for (§12's bound is one band); else 0.
+    pub bands: f64,
     /// Whether any stretch of any joint broke [`Bounds::GOAL`], and [`Bounds::stated`].
     pub over_goal: bool,
     pub over_stated: bool,
@@ -176,8 +188,13 @@ fn sign(u: &mut impl Unit) -> f64 {
 /// An error inside the overshoot region for `speed`, by a factor `k` from 1.05 to 20, and
 /// in `S`: `|e| ≥ |ė| h / 2` needs `k ≤ 4 / α h`.
 fn region_error(u: &mut impl Unit, alpha: f64, speed: f64) -> f64 {
-    let k = log_uniform(u, 1.05, (0.9 * 4.0 / (alpha * PERIOD)).clamp(1.06, 20.0));
+    let k = log_uniform(u, 1.05, deepest(alpha));
     2.0 * speed / (k * alpha)
+}
+
+/// The largest factor `k` a region error is drawn with.
+fn deepest(alpha: f64) -> f64 {
+    (0.9 * 4.0 / (alpha * PERIOD)).clamp(1.06, 20.0)
 }
 
 /// An error outside the overshoot region for `speed`, with room to stop: a factor `1/k` of
@@ -214,20 +231,35 @@ fn farthest_ahead(alpha: f64, speed: f64) -> f64 {
 pub fn draw(robot: &ArmRobot, u: &mut impl Unit) -> ArmCase {
     let ranges = robot.ranges();
     let n = ranges.len();
-    let alpha = log_uniform(u, 5.0, 300.0);
+    let kind = u.unit();
+    let edge = kind >= 0.75;
+    let alpha = match edge {
+        true => log_uniform(u, 100.0, 300.0),
+        false => log_uniform(u, 5.0, 300.0),
+    };
     // Postures away from the limits, where the targets stay inside them.
     let q0: Vec<f64> = ranges
         .iter()
         .map(|&(lo, hi)| lo + (0.1 + 0.8 * u.unit()) * (hi - lo))
         .collect();
     let span = |i: usize| ranges[i].1 - ranges[i].0;
-    let kind = u.unit();
-    if kind < 1.0 / 3.0 {
+    if kind < 0.25 || edge {
         let mut dq0 = vec![0.0; n];
         let mut target = vec![0.0; n];
         for i in 0..n {
-            let speed = log_uniform(u, 0.05, MAX_RATE).min(0.2 * span(i));
-            let e = region_error(u, alpha, speed);
+            let (speed, e) = if edge {
+                let speed = if u.unit() < 0.75 {
+                    MAX_RATE
+                } else {
+                    0.5 * MAX_RATE
+                };
+                let speed = speed.min(0.2 * span(i));
+                let k = deepest(alpha) * (1.0 - 0.1 * u.unit());
+                (speed, 2.0 * speed / (k * alpha))
+            } else {
+                let speed = log_uniform(u, 0.05, MAX_RATE).min(0.2 * span(i));
+                (speed, region_error(u, alpha, speed))
+            };
             let s = sign(u);
             target[i] = q0[i] + s * e;
             // e = target − q, so the error closes on zero when q moves towards the target.
@@ -237,7 +269,7 @@ pub fn draw(robot: &ArmRobot, u: &mut impl Unit) -> ArmCase {
             .map(|i| (target[i] - q0[i]).abs())
             .fold(0.0, f64::max);
         ArmCase {
-            start: Start::InRegion,
+            start: if edge { Start::Edge } else { Start::InRegion },
             alpha,
             q0,
             dq0,
@@ -247,7 +279,7 @@ pub fn draw(robot: &ArmRobot, u: &mut impl Unit) -> ArmCase {
             plan: Plan::default(),
         }
     } else {
-        let start = if kind < 2.0 / 3.0 {
+        let start = if kind < 0.5 {
             Start::StepAhead
         } else {
             Start::JumpAhead
@@ -317,23 +349,30 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
         crossing: (0.0, 0.0),
         growth: (0.0, 0.0),
         joint: 0,
+        bands: 0.0,
         over_goal: false,
         over_stated: false,
         failure: None,
     };
     let mut target = &case.target;
     let mut tracks: Vec<Track> = (0..n).map(|i| Track::new(target[i] - state.q[i])).collect();
-    let finish = |tracks: &[Track], outcome: &mut ArmOutcome| {
+    // The largest band each joint's stretch was planned for, with the floor planned.
+    let mut bands = vec![0.0; n];
+    let finish = |tracks: &[Track], bands: &mut [f64], outcome: &mut ArmOutcome| {
         for (j, t) in tracks.iter().enumerate() {
             let scale = t.scale();
             let (c, g) = (t.crossing, t.growth);
+            let band = std::mem::take(&mut bands[j]);
+            if band > 0.0 {
+                outcome.bands = outcome.bands.max(c.max(g) / band);
+            }
             if c.max(g) > outcome.crossing.0.max(outcome.growth.0) {
                 outcome.joint = j;
             }
             outcome.crossing = (outcome.crossing.0.max(c), outcome.crossing.1.max(c / scale));
             outcome.growth = (outcome.growth.0.max(g), outcome.growth.1.max(g / scale));
-            outcome.over_goal |= Bounds::GOAL.exceeded(c, g, scale);
-            outcome.over_stated |= Bounds::stated(case.plan).exceeded(c, g, scale);
+            outcome.over_goal |= Bounds::GOAL.exceeded((c, g), scale, 0.0);
+            outcome.over_stated |= Bounds::stated(case.plan).exceeded((c, g), scale, band);
         }
     };
     let samples = (case.duration / PERIOD).round() as usize;
@@ -341,7 +380,7 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
         let t = k as f64 * PERIOD;
         if let Some((t_jump, next)) = &case.jump {
             if target != next && t >= t_jump - 0.5 * PERIOD {
-                finish(&tracks, &mut outcome);
+                finish(&tracks, &mut bands, &mut outcome);
                 target = next;
                 tracks = (0..n).map(|i| Track::new(target[i] - state.q[i])).collect();
             }
@@ -356,6 +395,11 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
         if let Err(e) = controller.update(&input, &mut out) {
             outcome.failure = Some(format!("t = {t}: {e}"));
             break;
+        }
+        if let Some(drift) = controller.floor_drift() {
+            for (band, d) in bands.iter_mut().zip(drift) {
+                *band = band.max((case.plan.disturbance + d) * PERIOD * PERIOD);
+            }
         }
         for _ in 0..SUBSTEPS {
             for i in 0..n {
@@ -378,7 +422,7 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
             break;
         }
     }
-    finish(&tracks, &mut outcome);
+    finish(&tracks, &mut bands, &mut outcome);
     outcome.over_stated |= outcome.failure.is_some();
     outcome.over_goal |= outcome.over_stated;
     outcome
@@ -401,6 +445,8 @@ pub struct ArmRow {
     pub over_stated: u64,
     /// The joint of the largest crossing or growth in rad.
     pub joint: usize,
+    /// The largest [`ArmOutcome::bands`].
+    pub bands: f64,
 }
 
 /// A campaign's result on one robot.
@@ -464,6 +510,7 @@ pub fn campaign(
                 over_goal: mine.iter().filter(|o| o.over_goal).count() as u64,
                 over_stated: mine.iter().filter(|o| o.over_stated).count() as u64,
                 joint,
+                bands: mine.iter().map(|o| o.bands).fold(0.0, f64::max),
             });
         }
     }

@@ -12,7 +12,10 @@ fn the_runs_start_where_they_say_they_do() {
     for _ in 0..200 {
         let case = draw(&ArmRobot::TwoLink, &mut rng);
         assert!(case.alpha * PERIOD <= 1.0);
-        if case.start == Start::InRegion {
+        if case.start == Start::Edge {
+            assert!(case.alpha >= 100.0 && case.dq0.iter().all(|v| v.abs() >= 0.5 * MAX_RATE));
+        }
+        if matches!(case.start, Start::InRegion | Start::Edge) {
             for j in 0..2 {
                 // e = target − q, ė = −q̇ for a held target: inside the region and in S.
                 let (e, de) = (case.target[j] - case.q0[j], -case.dq0[j]);
@@ -27,10 +30,10 @@ fn the_runs_start_where_they_say_they_do() {
 }
 
 #[test]
-fn the_three_kinds_of_run_are_drawn() {
+fn every_kind_of_run_is_drawn() {
     let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(12);
-    let mut seen = [0; 3];
-    for _ in 0..300 {
+    let mut seen = [0; 4];
+    for _ in 0..400 {
         let case = draw(&ArmRobot::TwoLink, &mut rng);
         seen[Start::ALL.iter().position(|&s| s == case.start).unwrap()] += 1;
     }
@@ -38,14 +41,18 @@ fn the_three_kinds_of_run_are_drawn() {
 }
 
 /// The Panda, exact model: every joint's target jumps at once, some into the overshoot
-/// region and some with room to stop (`oaca verify arm --seed 5`, run 159).
-fn panda_jump_ahead() -> (ArmRobot, ArmCase) {
+/// region and some with room to stop (`oaca verify arm --seed 5`, run 84).
+fn panda() -> ArmRobot {
     let urdf = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../dynamics/tests/urdf/panda.urdf"
     );
-    let robot = ArmRobot::Urdf(Box::new(Model::from_urdf_file(urdf).unwrap()));
-    let index: u64 = 159;
+    ArmRobot::Urdf(Box::new(Model::from_urdf_file(urdf).unwrap()))
+}
+
+fn panda_jump_ahead() -> (ArmRobot, ArmCase) {
+    let robot = panda();
+    let index: u64 = 84;
     let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(
         5 ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15),
     );
@@ -69,7 +76,7 @@ fn planning_for_the_floor_brings_a_jump_of_every_joint_under_the_goal() {
             ..case
         },
     );
-    // Measured: 8.5e-6 rad on joint 3 without the floor planned, under 6e-7 with it.
+    // Measured: 1.4e-5 rad on joint 5 without the floor planned, under 1e-6 with it.
     assert!(held.crossing.0 > 5.0 * Bounds::GOAL.crossing.1, "{held:?}");
     assert!(!planned.over_goal, "{planned:?}");
 }
@@ -83,4 +90,58 @@ fn the_two_link_arm_stays_within_the_bounds() {
     assert_eq!(report.rows.iter().map(|r| r.over_goal).sum::<u64>(), 0);
     let worst = report.rows.iter().map(|r| r.crossing.0).fold(0.0, f64::max);
     assert!(worst < Bounds::GOAL.crossing.1, "{worst:e}");
+}
+
+#[test]
+fn a_start_at_the_edge_of_the_region_crosses_within_one_band_of_its_drift() {
+    // Found by an adversary: α = 200, seven joints at 1 to 2 rad/s, each 2v/(18α) short of
+    // its target, as deep in the region as `S` allows. Braking at ~1800 rad/s² at once, the
+    // coupling drifts the accelerations by up to ~125 rad/s² within a period.
+    let case = ArmCase {
+        start: Start::Edge,
+        alpha: 200.0,
+        q0: vec![
+            0.021984380079492105,
+            0.18219729501284854,
+            0.1739807451392097,
+            -0.7121565342382032,
+            -1.1728600928221025,
+            2.1751799055577363,
+            1.7209679105590232,
+            0.02,
+            0.02,
+        ],
+        dq0: vec![-2.0, 2.0, -2.0, 2.0, 2.0, 1.0, -1.0, 0.0, 0.0],
+        target: vec![
+            0.018280676375788403,
+            0.18330840612395966,
+            0.17286963402809857,
+            -0.7084528305344996,
+            -1.1691563891183987,
+            2.1770317574095883,
+            1.7201742597653724,
+            0.02,
+            0.02,
+        ],
+        jump: None,
+        duration: 0.3,
+        plan: Plan::default(),
+    };
+    let robot = panda();
+    let held = run(&robot, &case);
+    let floor = Plan {
+        floor: true,
+        ..Plan::default()
+    };
+    let planned = run(
+        &robot,
+        &ArmCase {
+            plan: floor,
+            ..case
+        },
+    );
+    // Measured: 2.8e-5 rad held (under the stated 6e-5), 1.6e-5 planned: 0.13 band.
+    assert!(!held.over_stated && held.crossing.0 > 2e-5, "{held:?}");
+    assert!(!planned.over_stated && planned.bands < 0.5, "{planned:?}");
+    assert!(planned.crossing.0 < 0.7 * held.crossing.0, "{planned:?}");
 }

@@ -140,19 +140,31 @@ fn arm(args: &VerifyArmArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             args.disturbance,
             if args.plan_floor { ", the floor planned" } else { "" },
             report.seconds,
-            bounds(Bounds::stated(plan)),
+            bounds(Bounds::stated(plan))
+                + if args.plan_floor {
+                    ", or one band δh² of the largest drift δ planned for (column bands)"
+                } else {
+                    ""
+                },
             bounds(Bounds::GOAL)
         )?;
         writeln!(
             out,
-            "  {:<11} {:>9} {:>6} {:>24} {:>24} {:>9} {:>7}  worst joint",
-            "start", "alpha", "runs", "worst crossing", "worst growth", "over goal", "stated"
+            "  {:<11} {:>9} {:>6} {:>24} {:>24} {:>9} {:>7} {:>8}  worst joint",
+            "start",
+            "alpha",
+            "runs",
+            "worst crossing",
+            "worst growth",
+            "over goal",
+            "stated",
+            "bands"
         )?;
-        for row in &report.rows {
+        for row in report.rows.iter().filter(|r| r.runs > 0) {
             let kind = row.start.name();
             writeln!(
                 out,
-                "  {kind:<11} {:>4}-{:<4} {:>6} {:>9.2e} rad {:>9.2e} e_s {:>9.2e} rad {:>9.2e} e_s {:>9} {:>7}  {}",
+                "  {kind:<11} {:>4}-{:<4} {:>6} {:>9.2e} rad {:>9.2e} e_s {:>9.2e} rad {:>9.2e} e_s {:>9} {:>7} {:>8}  {}",
                 row.alpha.0,
                 row.alpha.1,
                 row.runs,
@@ -162,6 +174,7 @@ fn arm(args: &VerifyArmArgs, out: &mut dyn Write) -> anyhow::Result<()> {
                 row.growth.1,
                 row.over_goal,
                 row.over_stated,
+                if args.plan_floor { format!("{:.2}", row.bands) } else { "-".into() },
                 report.joint_names[row.joint]
             )?;
         }
