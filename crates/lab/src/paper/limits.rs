@@ -49,7 +49,8 @@ pub const KINDS: [Kind; 3] = [Kind::Oaca, Kind::Pd, Kind::IjPid];
 pub const MARGIN: f64 = 0.2;
 
 /// The arm's crossing floor with the exact model (rad): the held torque's residual while
-/// the dynamics change within a period (docs/guarantee.md §10, the largest Panda value).
+/// the dynamics change within a period. §10 of docs/guarantee.md stated it before its
+/// jump-ahead and edge kinds of run (now 6e-5 there); the paper's runs still meet it.
 pub const FLOOR: f64 = 1.5e-5;
 
 /// Torque limits below this multiple of the postures' gravity torque hold no arm.
