@@ -4,6 +4,7 @@
 //! A run holds a joint target and may jump it once. Each stretch between jumps is checked
 //! per joint, at every RK4 substep of the plant: the crossing past zero and the growth of
 //! `|e|` after the error first heads for zero, against the error at the stretch's start.
+//! A joint the jump restarts outside the law's `S` is not checked: the promise is from `S`.
 
 use crate::strata::Unit;
 use crate::track::Track;
@@ -358,31 +359,38 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
     let mut tracks: Vec<Track> = (0..n).map(|i| Track::new(target[i] - state.q[i])).collect();
     // The largest band each joint's stretch was planned for, with the floor planned.
     let mut bands = vec![0.0; n];
-    let finish = |tracks: &[Track], bands: &mut [f64], outcome: &mut ArmOutcome| {
-        for (j, t) in tracks.iter().enumerate() {
-            let scale = t.scale();
-            let (c, g) = (t.crossing, t.growth);
-            let band = std::mem::take(&mut bands[j]);
-            if band > 0.0 {
-                outcome.bands = outcome.bands.max(c.max(g) / band);
+    // Whether each joint's stretch starts where the promise holds: in the law's `S` (every
+    // draw starts there; a jump made while a joint is still stopping may restart it outside).
+    let mut covered = vec![true; n];
+    let finish =
+        |tracks: &[Track], bands: &mut [f64], covered: &[bool], outcome: &mut ArmOutcome| {
+            for (j, t) in tracks.iter().enumerate().filter(|&(j, _)| covered[j]) {
+                let scale = t.scale();
+                let (c, g) = (t.crossing, t.growth);
+                let band = std::mem::take(&mut bands[j]);
+                if band > 0.0 {
+                    outcome.bands = outcome.bands.max(c.max(g) / band);
+                }
+                if c.max(g) > outcome.crossing.0.max(outcome.growth.0) {
+                    outcome.joint = j;
+                }
+                outcome.crossing = (outcome.crossing.0.max(c), outcome.crossing.1.max(c / scale));
+                outcome.growth = (outcome.growth.0.max(g), outcome.growth.1.max(g / scale));
+                outcome.over_goal |= Bounds::GOAL.exceeded((c, g), scale, 0.0);
+                outcome.over_stated |= Bounds::stated(case.plan).exceeded((c, g), scale, band);
             }
-            if c.max(g) > outcome.crossing.0.max(outcome.growth.0) {
-                outcome.joint = j;
-            }
-            outcome.crossing = (outcome.crossing.0.max(c), outcome.crossing.1.max(c / scale));
-            outcome.growth = (outcome.growth.0.max(g), outcome.growth.1.max(g / scale));
-            outcome.over_goal |= Bounds::GOAL.exceeded((c, g), scale, 0.0);
-            outcome.over_stated |= Bounds::stated(case.plan).exceeded((c, g), scale, band);
-        }
-    };
+        };
     let samples = (case.duration / PERIOD).round() as usize;
     for k in 0..samples {
         let t = k as f64 * PERIOD;
         if let Some((t_jump, next)) = &case.jump {
             if target != next && t >= t_jump - 0.5 * PERIOD {
-                finish(&tracks, &mut bands, &mut outcome);
+                finish(&tracks, &mut bands, &covered, &mut outcome);
                 target = next;
                 tracks = (0..n).map(|i| Track::new(target[i] - state.q[i])).collect();
+                for i in 0..n {
+                    covered[i] = law.covers(target[i] - state.q[i], -state.dq[i]);
+                }
             }
         }
         let input = Input {
@@ -422,7 +430,7 @@ pub fn run(robot: &ArmRobot, case: &ArmCase) -> ArmOutcome {
             break;
         }
     }
-    finish(&tracks, &mut bands, &mut outcome);
+    finish(&tracks, &mut bands, &covered, &mut outcome);
     outcome.over_stated |= outcome.failure.is_some();
     outcome.over_goal |= outcome.over_stated;
     outcome

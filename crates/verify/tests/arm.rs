@@ -145,3 +145,50 @@ fn a_start_at_the_edge_of_the_region_crosses_within_one_band_of_its_drift() {
     assert!(!planned.over_stated && planned.bands < 0.5, "{planned:?}");
     assert!(planned.crossing.0 < 0.7 * held.crossing.0, "{planned:?}");
 }
+
+#[test]
+fn a_joint_a_jump_restarts_outside_s_is_not_held_to_the_promise() {
+    // Found by an adversary: at the jump, joint 0 is finishing its stop at e = 4.1e-6 rad,
+    // ė = -1.3e-2 rad/s, short of `S` (|e| < |ė|h/2), and its target moves by 1e-8. It
+    // crosses by about the shortfall: the promise does not cover that start.
+    let target = vec![
+        -2.2379231280749363,
+        0.5922128533018519,
+        1.8725543292358062,
+        -0.8554383364883463,
+        1.843165335875188,
+        3.105184221634746,
+        0.1613335517732746,
+        0.029255797311631707,
+        0.016138682807638558,
+    ];
+    let mut next: Vec<f64> = target.iter().map(|q| q + 1e-8).collect();
+    next[2] = 1.9758135469274842;
+    let case = ArmCase {
+        start: Start::JumpAhead,
+        alpha: 100.0,
+        q0: vec![
+            -2.2385141772749364,
+            0.5926711813018519,
+            1.8719169232358062,
+            -0.8557685564883464,
+            1.842574286675188,
+            3.105598921634746,
+            0.1619419847732746,
+            0.029251717311631707,
+            0.01614308280763856,
+        ],
+        dq0: vec![
+            1.15892, -0.70512, 1.15892, 0.6004, 1.15892, -0.754, -1.15892, 0.008, -0.008,
+        ],
+        target,
+        jump: Some((1e-3, next)),
+        duration: 0.5,
+        plan: Plan {
+            floor: true,
+            ..Plan::default()
+        },
+    };
+    let outcome = run(&panda(), &case);
+    assert!(!outcome.over_stated, "{outcome:?}");
+}
