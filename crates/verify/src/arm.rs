@@ -50,7 +50,7 @@ impl Bounds {
     /// With the floor planned for ([`Plan::floor`]), a run must meet the goal, or stay
     /// within one band `ρ_T = δh²` of the largest `δ` its joint's stretch was planned for:
     /// §12's bound for a disturbance within `δ` (the drift is measured one period late and
-    /// varies, so this is measured, not proven; the worst measured is 0.28 band).
+    /// varies, so this is measured, not proven; the worst measured is 0.30 band).
     pub const PLANNED: Bounds = Bounds::GOAL;
 
     /// The bounds a run planned as `plan` must meet (with the floor planned, or one band).
