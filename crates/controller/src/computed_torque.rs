@@ -170,7 +170,7 @@ impl<R: Robot> ComputedTorque<R> {
     }
 
     /// Plan each joint's stop for the arm's floor (`docs/guarantee.md` §10.1): the drift of
-    /// its acceleration within a period, measured with one forward dynamics per period, on
+    /// its acceleration within a period, measured with two forward dynamics per period, on
     /// top of the axis's own disturbance. Joint-space OACA only.
     pub fn with_floor_planning(mut self) -> Result<Self, ParamsError> {
         match (&self.law, self.settings.space) {

@@ -271,7 +271,7 @@ pub struct ControllerParams {
     /// and end in a band around the target (`docs/guarantee.md` §12). `None` for 0.
     pub disturbance: Option<Vec<f64>>,
     /// Joint-space OACA only: plan each joint's stop for the arm's floor too, the drift of
-    /// its acceleration within a period (`docs/guarantee.md` §10.1). One forward dynamics
+    /// its acceleration within a period (`docs/guarantee.md` §10.1). Two forward dynamics
     /// more per period.
     pub plan_floor: bool,
     /// Task space: damping λ of the pseudo-inverse `Jᵀ(J Jᵀ + λ² I)⁻¹`; `None` for 0 on a
